@@ -1,0 +1,26 @@
+//! What a robot asks of its actuators.
+
+use serde::{Deserialize, Serialize};
+
+/// Velocity setpoint in the robot frame (x forward, y left), kicker and ball handler.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct RobotCommand {
+    pub vx_mps: f64,
+    pub vy_mps: f64,
+    pub omega_radps: f64,
+    /// Kick effort (report eq. 3.8 units, 0..=100); 0 means no kick. The kicker fires once per
+    /// charge, so a repeated command does not kick twice.
+    pub kick_effort: f64,
+    pub handler_on: bool,
+}
+
+impl RobotCommand {
+    /// Stand still, handler off: what the sim applies when a robot falls silent.
+    pub const HALT: RobotCommand = RobotCommand {
+        vx_mps: 0.0,
+        vy_mps: 0.0,
+        omega_radps: 0.0,
+        kick_effort: 0.0,
+        handler_on: false,
+    };
+}

@@ -1,0 +1,44 @@
+//! Frames the sim server (or, on a real robot, the camera and wheel encoders) send to a robot.
+
+use serde::{Deserialize, Serialize};
+
+/// One omnivision frame, already in the field frame as the vision pipeline reports it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct VisionFrame {
+    /// When the image was taken (sender clock, µs); the frame arrives 10–20 ms later.
+    pub capture_us: u64,
+    /// Self-localisation from the field lines; `None` when it failed this frame.
+    pub self_pose: Option<PoseMsg>,
+    pub ball: Option<BallSeen>,
+    pub obstacles: Vec<ObstacleSeen>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PoseMsg {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub heading_rad: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BallSeen {
+    pub x_m: f64,
+    pub y_m: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ObstacleSeen {
+    pub x_m: f64,
+    pub y_m: f64,
+    pub radius_m: f64,
+}
+
+/// Wheel odometry, in the robot frame (x forward, y left), plus the ball-handler sensor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OdometryFrame {
+    pub stamp_us: u64,
+    pub vx_mps: f64,
+    pub vy_mps: f64,
+    pub omega_radps: f64,
+    pub ball_held: bool,
+}

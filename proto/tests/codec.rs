@@ -1,0 +1,216 @@
+//! The wire format is a contract with every running robot: these tests pin it.
+
+use dynpush_proto::robot_to_sim::RobotCommand;
+use dynpush_proto::sim_to_robot::{BallSeen, OdometryFrame, PoseMsg, VisionFrame};
+use dynpush_proto::world::{BallState, RobotState, WorldSnapshot};
+use dynpush_proto::{decode, encode, DecodeError, Envelope, Expect, Team, MAX_FRAME_BYTES};
+use proptest::prelude::*;
+
+fn command() -> Envelope<RobotCommand> {
+    Envelope::new(
+        Team::A,
+        2,
+        7,
+        1_000_000,
+        RobotCommand {
+            vx_mps: 1.5,
+            vy_mps: -0.25,
+            omega_radps: 0.5,
+            kick_effort: 0.0,
+            handler_on: true,
+        },
+    )
+}
+
+/// Golden bytes: a change here breaks every deployed robot, so it must come with a bump of
+/// `PROTOCOL_VERSION`.
+#[test]
+fn robot_command_golden_bytes() {
+    let bytes = encode(&command());
+    let expected: Vec<u8> = [
+        &[1u8, 0][..],                      // version 1, u16 LE
+        &[0, 0, 0, 0],                      // Team::A, variant index u32 LE
+        &[2],                               // robot 2
+        &[7, 0, 0, 0],                      // seq 7, u32 LE
+        &[0x40, 0x42, 0x0f, 0, 0, 0, 0, 0], // stamp 1_000_000 µs, u64 LE
+        &1.5f64.to_le_bytes(),
+        &(-0.25f64).to_le_bytes(),
+        &0.5f64.to_le_bytes(),
+        &0.0f64.to_le_bytes(),
+        &[1], // handler on
+    ]
+    .concat();
+    assert_eq!(bytes, expected);
+}
+
+#[test]
+fn roundtrip_all_message_kinds() {
+    let c = command();
+    assert_eq!(
+        decode::<RobotCommand>(&encode(&c), Expect::default()).unwrap(),
+        c
+    );
+    let v = Envelope::new(
+        Team::B,
+        5,
+        1,
+        3,
+        VisionFrame {
+            capture_us: 99,
+            self_pose: Some(PoseMsg {
+                x_m: 1.0,
+                y_m: 2.0,
+                heading_rad: 0.3,
+            }),
+            ball: Some(BallSeen {
+                x_m: -1.0,
+                y_m: 4.0,
+            }),
+            obstacles: vec![],
+        },
+    );
+    assert_eq!(
+        decode::<VisionFrame>(&encode(&v), Expect::default()).unwrap(),
+        v
+    );
+    let o = Envelope::new(
+        Team::A,
+        1,
+        2,
+        3,
+        OdometryFrame {
+            stamp_us: 4,
+            vx_mps: 0.1,
+            vy_mps: 0.2,
+            omega_radps: 0.3,
+            ball_held: false,
+        },
+    );
+    assert_eq!(
+        decode::<OdometryFrame>(&encode(&o), Expect::default()).unwrap(),
+        o
+    );
+    let w = Envelope::new(
+        Team::A,
+        0,
+        2,
+        3,
+        WorldSnapshot {
+            t_us: 5,
+            ball: BallState {
+                x_m: 0.0,
+                y_m: 1.0,
+                vx_mps: 2.0,
+                vy_mps: 3.0,
+            },
+            robots: vec![RobotState {
+                team: Team::B,
+                id: 3,
+                x_m: 1.0,
+                y_m: 1.0,
+                heading_rad: 0.0,
+                vx_mps: 0.0,
+                vy_mps: 0.0,
+                omega_radps: 0.0,
+            }],
+            obstacles: vec![],
+        },
+    );
+    assert_eq!(
+        decode::<WorldSnapshot>(&encode(&w), Expect::default()).unwrap(),
+        w
+    );
+}
+
+#[test]
+fn wrong_version_is_rejected_before_decoding() {
+    let mut bytes = encode(&command());
+    bytes[0] = 2;
+    assert_eq!(
+        decode::<RobotCommand>(&bytes, Expect::default()),
+        Err(DecodeError::WrongVersion { got: 2 })
+    );
+}
+
+#[test]
+fn trailing_bytes_are_rejected() {
+    let mut bytes = encode(&command());
+    bytes.push(0);
+    assert_eq!(
+        decode::<RobotCommand>(&bytes, Expect::default()),
+        Err(DecodeError::TrailingBytes { extra: 1 })
+    );
+}
+
+#[test]
+fn other_team_is_rejected() {
+    let bytes = encode(&command());
+    let err = decode::<RobotCommand>(
+        &bytes,
+        Expect {
+            team: Some(Team::B),
+        },
+    )
+    .unwrap_err();
+    assert_eq!(
+        err,
+        DecodeError::WrongTeam {
+            got: Team::A,
+            expected: Team::B
+        }
+    );
+    assert_eq!(err.kind(), "wrong_team");
+}
+
+#[test]
+fn oversize_and_truncated_frames_are_rejected() {
+    let big = vec![1u8; MAX_FRAME_BYTES + 1];
+    assert!(matches!(
+        decode::<RobotCommand>(&big, Expect::default()),
+        Err(DecodeError::Oversize { .. })
+    ));
+    assert_eq!(
+        decode::<RobotCommand>(&[1], Expect::default()),
+        Err(DecodeError::Truncated { len: 1 })
+    );
+    let bytes = encode(&command());
+    let short = &bytes[..bytes.len() - 3];
+    assert!(matches!(
+        decode::<RobotCommand>(short, Expect::default()),
+        Err(DecodeError::Malformed(_))
+    ));
+}
+
+#[test]
+fn a_vision_frame_claiming_a_huge_obstacle_list_is_rejected() {
+    // Version, team, robot, seq, stamp, capture, None pose, None ball, then a length of 2^40.
+    let mut bytes = vec![1, 0, 0, 0, 0, 0, 1];
+    bytes.extend_from_slice(&[0; 4]);
+    bytes.extend_from_slice(&[0; 8]);
+    bytes.extend_from_slice(&[0; 8]);
+    bytes.extend_from_slice(&[0, 0]);
+    bytes.extend_from_slice(&(1u64 << 40).to_le_bytes());
+    assert!(matches!(
+        decode::<VisionFrame>(&bytes, Expect::default()),
+        Err(DecodeError::Malformed(_))
+    ));
+}
+
+proptest! {
+    /// Any bytes at all: decode returns, never panics.
+    #[test]
+    fn garbage_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
+        let _ = decode::<VisionFrame>(&bytes, Expect::default());
+        let _ = decode::<RobotCommand>(&bytes, Expect { team: Some(Team::A) });
+        let _ = decode::<WorldSnapshot>(&bytes, Expect::default());
+    }
+
+    #[test]
+    fn commands_roundtrip(vx in -5.0f64..5.0, vy in -5.0f64..5.0, w in -8.0f64..8.0,
+                          k in 0.0f64..100.0, h: bool, seq: u32, stamp: u64) {
+        let env = Envelope::new(Team::B, 9, seq, stamp, RobotCommand {
+            vx_mps: vx, vy_mps: vy, omega_radps: w, kick_effort: k, handler_on: h });
+        let back = decode::<RobotCommand>(&encode(&env), Expect { team: Some(Team::B) }).unwrap();
+        prop_assert_eq!(back, env);
+    }
+}

@@ -1,0 +1,143 @@
+//! Fetch the ball, turn with it toward a target, kick at a given speed.
+
+use crate::clock::Micros;
+use crate::fusion::BallEstimate;
+use crate::geom::{wrap_angle, Pose2, Vec2};
+
+use super::BrainConfig;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum KickPhase {
+    #[default]
+    Fetch,
+    Aim,
+    Kicked,
+}
+
+impl KickPhase {
+    pub fn name(self) -> &'static str {
+        match self {
+            KickPhase::Fetch => "fetch",
+            KickPhase::Aim => "aim",
+            KickPhase::Kicked => "kicked",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct KickSkill {
+    pub phase: KickPhase,
+    aligned_ticks: u32,
+    kicked_at_us: Option<Micros>,
+}
+
+pub struct KickOutput {
+    /// Where to drive and at most how fast; `None`: stand still.
+    pub goal: Option<(Pose2, f64)>,
+    pub handler_on: bool,
+    pub kick_effort: f64,
+}
+
+/// The kick fires when the heading is this close to the target direction ...
+const AIM_TOLERANCE_RAD: f64 = 0.01;
+/// ... for this many ticks in a row (the rotation has settled).
+const AIM_SETTLE_TICKS: u32 = 20;
+/// Approach speed near the ball, below the handler's capture speed.
+const APPROACH_MPS: f64 = 0.8;
+/// A kick not seen to leave the mouth is asked for again after this long (a lost command).
+const KICK_RETRY_US: Micros = 600_000;
+
+impl KickSkill {
+    #[allow(clippy::too_many_arguments)]
+    pub fn tick(
+        &mut self,
+        now: Micros,
+        cfg: &BrainConfig,
+        pose: Pose2,
+        ball: Option<BallEstimate>,
+        ball_held: bool,
+        target: Vec2,
+        speed_mps: f64,
+    ) -> KickOutput {
+        if self.phase == KickPhase::Kicked {
+            let retry = ball_held && self.kicked_at_us.is_some_and(|t| now > t + KICK_RETRY_US);
+            if !retry {
+                return KickOutput {
+                    goal: None,
+                    handler_on: false,
+                    kick_effort: 0.0,
+                };
+            }
+            self.phase = KickPhase::Aim;
+        }
+        if ball_held {
+            self.phase = KickPhase::Aim;
+            let want = (target - pose.pos).angle();
+            let err = wrap_angle(want - pose.heading_rad);
+            self.aligned_ticks = if err.abs() < AIM_TOLERANCE_RAD {
+                self.aligned_ticks + 1
+            } else {
+                0
+            };
+            if self.aligned_ticks >= AIM_SETTLE_TICKS {
+                self.phase = KickPhase::Kicked;
+                self.kicked_at_us = Some(now);
+                return KickOutput {
+                    goal: None,
+                    handler_on: true,
+                    kick_effort: cfg.kicker.effort_for_speed(speed_mps).max(1e-3),
+                };
+            }
+            return KickOutput {
+                goal: Some((
+                    Pose2 {
+                        pos: pose.pos,
+                        heading_rad: want,
+                    },
+                    cfg.robot.v_max_mps,
+                )),
+                handler_on: true,
+                kick_effort: 0.0,
+            };
+        }
+        self.phase = KickPhase::Fetch;
+        self.aligned_ticks = 0;
+        let Some(b) = ball else {
+            return KickOutput {
+                goal: None,
+                handler_on: true,
+                kick_effort: 0.0,
+            };
+        };
+        // Face the ball, then drive onto it mouth first.
+        let to_ball = b.pos - pose.pos;
+        let dist = to_ball.norm();
+        let dir = to_ball.normalized().unwrap_or(pose.forward());
+        let heading = dir.angle();
+        let mouth = cfg.robot.face_distance_m + cfg.ball_radius_m - cfg.robot.mouth_depth_m;
+        let facing = wrap_angle(heading - pose.heading_rad).abs() < 0.25;
+        let stand_off = mouth + 0.35;
+        let goal_pos = if facing || dist > stand_off + 0.3 {
+            b.pos - dir * mouth
+        } else {
+            // Too close to turn without swiping the ball: back off while turning.
+            b.pos - dir * stand_off
+        };
+        let v_max = if dist < 1.0 {
+            APPROACH_MPS
+        } else {
+            cfg.robot.v_max_mps
+        };
+        KickOutput {
+            goal: Some((
+                Pose2 {
+                    pos: goal_pos,
+                    heading_rad: heading,
+                },
+                v_max,
+            )),
+            handler_on: true,
+            kick_effort: 0.0,
+        }
+    }
+}

@@ -1,0 +1,28 @@
+//! The roles a scenario can give a robot (the push roles come with the push play).
+
+use crate::geom::{FieldVel, Pose2, Vec2};
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum Role {
+    /// Stand still.
+    Idle,
+    /// Drive to a pose and stay there.
+    Goto { target: Pose2 },
+    /// Constant velocity in the field frame, for tests.
+    Drive { vel: FieldVel },
+    /// Get the ball, turn toward `target` and kick it at `speed_mps`.
+    Kick { target: Vec2, speed_mps: f64 },
+}
+
+impl Role {
+    pub const NAMES: [&'static str; 4] = ["idle", "goto", "drive", "kick"];
+
+    pub fn name(&self) -> &'static str {
+        match self {
+            Role::Idle => "idle",
+            Role::Goto { .. } => "goto",
+            Role::Drive { .. } => "drive",
+            Role::Kick { .. } => "kick",
+        }
+    }
+}

@@ -1,0 +1,18 @@
+//! dynpush: team play for RoboCup Middle Size League robots, built around the dynamic push of
+//! the 2014 TU/e report. Pure cores (world, brain, referee) here; I/O shells in the binary.
+
+pub mod brain;
+pub mod clock;
+pub mod field;
+pub mod fusion;
+pub mod geom;
+pub mod motion;
+pub mod params;
+pub mod physics;
+pub mod rng;
+pub mod scenario;
+pub mod sensors;
+pub mod sim;
+pub mod world;
+
+pub use dynpush_proto as proto;

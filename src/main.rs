@@ -1,0 +1,72 @@
+//! The `dynpush` command: the I/O edge. Errors are `anyhow` here; exit code 2 means the user's
+//! input (flags, files) was wrong, 1 that something else failed.
+
+mod cmd_bench;
+mod cmd_check;
+mod cmd_sim;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(
+    name = "dynpush",
+    version,
+    about = "RoboCup MSL team play around the dynamic push"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario: `--headless` runs world and brains in lockstep and prints a report.
+    Sim(cmd_sim::SimArgs),
+    /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
+    Check(cmd_check::CheckArgs),
+    /// Measure world steps/s and the real-time factor of a 2-robot scenario on this machine.
+    Bench(cmd_bench::BenchArgs),
+}
+
+/// An error in what the user gave us (exit 2), as opposed to a failure while running (exit 1).
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+fn main() -> ExitCode {
+    tracing_subscriber::fmt()
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
+        )
+        .with_writer(std::io::stderr)
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Sim(a) => cmd_sim::run(a),
+        Command::Check(a) => cmd_check::run(a),
+        Command::Bench(a) => cmd_bench::run(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            if e.downcast_ref::<UsageError>().is_some()
+                || e.downcast_ref::<dynpush::scenario::ScenarioError>()
+                    .is_some()
+            {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

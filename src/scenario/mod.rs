@@ -1,0 +1,181 @@
+//! Scenario files (TOML): the field, the ball, the robots with their roles, obstacles and
+//! parameter overrides. A scenario plus an expected outcome is a test; the same file runs in the
+//! lab and, later, in a multi-process match.
+
+mod error;
+mod parse;
+
+pub use error::ScenarioError;
+
+use dynpush_proto::{RobotId, Team};
+
+use crate::brain::Role;
+use crate::field::Field;
+use crate::geom::{FieldVel, Pose2, Vec2};
+use crate::params::WorldParams;
+use crate::rng::{SimRng, Stream};
+
+/// A value fixed in the file, or drawn uniformly per run from `[min, max]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Spec<const N: usize> {
+    Fixed([f64; N]),
+    Range { min: [f64; N], max: [f64; N] },
+}
+
+impl<const N: usize> Spec<N> {
+    fn draw(&self, rng: &mut SimRng) -> [f64; N] {
+        match self {
+            Spec::Fixed(v) => *v,
+            Spec::Range { min, max } => std::array::from_fn(|i| rng.range(min[i], max[i])),
+        }
+    }
+
+    /// The corners of the range (the value itself when fixed): a convex region is inside a
+    /// convex area when its corners are.
+    fn extremes(&self) -> [[f64; N]; 2] {
+        match self {
+            Spec::Fixed(v) => [*v, *v],
+            Spec::Range { min, max } => [*min, *max],
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum RoleSpec {
+    Idle,
+    Goto { target: Spec<3> },
+    Drive { vel: Spec<3> },
+    Kick { target: Spec<2>, speed_mps: Spec<1> },
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotEntry {
+    pub team: Team,
+    pub id: RobotId,
+    pub role: RoleSpec,
+    pub pose: Spec<3>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleEntry {
+    pub pos: Spec<2>,
+    pub vel: Spec<2>,
+}
+
+/// A scenario as the file says it, ranges and all.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScenarioFile {
+    /// Where it was read from, for messages.
+    pub source: String,
+    pub name: String,
+    pub field: Field,
+    pub duration_s: f64,
+    pub seed: u64,
+    pub ball_pos: Spec<2>,
+    pub ball_vel: Spec<2>,
+    pub robots: Vec<RobotEntry>,
+    pub obstacles: Vec<ObstacleEntry>,
+    pub params: WorldParams,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotSetup {
+    pub team: Team,
+    pub id: RobotId,
+    pub role: Role,
+    pub pose: Pose2,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObstacleSetup {
+    pub pos: Vec2,
+    pub vel: Vec2,
+}
+
+/// One run's concrete scenario: every range drawn.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario {
+    pub name: String,
+    pub field: Field,
+    pub duration_s: f64,
+    pub seed: u64,
+    pub ball_pos: Vec2,
+    pub ball_vel: Vec2,
+    pub robots: Vec<RobotSetup>,
+    pub obstacles: Vec<ObstacleSetup>,
+    pub params: WorldParams,
+}
+
+impl ScenarioFile {
+    pub fn load(path: &std::path::Path) -> Result<Self, ScenarioError> {
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::io(&source, &e))?;
+        Self::parse(&source, &text)
+    }
+
+    pub fn parse(source: &str, text: &str) -> Result<Self, ScenarioError> {
+        parse::parse(source, text)
+    }
+
+    /// Draws every range from `seed` in file order, so a seed always gives the same run.
+    pub fn resolve(&self, seed: u64) -> Scenario {
+        let mut rng = SimRng::new(seed, Stream::Scenario, 0);
+        let v2 = |a: [f64; 2]| Vec2::new(a[0], a[1]);
+        let ball_pos = v2(self.ball_pos.draw(&mut rng));
+        let ball_vel = v2(self.ball_vel.draw(&mut rng));
+        let robots = self
+            .robots
+            .iter()
+            .map(|r| {
+                let [x, y, h] = r.pose.draw(&mut rng);
+                let role = match &r.role {
+                    RoleSpec::Idle => Role::Idle,
+                    RoleSpec::Goto { target } => {
+                        let [tx, ty, th] = target.draw(&mut rng);
+                        Role::Goto {
+                            target: Pose2::new(tx, ty, th),
+                        }
+                    }
+                    RoleSpec::Drive { vel } => {
+                        let [vx, vy, w] = vel.draw(&mut rng);
+                        Role::Drive {
+                            vel: FieldVel {
+                                v_mps: Vec2::new(vx, vy),
+                                omega_radps: w,
+                            },
+                        }
+                    }
+                    RoleSpec::Kick { target, speed_mps } => Role::Kick {
+                        target: v2(target.draw(&mut rng)),
+                        speed_mps: speed_mps.draw(&mut rng)[0],
+                    },
+                };
+                RobotSetup {
+                    team: r.team,
+                    id: r.id,
+                    role,
+                    pose: Pose2::new(x, y, h),
+                }
+            })
+            .collect();
+        let obstacles = self
+            .obstacles
+            .iter()
+            .map(|o| ObstacleSetup {
+                pos: v2(o.pos.draw(&mut rng)),
+                vel: v2(o.vel.draw(&mut rng)),
+            })
+            .collect();
+        Scenario {
+            name: self.name.clone(),
+            field: self.field,
+            duration_s: self.duration_s,
+            seed,
+            ball_pos,
+            ball_vel,
+            robots,
+            obstacles,
+            params: self.params.clone(),
+        }
+    }
+}

@@ -1,0 +1,70 @@
+//! The world side of perception: what each robot's camera and wheel encoders would report,
+//! with noise, misses, occlusion and latency. The robot side (filters) lives in `fusion`.
+
+mod odometry;
+mod vision;
+
+pub use odometry::OdometrySensor;
+pub use vision::VisionSensor;
+
+use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
+
+use crate::clock::Micros;
+use crate::params::WorldParams;
+use crate::world::World;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum SensorFrame {
+    Vision(VisionFrame),
+    Odometry(OdometryFrame),
+}
+
+/// A frame for one robot, to be handed over at `deliver_at_us`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Delivery {
+    pub robot: usize,
+    pub deliver_at_us: Micros,
+    pub frame: SensorFrame,
+}
+
+/// The sensors of every robot in a world.
+#[derive(Debug, Clone)]
+pub struct Sensors {
+    vision: Vec<VisionSensor>,
+    odometry: Vec<OdometrySensor>,
+}
+
+impl Sensors {
+    pub fn new(params: &WorldParams, robots: usize, seed: u64) -> Self {
+        Sensors {
+            vision: (0..robots)
+                .map(|i| VisionSensor::new(&params.vision, seed, i))
+                .collect(),
+            odometry: (0..robots)
+                .map(|i| OdometrySensor::new(&params.odometry, seed, i))
+                .collect(),
+        }
+    }
+
+    /// Samples the world as it is now; frames come out with their delivery times.
+    pub fn sample(&mut self, world: &World, out: &mut Vec<Delivery>) {
+        for (i, s) in self.vision.iter_mut().enumerate() {
+            if let Some((at, f)) = s.sample(world, i) {
+                out.push(Delivery {
+                    robot: i,
+                    deliver_at_us: at,
+                    frame: SensorFrame::Vision(f),
+                });
+            }
+        }
+        for (i, s) in self.odometry.iter_mut().enumerate() {
+            if let Some((at, f)) = s.sample(world, i) {
+                out.push(Delivery {
+                    robot: i,
+                    deliver_at_us: at,
+                    frame: SensorFrame::Odometry(f),
+                });
+            }
+        }
+    }
+}

@@ -1,0 +1,8 @@
+//! Running a scenario headless: the world and every robot's brain in lockstep, one process, as
+//! fast as the CPU allows.
+
+mod lockstep;
+mod report;
+
+pub use lockstep::{brain_config, build_world, Lockstep};
+pub use report::{FinalBall, FinalRobot, FinalState, Report};

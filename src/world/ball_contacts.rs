@@ -1,0 +1,148 @@
+//! The free ball against everything solid: robot housings, obstacles, goal posts and nets.
+
+use super::{Event, EventKind, World};
+use crate::field::GoalSide;
+use crate::geom::{closest_on_segment, Vec2};
+use crate::physics::bounce::{bounce, Surface};
+use crate::physics::footprint::Face;
+
+/// Impacts slower than this are resting contact, not events.
+const EVENT_MIN_APPROACH_MPS: f64 = 0.05;
+
+pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
+    let r_ball = w.params.ball.radius_m;
+    let t_s = w.t_us as f64 * 1e-6;
+    for i in 0..w.robots.len() {
+        let robot = &w.robots[i];
+        let p_robot = robot.pose.field_to_robot(w.ball.pos);
+        let near = w.footprint.nearest(p_robot);
+        if near.signed_distance >= r_ball {
+            continue;
+        }
+        let normal = near.normal.rotated(robot.pose.heading_rad);
+        let contact = robot.pose.robot_to_field(near.point);
+        w.ball.pos += normal * (r_ball - near.signed_distance);
+        let surface = Surface {
+            velocity: robot.point_velocity(contact),
+            normal,
+        };
+        let name = robot.name();
+        hit(
+            w,
+            events,
+            t_s,
+            surface,
+            w.params.contact.restitution,
+            Some((name, near.face)),
+            None,
+        );
+    }
+    for k in 0..w.obstacles.len() {
+        let o = &w.obstacles[k];
+        if let Some(n) = (w.ball.pos - o.pos).normalized() {
+            let overlap = r_ball + o.radius_m - w.ball.pos.distance(o.pos);
+            if overlap > 0.0 {
+                w.ball.pos += n * overlap;
+                let surface = Surface {
+                    velocity: o.vel,
+                    normal: n,
+                };
+                hit(
+                    w,
+                    events,
+                    t_s,
+                    surface,
+                    w.params.contact.post_restitution,
+                    None,
+                    Some("obstacle"),
+                );
+            }
+        }
+    }
+    for side in [GoalSide::PlusY, GoalSide::MinusY] {
+        for post in w.field.posts(side) {
+            let overlap = r_ball + w.field.post_radius_m - w.ball.pos.distance(post);
+            if let (true, Some(n)) = (overlap > 0.0, (w.ball.pos - post).normalized()) {
+                w.ball.pos += n * overlap;
+                let surface = Surface {
+                    velocity: Vec2::ZERO,
+                    normal: n,
+                };
+                hit(
+                    w,
+                    events,
+                    t_s,
+                    surface,
+                    w.params.contact.post_restitution,
+                    None,
+                    Some("post"),
+                );
+            }
+        }
+        for (a, b) in net_segments(w, side) {
+            let (q, _) = closest_on_segment(w.ball.pos, a, b);
+            let d = w.ball.pos.distance(q);
+            if let (true, Some(n)) = (d < r_ball, (w.ball.pos - q).normalized()) {
+                w.ball.pos += n * (r_ball - d);
+                let surface = Surface {
+                    velocity: Vec2::ZERO,
+                    normal: n,
+                };
+                hit(
+                    w,
+                    events,
+                    t_s,
+                    surface,
+                    w.params.contact.net_restitution,
+                    None,
+                    Some("net"),
+                );
+            }
+        }
+    }
+}
+
+/// The net: two side walls from the posts back, and the back wall.
+fn net_segments(w: &World, side: GoalSide) -> [(Vec2, Vec2); 3] {
+    let f = &w.field;
+    let s = side.sign();
+    let x = f.goal_width_m / 2.0 + f.post_radius_m;
+    let y0 = s * f.half_length();
+    let y1 = s * (f.half_length() + f.goal_depth_m);
+    [
+        (Vec2::new(-x, y0), Vec2::new(-x, y1)),
+        (Vec2::new(x, y0), Vec2::new(x, y1)),
+        (Vec2::new(-x, y1), Vec2::new(x, y1)),
+    ]
+}
+
+fn hit(
+    w: &mut World,
+    events: &mut Vec<Event>,
+    t_s: f64,
+    surface: Surface,
+    restitution: f64,
+    robot: Option<(String, Face)>,
+    object: Option<&'static str>,
+) {
+    let v_in = w.ball.vel;
+    let Some(v_out) = bounce(v_in, surface, restitution, w.params.contact.friction_mu) else {
+        return;
+    };
+    w.ball.vel = v_out;
+    let approach = -(v_in - surface.velocity).dot(surface.normal);
+    if approach < EVENT_MIN_APPROACH_MPS {
+        return;
+    }
+    let mut e = Event::new(t_s, EventKind::Contact, w.ball.pos);
+    e.ball_vel_in = Some(v_in.to_array());
+    e.ball_vel_out = Some(v_out.to_array());
+    e.face_vel = Some(surface.velocity.to_array());
+    e.normal = Some(surface.normal.to_array());
+    e.object = object;
+    if let Some((name, face)) = robot {
+        e.robot = Some(name);
+        e.face = Some(face);
+    }
+    events.push(e);
+}

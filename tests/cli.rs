@@ -1,0 +1,324 @@
+//! The `dynpush` binary on the scenario files in `deploy/scenarios/`: the physics checks again
+//! through the CLI, determinism of the report, and clear errors for bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+const E: f64 = 0.71;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dynpush"))
+}
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("deploy/scenarios")
+        .join(name)
+}
+
+fn sim_json(file: &std::path::Path, seed: Option<u64>) -> Value {
+    let mut c = bin();
+    c.args(["sim", "--headless", "--json", "--scenario"])
+        .arg(file);
+    if let Some(s) = seed {
+        c.args(["--seed", &s.to_string()]);
+    }
+    let out = c.output().expect("run dynpush");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON report")
+}
+
+fn v2(v: &Value) -> [f64; 2] {
+    [v[0].as_f64().unwrap(), v[1].as_f64().unwrap()]
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+fn contacts(r: &Value) -> Vec<&Value> {
+    r["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "contact" && e["robot"].is_string())
+        .collect()
+}
+
+#[test]
+fn report_has_the_contract_fields() {
+    let r = sim_json(&scenario("static-bounce.toml"), None);
+    for k in [
+        "scenario",
+        "seed",
+        "sim_time_s",
+        "wall_time_s",
+        "events",
+        "final",
+    ] {
+        assert!(r.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(r["scenario"], "static-bounce");
+    assert_eq!(r["seed"], 7);
+    assert!((r["sim_time_s"].as_f64().unwrap() - 2.0).abs() < 1e-9);
+    let robot = &r["final"]["robots"][0];
+    assert_eq!(robot["name"], "A2");
+    assert_eq!(robot["pose"].as_array().unwrap().len(), 3);
+    assert!(r["final"]["ball"]["pos"].is_array() && r["final"]["ball"]["vel"].is_array());
+    let e = contacts(&r)[0];
+    for k in ["t", "kind", "robot", "face", "ball_vel_in", "ball_vel_out"] {
+        assert!(e.get(k).is_some(), "event lacks {k}");
+    }
+}
+
+#[test]
+fn static_bounce_comes_back_mirrored_times_e() {
+    let r = sim_json(&scenario("static-bounce.toml"), None);
+    let c = contacts(&r);
+    assert_eq!(c.len(), 1);
+    assert_eq!(c[0]["face"], "right");
+    let (vin, out, n) = (
+        v2(&c[0]["ball_vel_in"]),
+        v2(&c[0]["ball_vel_out"]),
+        v2(&c[0]["normal"]),
+    );
+    assert!((dot(out, n) + E * dot(vin, n)).abs() < 1e-9);
+    // Square on: it comes straight back.
+    assert!(out[0].abs() < 1e-9 && out[1] < 0.0);
+}
+
+#[test]
+fn oblique_bounce_loses_energy_within_friction() {
+    let r = sim_json(&scenario("oblique-bounce.toml"), None);
+    let c = contacts(&r);
+    assert!(!c.is_empty());
+    let (vin, out, n) = (
+        v2(&c[0]["ball_vel_in"]),
+        v2(&c[0]["ball_vel_out"]),
+        v2(&c[0]["normal"]),
+    );
+    let t = [-n[1], n[0]];
+    assert!(dot(out, out) <= dot(vin, vin));
+    assert!(
+        (dot(out, n) + E * dot(vin, n)).abs() < 1e-9,
+        "normal part × e"
+    );
+    let loss = dot(vin, t).abs() - dot(out, t).abs();
+    assert!(
+        loss >= 0.0 && loss <= 0.1 * (1.0 + E) * dot(vin, n).abs() + 1e-9,
+        "tangential loss {loss}"
+    );
+}
+
+#[test]
+fn moving_face_adds_its_speed() {
+    let r = sim_json(&scenario("moving-face.toml"), None);
+    let c = contacts(&r);
+    assert_eq!(c[0]["face"], "left");
+    let (vin, out, u, n) = (
+        v2(&c[0]["ball_vel_in"]),
+        v2(&c[0]["ball_vel_out"]),
+        v2(&c[0]["face_vel"]),
+        v2(&c[0]["normal"]),
+    );
+    assert!(dot(u, n) > 1.0, "the face was moving into the ball: {u:?}");
+    let expect = (1.0 + E) * dot(u, n) - E * dot(vin, n);
+    assert!((dot(out, n) - expect).abs() < 1e-9);
+    assert!(
+        dot(out, out).sqrt() > dot(vin, vin).sqrt(),
+        "a moving face adds speed"
+    );
+}
+
+#[test]
+fn fast_ball_bounces_off_and_stays_on_its_side() {
+    let r = sim_json(&scenario("fast-ball.toml"), None);
+    let c = contacts(&r);
+    assert!(!c.is_empty());
+    assert!(v2(&c[0]["ball_vel_in"])[1] > 7.0);
+    // The robot stands at y = 0: the ball never gets past it.
+    assert!(r["final"]["ball"]["pos"][1].as_f64().unwrap() < 0.0);
+}
+
+#[test]
+fn kick_pass_kicks_at_the_asked_speed() {
+    let r = sim_json(&scenario("kick-pass.toml"), None);
+    let kicks: Vec<&Value> = r["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| e["kind"] == "kick")
+        .collect();
+    assert_eq!(kicks.len(), 1);
+    let out = v2(&kicks[0]["ball_vel_out"]);
+    let speed = out[0].hypot(out[1]);
+    assert!((speed - 4.0).abs() < 0.4, "kick speed {speed}");
+    // Toward the target (3, 3) from near (0, -2): within a few degrees.
+    let dir = out[1].atan2(out[0]).to_degrees();
+    assert!((dir - 59.0).abs() < 6.0, "kick direction {dir}°");
+}
+
+#[test]
+fn goto_reaches_its_target_around_the_obstacle() {
+    for seed in [1, 2, 3] {
+        let r = sim_json(&scenario("goto-around.toml"), Some(seed));
+        let p = &r["final"]["robots"][0]["pose"];
+        let (x, y) = (p[0].as_f64().unwrap(), p[1].as_f64().unwrap());
+        assert!(x.hypot(y - 3.0) < 0.05, "seed {seed}: ended at ({x}, {y})");
+        assert!((p[2].as_f64().unwrap() - std::f64::consts::FRAC_PI_2).abs() < 0.05);
+    }
+}
+
+fn without_wall_time(mut v: Value) -> String {
+    v.as_object_mut().unwrap().remove("wall_time_s");
+    serde_json::to_string(&v).unwrap()
+}
+
+#[test]
+fn same_seed_gives_the_same_report_byte_for_byte() {
+    for (file, seed) in [("kick-pass.toml", 4), ("goto-around.toml", 9)] {
+        let a = without_wall_time(sim_json(&scenario(file), Some(seed)));
+        let b = without_wall_time(sim_json(&scenario(file), Some(seed)));
+        assert_eq!(a, b, "{file}");
+        let c = without_wall_time(sim_json(&scenario(file), Some(seed + 1)));
+        assert_ne!(a, c, "{file}: another seed draws another run");
+    }
+}
+
+fn bad(text: &str) -> (Output, String, PathBuf) {
+    let dir = std::env::temp_dir().join(format!("dynpush-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!(
+        "bad-{:x}.toml",
+        text.len() * 31 + text.bytes().map(|b| b as usize).sum::<usize>()
+    ));
+    std::fs::write(&path, text).unwrap();
+    let out = bin()
+        .args(["sim", "--headless", "--scenario"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).trim().to_string();
+    (out, err, path)
+}
+
+const GOOD: &str =
+    "duration_s = 1.0\n[[robot]]\nteam = \"A\"\nid = 1\nrole = \"idle\"\npose = [0.0, 0.0, 0.0]\n";
+
+#[test]
+fn bad_scenarios_get_one_clear_line_and_exit_2() {
+    let cases = [
+        (format!("{GOOD}colour = \"red\"\n"), "colour", "unknown key"),
+        (
+            GOOD.replace("duration_s = 1.0", "duration_s = \"long\""),
+            "duration_s",
+            "expected a number",
+        ),
+        (
+            GOOD.replace("[0.0, 0.0, 0.0]", "[0.0, 12.0, 0.0]"),
+            "robot[0].pose",
+            "outside",
+        ),
+        (
+            GOOD.replace("\"idle\"", "\"striker\""),
+            "robot[0].role",
+            "unknown role `striker`",
+        ),
+        (
+            GOOD.replace("id = 1", "id = 1\nspeed = 3.0"),
+            "robot[0].speed",
+            "does not apply",
+        ),
+        (
+            format!("{GOOD}[params.ball]\nradius = 0.2\n"),
+            "params.ball",
+            "unknown field `radius`",
+        ),
+        (
+            format!("{GOOD}[params.contact]\nrestitution = 1.5\n"),
+            "params.contact.restitution",
+            "[0, 1]",
+        ),
+        (
+            GOOD.replace("[0.0, 0.0, 0.0]", "[0.0, 0.0]"),
+            "robot[0].pose",
+            "expected 3 numbers",
+        ),
+        (
+            format!("{GOOD}[ball]\npos = {{ min = [0.0, 0.0] }}\n"),
+            "ball.pos.max",
+            "missing",
+        ),
+        (
+            "duration_s = 1.0\n[[robot]\n".to_string(),
+            "line 2",
+            "invalid TOML",
+        ),
+        (
+            GOOD.replace("duration_s = 1.0\n", ""),
+            "duration_s",
+            "missing",
+        ),
+        (
+            format!("field = \"msl1999\"\n{GOOD}"),
+            "field",
+            "unknown field `msl1999`",
+        ),
+        (
+            format!("{GOOD}field = \"msl2023\"\n"),
+            "robot[0].field",
+            "unknown key",
+        ),
+    ];
+    for (text, key, what) in cases {
+        let (out, err, path) = bad(&text);
+        assert_eq!(out.status.code(), Some(2), "{key}: {err}");
+        assert_eq!(err.lines().count(), 1, "one line: {err}");
+        assert!(
+            err.contains(&path.display().to_string()),
+            "names the file: {err}"
+        );
+        assert!(err.contains(key), "names `{key}`: {err}");
+        assert!(err.contains(what), "says `{what}`: {err}");
+        assert!(out.stdout.is_empty());
+    }
+}
+
+#[test]
+fn missing_file_and_bad_flags_exit_2() {
+    let out = bin()
+        .args(["sim", "--headless", "--scenario", "/nonexistent/x.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/x.toml"));
+    let out = bin()
+        .args([
+            "sim",
+            "--headless",
+            "--scenario",
+            "x.toml",
+            "--seed",
+            "minus-one",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let out = bin().args(["warp"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn every_shipped_scenario_checks_out() {
+    let out = bin().arg("check").arg(scenario("")).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{text}");
+    assert!(text.contains("0 with errors"), "{text}");
+    assert!(!text.contains("\nerror"), "{text}");
+}
