@@ -3,6 +3,7 @@
 
 mod cmd_bench;
 mod cmd_check;
+mod cmd_eval;
 mod cmd_sim;
 
 use std::process::ExitCode;
@@ -26,6 +27,8 @@ enum Command {
     Sim(cmd_sim::SimArgs),
     /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
     Check(cmd_check::CheckArgs),
+    /// Evaluate a push scenario over many randomized trials (the lab).
+    Eval(cmd_eval::EvalArgs),
     /// Measure world steps/s and the real-time factor of a 2-robot scenario on this machine.
     Bench(cmd_bench::BenchArgs),
 }
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Sim(a) => cmd_sim::run(a),
         Command::Check(a) => cmd_check::run(a),
+        Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),
     };
     match result {

@@ -87,9 +87,23 @@ impl RobotParams {
     }
 }
 
+/// Which law a robot's housing obeys.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactModel {
+    /// Restitution on the relative normal velocity, Coulomb friction (DESIGN §4).
+    #[default]
+    Physics,
+    /// The report's superposition (eq. 3.2–3.4): for checking the report's planner against
+    /// the world it was tuned in, not for anything else.
+    Report,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ContactParams {
+    /// The law of ball–housing impacts; posts, nets and obstacles always use `physics`.
+    pub model: ContactModel,
     /// Coefficient of restitution of the ball on the foam housing (report §3.2.1: 0.71).
     pub restitution: f64,
     /// Coulomb friction between ball and housing.
@@ -103,6 +117,7 @@ pub struct ContactParams {
 impl Default for ContactParams {
     fn default() -> Self {
         ContactParams {
+            model: ContactModel::Physics,
             restitution: 0.71,
             friction_mu: 0.1,
             post_restitution: 0.5,

@@ -18,6 +18,10 @@ pub enum Stream {
     Kicker = 3,
     Vision = 4,
     Odometry = 5,
+    /// Loss and latency of the team channel in the lab.
+    Team = 6,
+    /// Per-trial seeds of the lab.
+    Trials = 7,
 }
 
 impl SimRng {

@@ -275,6 +275,21 @@ fn bad_scenarios_get_one_clear_line_and_exit_2() {
             "robot[0].field",
             "unknown key",
         ),
+        (
+            GOOD.replace("\"idle\"", "\"attacker_main\""),
+            "robot",
+            "needs an attacker_assist",
+        ),
+        (
+            format!("push_target = [0.0, 25.0]\n{GOOD}"),
+            "push_target",
+            "outside",
+        ),
+        (
+            format!("{GOOD}[params.contact]\nmodel = \"magic\"\n"),
+            "params.contact.model",
+            "unknown variant",
+        ),
     ];
     for (text, key, what) in cases {
         let (out, err, path) = bad(&text);

@@ -2,7 +2,7 @@
 //!
 //! This crate is the only place that encodes or decodes bytes: the codec (bincode 2 with its serde
 //! support, fixed-width little-endian integers) can be swapped here without touching any other
-//! crate. Messages are grouped by direction (`sim_to_robot`, `robot_to_sim`, `world`), as in
+//! crate. Messages are grouped by direction (`sim_to_robot`, `robot_to_sim`, `team`, `world`), as in
 //! dora-rs' message crate.
 
 mod codec;
@@ -10,6 +10,7 @@ mod envelope;
 pub mod keys;
 pub mod robot_to_sim;
 pub mod sim_to_robot;
+pub mod team;
 pub mod world;
 
 pub use codec::{decode, encode, DecodeError, Expect, MAX_FRAME_BYTES};

@@ -109,35 +109,40 @@ impl KickSkill {
                 kick_effort: 0.0,
             };
         };
-        // Face the ball, then drive onto it mouth first.
-        let to_ball = b.pos - pose.pos;
-        let dist = to_ball.norm();
-        let dir = to_ball.normalized().unwrap_or(pose.forward());
-        let heading = dir.angle();
-        let mouth = cfg.robot.face_distance_m + cfg.ball_radius_m - cfg.robot.mouth_depth_m;
-        let facing = wrap_angle(heading - pose.heading_rad).abs() < 0.25;
-        let stand_off = mouth + 0.35;
-        let goal_pos = if facing || dist > stand_off + 0.3 {
-            b.pos - dir * mouth
-        } else {
-            // Too close to turn without swiping the ball: back off while turning.
-            b.pos - dir * stand_off
-        };
-        let v_max = if dist < 1.0 {
-            APPROACH_MPS
-        } else {
-            cfg.robot.v_max_mps
-        };
+        let (goal, v_max) = fetch_ball(cfg, pose, b.pos);
         KickOutput {
-            goal: Some((
-                Pose2 {
-                    pos: goal_pos,
-                    heading_rad: heading,
-                },
-                v_max,
-            )),
+            goal: Some((goal, v_max)),
             handler_on: true,
             kick_effort: 0.0,
         }
     }
+}
+
+/// Where to drive to get a ball at `ball` into the mouth: face it, then drive onto it mouth
+/// first, slowly near it. Too close to turn without swiping it: back off while turning.
+pub fn fetch_ball(cfg: &BrainConfig, pose: Pose2, ball: Vec2) -> (Pose2, f64) {
+    let to_ball = ball - pose.pos;
+    let dist = to_ball.norm();
+    let dir = to_ball.normalized().unwrap_or(pose.forward());
+    let heading = dir.angle();
+    let mouth = cfg.robot.face_distance_m + cfg.ball_radius_m - cfg.robot.mouth_depth_m;
+    let facing = wrap_angle(heading - pose.heading_rad).abs() < 0.25;
+    let stand_off = mouth + 0.35;
+    let goal_pos = if facing || dist > stand_off + 0.3 {
+        ball - dir * mouth
+    } else {
+        ball - dir * stand_off
+    };
+    let v_max = if dist < 1.0 {
+        APPROACH_MPS
+    } else {
+        cfg.robot.v_max_mps
+    };
+    (
+        Pose2 {
+            pos: goal_pos,
+            heading_rad: heading,
+        },
+        v_max,
+    )
 }

@@ -1,26 +1,28 @@
-//! One robot's brain: `tick(now, inputs) -> command`. No I/O, no wall clock, no global RNG: the
+//! One robot's brain: `tick(now, inputs) -> outputs`. No I/O, no wall clock, no global RNG: the
 //! lab and the robot daemon drive the very same code (DESIGN §1).
 
 mod kick_skill;
 mod role;
 
-pub use kick_skill::{KickPhase, KickSkill};
+pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
 pub use role::Role;
 
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
+use dynpush_proto::team::{BallShare, PushShare, RoleTag, TeamShare};
 use dynpush_proto::{RobotId, Team};
 use serde::Serialize;
 
 use crate::clock::Micros;
-use crate::field::Field;
+use crate::field::{Field, GoalSide};
 use crate::fusion::{BallEstimate, BallFilterParams, Fusion};
 use crate::geom::{FieldVel, Pose2, Vec2};
 use crate::motion::sub_target::Circle;
 use crate::motion::{GotoController, MotionLimits};
 use crate::params::{KickerParams, RobotParams, VisionParams};
+use crate::play::{Handshake, Motion, Passer, PlayContext, PlayOutput, PlayParams, Pusher};
 
-/// What a brain knows about itself: its hardware's limits and calibrations.
+/// What a brain knows about itself: its hardware's limits and calibrations, and the play.
 #[derive(Debug, Clone)]
 pub struct BrainConfig {
     pub team: Team,
@@ -29,8 +31,12 @@ pub struct BrainConfig {
     pub robot: RobotParams,
     pub kicker: KickerParams,
     pub ball_radius_m: f64,
+    /// The housing's restitution and friction, as calibrated (report §3.2.1: 0.71).
+    pub restitution: f64,
+    pub friction_mu: f64,
     pub vision_model: VisionParams,
     pub ball_filter: BallFilterParams,
+    pub play: PlayParams,
 }
 
 /// Frames that arrived since the previous tick.
@@ -38,6 +44,15 @@ pub struct BrainConfig {
 pub struct BrainInputs<'a> {
     pub vision: &'a [VisionFrame],
     pub odometry: &'a [OdometryFrame],
+    /// Teammates' shares (sender id, share).
+    pub team: &'a [(RobotId, TeamShare)],
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrainOutput {
+    pub cmd: RobotCommand,
+    /// This robot's share, when one is due (every `share_period_us`).
+    pub share: Option<TeamShare>,
 }
 
 /// What a person (or the `status` queryable) wants to see of a brain.
@@ -49,7 +64,19 @@ pub struct BrainStatus {
     pub ball: Option<BallEstimate>,
     pub ball_held: bool,
     pub obstacles: usize,
+    pub aborts: u32,
 }
+
+/// The latest share of a teammate and when it arrived (receiver clock).
+#[derive(Debug, Clone)]
+struct Mate {
+    id: RobotId,
+    share: TeamShare,
+    heard_us: Micros,
+}
+
+/// How long a teammate's share stays good enough to remove it from the obstacles (DESIGN §5).
+const MATE_EXPIRE_US: Micros = 2_000_000;
 
 #[derive(Debug, Clone)]
 pub struct Brain {
@@ -58,14 +85,26 @@ pub struct Brain {
     pub fusion: Fusion,
     goto: GotoController,
     kick: KickSkill,
+    pub passer: Option<Passer>,
+    pub pusher: Option<Pusher>,
+    mates: Vec<Mate>,
+    next_share_us: Micros,
+    /// The last kick taken into the ball filter (sender's stamp).
+    kick_seen_us: Option<Micros>,
 }
 
 impl Brain {
     pub fn new(cfg: BrainConfig, role: Role) -> Self {
+        let hs = Handshake::new(cfg.play.handshake);
         Brain {
             fusion: Fusion::new(cfg.vision_model.clone(), cfg.ball_filter.clone()),
             goto: GotoController::new(MotionLimits::from_robot(&cfg.robot)),
             kick: KickSkill::default(),
+            passer: matches!(role, Role::AttackerMain).then(|| Passer::new(hs.clone())),
+            pusher: matches!(role, Role::AttackerAssist).then(|| Pusher::new(hs)),
+            mates: Vec::new(),
+            next_share_us: 0,
+            kick_seen_us: None,
             role,
             cfg,
         }
@@ -75,37 +114,105 @@ impl Brain {
         &self.role
     }
 
-    pub fn set_role(&mut self, role: Role) {
-        self.role = role;
-        self.kick = KickSkill::default();
-        self.goto.reset();
+    /// Where pushes go: the scenario's `push_target`, else the centre of the attacked goal.
+    pub fn push_target(&self) -> Vec2 {
+        self.cfg.play.push_target.unwrap_or_else(|| {
+            let side = if self.cfg.team == Team::A {
+                GoalSide::PlusY
+            } else {
+                GoalSide::MinusY
+            };
+            self.cfg.field.goal_centre(side)
+        })
     }
 
-    pub fn tick(&mut self, now: Micros, inputs: &BrainInputs) -> RobotCommand {
+    pub fn tick(&mut self, now: Micros, inputs: &BrainInputs) -> BrainOutput {
         for f in inputs.odometry {
             self.fusion.on_odometry(f);
         }
         for f in inputs.vision {
             self.fusion.on_vision(f);
         }
+        for (id, share) in inputs.team {
+            self.hear(now, *id, share);
+        }
+        let cmd = self.decide(now);
+        let share =
+            (now >= self.next_share_us && self.fusion.self_pose.is_initialized()).then(|| {
+                self.next_share_us = now + self.cfg.play.share_period_us;
+                self.share(now)
+            });
+        BrainOutput { cmd, share }
+    }
+
+    fn hear(&mut self, now: Micros, id: RobotId, share: &TeamShare) {
+        if id == self.cfg.id {
+            return;
+        }
+        if let Some(k) = share.push.kick {
+            self.take_kick(&k);
+        }
+        match self.mates.iter_mut().find(|m| m.id == id) {
+            // Late frames can arrive out of order: keep the newest by the sender's stamp.
+            Some(m) if m.share.t_us > share.t_us => return,
+            Some(m) => {
+                m.share = share.clone();
+                m.heard_us = now;
+            }
+            None => self.mates.push(Mate {
+                id,
+                share: share.clone(),
+                heard_us: now,
+            }),
+        }
+        let partner_tag = match self.role {
+            Role::AttackerMain => RoleTag::AttackerAssist,
+            Role::AttackerAssist => RoleTag::AttackerMain,
+            _ => return,
+        };
+        if share.role == partner_tag {
+            if let Some(p) = &mut self.passer {
+                p.hear(now, share);
+            }
+            if let Some(p) = &mut self.pusher {
+                p.hear(now, share);
+            }
+        }
+    }
+
+    /// A teammate's (or our own) kick as a prior for the ball filter: the kicker's command is
+    /// known to a few per cent and a degree or two, far better than a ball seen end-on.
+    fn take_kick(&mut self, k: &dynpush_proto::team::KickShare) {
+        if self.kick_seen_us.is_some_and(|t| t >= k.t_us) {
+            return;
+        }
+        self.kick_seen_us = Some(k.t_us);
+        let vel = Vec2::new(k.vel[0], k.vel[1]);
+        let speed = vel.norm();
+        let sigma_v = self.cfg.kicker.speed_sigma_rel * speed + 0.05;
+        self.fusion
+            .ball
+            .inject(k.t_us, Vec2::new(k.from[0], k.from[1]), vel, 0.03, sigma_v);
+    }
+
+    fn decide(&mut self, now: Micros) -> RobotCommand {
         if !self.fusion.self_pose.is_initialized() {
             // Not localised yet: do nothing rather than drive blind.
             return RobotCommand::HALT;
         }
         let pose = self.fusion.pose(now);
         let vel = self.fusion.velocity();
-        let field_cmd = match self.role.clone() {
-            Role::Idle => {
-                self.goto.reset();
-                return RobotCommand::HALT;
-            }
-            Role::Goto { target } => {
-                self.drive_to(now, pose, vel, target, self.cfg.robot.v_max_mps)
-            }
-            Role::Drive { vel } => vel,
+        let out = match self.role.clone() {
+            Role::Idle => PlayOutput::stop(false),
+            Role::Goto { target } => PlayOutput::goto(target, self.cfg.robot.v_max_mps, false),
+            Role::Drive { vel } => PlayOutput {
+                motion: Motion::Velocity(vel),
+                handler_on: false,
+                kick_effort: 0.0,
+            },
             Role::Kick { target, speed_mps } => {
                 let ball = self.ball(now);
-                let out = self.kick.tick(
+                let k = self.kick.tick(
                     now,
                     &self.cfg,
                     pose,
@@ -114,38 +221,145 @@ impl Brain {
                     target,
                     speed_mps,
                 );
-                let v = match out.goal {
-                    Some((goal, v_max)) => self.drive_to(now, pose, vel, goal, v_max),
-                    None => {
-                        self.goto.reset();
-                        FieldVel::default()
-                    }
-                };
-                return to_command(v, pose, out.handler_on, out.kick_effort);
+                PlayOutput {
+                    motion: k
+                        .goal
+                        .map_or(Motion::Stop, |(target, v_max_mps)| Motion::Goto {
+                            target,
+                            v_max_mps,
+                        }),
+                    handler_on: k.handler_on,
+                    kick_effort: k.kick_effort,
+                }
+            }
+            Role::AttackerMain | Role::AttackerAssist => self.play(now, pose, vel),
+        };
+        let v = match out.motion {
+            Motion::Stop => {
+                self.goto.reset();
+                FieldVel::default()
+            }
+            Motion::Goto { target, v_max_mps } => {
+                let obstacles: Vec<Circle> = self
+                    .obstacles(now)
+                    .into_iter()
+                    .map(|(centre, radius_m)| Circle { centre, radius_m })
+                    .collect();
+                self.goto
+                    .command(now, pose, vel, target, &obstacles, v_max_mps)
+            }
+            Motion::Velocity(v) => {
+                self.goto.note(now, v);
+                v
             }
         };
-        to_command(field_cmd, pose, false, 0.0)
+        let r = v.to_robot(pose.heading_rad);
+        RobotCommand {
+            vx_mps: r.v_mps.x,
+            vy_mps: r.v_mps.y,
+            omega_radps: r.omega_radps,
+            kick_effort: out.kick_effort,
+            handler_on: out.handler_on,
+        }
     }
 
-    fn drive_to(
-        &mut self,
-        now: Micros,
-        pose: Pose2,
-        vel: FieldVel,
-        target: Pose2,
-        v_max: f64,
-    ) -> FieldVel {
-        let obstacles: Vec<Circle> = self
-            .fusion
-            .obstacles
-            .at(now)
+    fn play(&mut self, now: Micros, pose: Pose2, vel: FieldVel) -> PlayOutput {
+        let obstacles = self.obstacles(now);
+        let ball = self.ball(now);
+        let push_target = self.push_target();
+        let partner_tag = if self.passer.is_some() {
+            RoleTag::AttackerAssist
+        } else {
+            RoleTag::AttackerMain
+        };
+        let partner = self
+            .mates
             .iter()
-            .map(|t| Circle {
-                centre: t.pos,
-                radius_m: t.radius_m,
+            .filter(|m| {
+                m.share.role == partner_tag && now.saturating_sub(m.heard_us) <= MATE_EXPIRE_US
+            })
+            .min_by_key(|m| m.id)
+            .map(|m| (&m.share, m.heard_us));
+        let ctx = PlayContext {
+            now,
+            brain: &self.cfg,
+            pose,
+            vel,
+            ball,
+            ball_held: self.fusion.ball_held,
+            obstacles: &obstacles,
+            partner,
+            push_target,
+        };
+        let out = if let Some(p) = &mut self.passer {
+            p.tick(&ctx)
+        } else if let Some(p) = &mut self.pusher {
+            p.tick(&ctx)
+        } else {
+            PlayOutput::stop(false)
+        };
+        if let Some(k) = self.passer.as_ref().and_then(|p| p.kick) {
+            self.take_kick(&k);
+        }
+        out
+    }
+
+    /// Obstacle tracks with the teammates taken out (DESIGN §5): vision cannot tell a teammate
+    /// from an opponent, the team shares can.
+    pub fn obstacles(&self, now: Micros) -> Vec<(Vec2, f64)> {
+        let mates: Vec<Vec2> = self
+            .mates
+            .iter()
+            .filter(|m| now.saturating_sub(m.heard_us) <= MATE_EXPIRE_US)
+            .map(|m| {
+                let dt = now.saturating_sub(m.heard_us) as f64 * 1e-6;
+                Vec2::new(m.share.pose[0], m.share.pose[1])
+                    + Vec2::new(m.share.vel[0], m.share.vel[1]) * dt
             })
             .collect();
-        self.goto.command(now, pose, vel, target, &obstacles, v_max)
+        self.fusion
+            .obstacles
+            .at(now)
+            .into_iter()
+            .filter(|t| mates.iter().all(|m| m.distance(t.pos) > 0.6))
+            .map(|t| (t.pos, t.radius_m))
+            .collect()
+    }
+
+    fn share(&self, now: Micros) -> TeamShare {
+        let pose = self.fusion.pose(now);
+        let target = self.push_target();
+        let push = match (&self.passer, &self.pusher) {
+            (Some(p), _) => p.share(target),
+            (_, Some(p)) => p.share(target),
+            _ => PushShare {
+                state: 0,
+                attempt: 0,
+                intercept: None,
+                arrival_speed_mps: 0.0,
+                push_target: target.to_array(),
+                kick: None,
+            },
+        };
+        TeamShare {
+            t_us: now,
+            pose: pose.to_array(),
+            vel: self.fusion.velocity().v_mps.to_array(),
+            ball: self.ball(now).map(|b| BallShare {
+                pos: b.pos.to_array(),
+                vel: b.vel.to_array(),
+                pos_sigma_m: b.pos_sigma_m,
+                vel_sigma_mps: b.vel_sigma_mps,
+                decel_mps2: b.decel_mps2,
+                held: self.fusion.ball_held,
+            }),
+            role: match self.role {
+                Role::AttackerMain => RoleTag::AttackerMain,
+                Role::AttackerAssist => RoleTag::AttackerAssist,
+                _ => RoleTag::Other,
+            },
+            push,
+        }
     }
 
     /// The ball as this robot believes it is; a held ball sits in our own mouth.
@@ -170,27 +384,23 @@ impl Brain {
     }
 
     pub fn status(&self, now: Micros) -> BrainStatus {
+        let hs = self
+            .passer
+            .as_ref()
+            .map(|p| &p.hs)
+            .or(self.pusher.as_ref().map(|p| &p.hs));
         BrainStatus {
             role: self.role.name(),
-            phase: match self.role {
-                Role::Kick { .. } => self.kick.phase.name(),
+            phase: match (&self.role, hs) {
+                (Role::Kick { .. }, _) => self.kick.phase.name(),
+                (_, Some(hs)) => hs.state.name(),
                 _ => "-",
             },
             pose: self.fusion.pose(now).to_array(),
             ball: self.ball(now),
             ball_held: self.fusion.ball_held,
-            obstacles: self.fusion.obstacles.at(now).len(),
+            obstacles: self.obstacles(now).len(),
+            aborts: hs.map_or(0, |h| h.aborts),
         }
-    }
-}
-
-fn to_command(v: FieldVel, pose: Pose2, handler_on: bool, kick_effort: f64) -> RobotCommand {
-    let r = v.to_robot(pose.heading_rad);
-    RobotCommand {
-        vx_mps: r.v_mps.x,
-        vy_mps: r.v_mps.y,
-        omega_radps: r.omega_radps,
-        kick_effort,
-        handler_on,
     }
 }

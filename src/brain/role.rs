@@ -1,4 +1,4 @@
-//! The roles a scenario can give a robot (the push roles come with the push play).
+//! The roles a scenario can give a robot.
 
 use crate::geom::{FieldVel, Pose2, Vec2};
 
@@ -12,10 +12,21 @@ pub enum Role {
     Drive { vel: FieldVel },
     /// Get the ball, turn toward `target` and kick it at `speed_mps`.
     Kick { target: Vec2, speed_mps: f64 },
+    /// The passer of the dynamic push.
+    AttackerMain,
+    /// The pusher of the dynamic push.
+    AttackerAssist,
 }
 
 impl Role {
-    pub const NAMES: [&'static str; 4] = ["idle", "goto", "drive", "kick"];
+    pub const NAMES: [&'static str; 6] = [
+        "idle",
+        "goto",
+        "drive",
+        "kick",
+        "attacker_main",
+        "attacker_assist",
+    ];
 
     pub fn name(&self) -> &'static str {
         match self {
@@ -23,6 +34,8 @@ impl Role {
             Role::Goto { .. } => "goto",
             Role::Drive { .. } => "drive",
             Role::Kick { .. } => "kick",
+            Role::AttackerMain => "attacker_main",
+            Role::AttackerAssist => "attacker_assist",
         }
     }
 }

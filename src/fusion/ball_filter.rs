@@ -78,6 +78,7 @@ pub struct BallFilterStats {
     pub outliers: u64,
     pub resets: u64,
     pub manoeuvres: u64,
+    pub injections: u64,
     pub out_of_order: u64,
 }
 
@@ -386,6 +387,37 @@ impl BallFilter {
         self.t_us = t_us;
         self.outliers_in_row = 0;
         self.stats.updates += 1;
+    }
+
+    /// Takes a state known from elsewhere (a teammate's kick) at `t_us`, keeping the learnt
+    /// deceleration. Frames older than it are no longer used.
+    pub fn inject(
+        &mut self,
+        t_us: Micros,
+        pos: Vec2,
+        vel: Vec2,
+        pos_sigma_m: f64,
+        vel_sigma_mps: f64,
+    ) {
+        let (a, p_aa) = if self.initialized {
+            (self.x[4], self.p[(4, 4)])
+        } else {
+            (self.params.a_prior_mps2, self.params.a_prior_sigma.powi(2))
+        };
+        self.x = V5::new(pos.x, pos.y, vel.x, vel.y, a);
+        self.p = M5::zeros();
+        self.p[(0, 0)] = pos_sigma_m.powi(2);
+        self.p[(1, 1)] = pos_sigma_m.powi(2);
+        self.p[(2, 2)] = vel_sigma_mps.powi(2);
+        self.p[(3, 3)] = vel_sigma_mps.powi(2);
+        self.p[(4, 4)] = p_aa;
+        self.t_us = t_us;
+        self.initialized = true;
+        self.outliers_in_row = 0;
+        self.recent.clear();
+        self.bias = nalgebra::Vector2::zeros();
+        self.last_d2 = 0.0;
+        self.stats.injections += 1;
     }
 
     /// The estimate predicted to `now`; `None` before the first sighting or once it expired.

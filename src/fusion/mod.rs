@@ -48,7 +48,9 @@ impl Fusion {
                 .on_vision(f.capture_us, Pose2::new(p.x_m, p.y_m, p.heading_rad));
         }
         let eye = self.self_pose.pose_at(f.capture_us).pos;
-        if let Some(b) = f.ball {
+        // A ball in our own handler is not rolling: it would teach the filter nonsense about
+        // the carpet's deceleration.
+        if let (Some(b), false) = (f.ball, self.ball_held) {
             let z = Vec2::new(b.x_m, b.y_m);
             let (along, across) = self.vision_model.ball_sigma(eye.distance(z));
             let ray = (z - eye).normalized().unwrap_or(Vec2::new(1.0, 0.0));

@@ -64,6 +64,11 @@ impl GotoController {
         self.last = None;
     }
 
+    /// A velocity commanded by someone else (the push run-up), to continue from.
+    pub fn note(&mut self, now: Micros, cmd: FieldVel) {
+        self.last = Some((now, cmd));
+    }
+
     /// Field-frame velocity setpoint that drives `pose` (measured moving at `vel`) to `target`,
     /// around `obstacles`. `v_max_mps` may be below the robot's limit (approaching the ball).
     #[allow(clippy::too_many_arguments)]

@@ -46,6 +46,8 @@ pub enum RoleSpec {
     Goto { target: Spec<3> },
     Drive { vel: Spec<3> },
     Kick { target: Spec<2>, speed_mps: Spec<1> },
+    AttackerMain,
+    AttackerAssist,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -76,6 +78,8 @@ pub struct ScenarioFile {
     pub robots: Vec<RobotEntry>,
     pub obstacles: Vec<ObstacleEntry>,
     pub params: WorldParams,
+    /// Where pushes go; `None`: the centre of the attacked goal.
+    pub push_target: Option<Spec<2>>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -104,6 +108,7 @@ pub struct Scenario {
     pub robots: Vec<RobotSetup>,
     pub obstacles: Vec<ObstacleSetup>,
     pub params: WorldParams,
+    pub push_target: Option<Vec2>,
 }
 
 impl ScenarioFile {
@@ -149,6 +154,8 @@ impl ScenarioFile {
                         target: v2(target.draw(&mut rng)),
                         speed_mps: speed_mps.draw(&mut rng)[0],
                     },
+                    RoleSpec::AttackerMain => Role::AttackerMain,
+                    RoleSpec::AttackerAssist => Role::AttackerAssist,
                 };
                 RobotSetup {
                     team: r.team,
@@ -166,6 +173,7 @@ impl ScenarioFile {
                 vel: v2(o.vel.draw(&mut rng)),
             })
             .collect();
+        let push_target = self.push_target.as_ref().map(|t| v2(t.draw(&mut rng)));
         Scenario {
             name: self.name.clone(),
             field: self.field,
@@ -176,6 +184,7 @@ impl ScenarioFile {
             robots,
             obstacles,
             params: self.params.clone(),
+            push_target,
         }
     }
 }

@@ -9,7 +9,8 @@ use crate::field::Field;
 use crate::params::WorldParams;
 use dynpush_proto::Team;
 
-const TOP_KEYS: [&str; 8] = [
+const TOP_KEYS: [&str; 9] = [
+    "push_target",
     "name",
     "field",
     "duration_s",
@@ -326,6 +327,41 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
         obstacles.push(ObstacleEntry { pos, vel });
     }
 
+    let push_target = top
+        .get("push_target")
+        .map(|v| cx.spec::<2>(v, "push_target"))
+        .transpose()?;
+    if let Some(t) = &push_target {
+        for c in t.extremes() {
+            if !field.on_floor(crate::geom::Vec2::new(c[0], c[1])) {
+                return Err(cx.err(
+                    "push_target",
+                    format!("{c:?} is outside the {} floor", field.name),
+                ));
+            }
+        }
+    }
+    let mains = robots
+        .iter()
+        .filter(|r| r.role == RoleSpec::AttackerMain)
+        .count();
+    let assists = robots
+        .iter()
+        .filter(|r| r.role == RoleSpec::AttackerAssist)
+        .count();
+    if mains > 1 || assists > 1 {
+        return Err(cx.err(
+            "robot",
+            "at most one attacker_main and one attacker_assist per scenario",
+        ));
+    }
+    if mains == 1 && assists == 0 {
+        return Err(cx.err(
+            "robot",
+            "an attacker_main needs an attacker_assist to pass to",
+        ));
+    }
+
     Ok(ScenarioFile {
         source: file.to_string(),
         name,
@@ -337,6 +373,7 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
         robots,
         obstacles,
         params,
+        push_target,
     })
 }
 
@@ -374,6 +411,8 @@ fn robot(cx: &Ctx, t: &Table, path: &str, field: &Field) -> Result<RobotEntry, S
     // Which keys each role takes beyond team/id/role/pose.
     let (role, uses): (RoleSpec, &[&str]) = match role_s {
         "idle" => (RoleSpec::Idle, &[]),
+        "attacker_main" => (RoleSpec::AttackerMain, &[]),
+        "attacker_assist" => (RoleSpec::AttackerAssist, &[]),
         "goto" => (
             RoleSpec::Goto {
                 target: cx.spec::<3>(need("target")?, &key("target"))?,

@@ -1,20 +1,41 @@
 //! World, sensors and brains stepped together on a logical clock. Sensor frames reach a brain at
-//! their delivery time (vision latency included), and a brain's command reaches the wheels after
-//! the actuation delay: the same timing a real robot sees, with no wall clock anywhere.
+//! their delivery time (vision latency included), team shares cross a lossy, late channel, and
+//! a brain's command reaches the wheels after the actuation delay: the same timing a real robot
+//! sees, with no wall clock anywhere.
 
 use std::time::Instant;
 
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
+use dynpush_proto::team::TeamShare;
+use dynpush_proto::RobotId;
 
 use super::report::{FinalBall, FinalRobot, FinalState, Report};
+use super::team_channel::{ChannelFaults, TeamChannel};
 use crate::brain::{Brain, BrainConfig, BrainInputs};
 use crate::clock::Micros;
 use crate::fusion::BallFilterParams;
+use crate::play::{Planner, PlayParams};
 use crate::scenario::{RobotSetup, Scenario};
 use crate::sensors::{Delivery, SensorFrame, Sensors};
 use crate::world::{Event, Obstacle, RobotSpec, World, DT_US};
 
-pub fn brain_config(scn: &Scenario, r: &RobotSetup) -> BrainConfig {
+/// How a run is played beyond what the scenario file says.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunOptions {
+    pub planner: Planner,
+    pub faults: ChannelFaults,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            planner: Planner::Dynpush,
+            faults: ChannelFaults::default(),
+        }
+    }
+}
+
+pub fn brain_config(scn: &Scenario, r: &RobotSetup, opts: &RunOptions) -> BrainConfig {
     let p = &scn.params;
     BrainConfig {
         team: r.team,
@@ -23,10 +44,17 @@ pub fn brain_config(scn: &Scenario, r: &RobotSetup) -> BrainConfig {
         robot: p.robot.clone(),
         kicker: p.kicker.clone(),
         ball_radius_m: p.ball.radius_m,
+        restitution: p.contact.restitution,
+        friction_mu: p.contact.friction_mu,
         vision_model: p.vision.clone(),
         ball_filter: BallFilterParams {
             a_prior_mps2: p.ball.a_roll_mps2,
             ..BallFilterParams::default()
+        },
+        play: PlayParams {
+            planner: opts.planner,
+            push_target: scn.push_target,
+            ..PlayParams::default()
         },
     }
 }
@@ -68,18 +96,25 @@ pub struct Lockstep {
     in_flight: Vec<Delivery>,
     vision_buf: Vec<Vec<VisionFrame>>,
     odom_buf: Vec<Vec<OdometryFrame>>,
+    team_buf: Vec<Vec<(RobotId, TeamShare)>>,
+    pub channel: TeamChannel,
     pub events: Vec<Event>,
 }
 
 impl Lockstep {
     pub fn new(scn: &Scenario) -> Self {
+        Self::with_options(scn, &RunOptions::default())
+    }
+
+    pub fn with_options(scn: &Scenario, opts: &RunOptions) -> Self {
         let world = build_world(scn);
         let brains = scn
             .robots
             .iter()
-            .map(|r| Brain::new(brain_config(scn, r), r.role.clone()))
+            .map(|r| Brain::new(brain_config(scn, r, opts), r.role.clone()))
             .collect();
         let n = scn.robots.len();
+        let members = scn.robots.iter().map(|r| (r.team, r.id)).collect();
         let mut ls = Lockstep {
             sensors: Sensors::new(&scn.params, n, scn.seed),
             world,
@@ -87,6 +122,8 @@ impl Lockstep {
             in_flight: Vec::new(),
             vision_buf: vec![Vec::new(); n],
             odom_buf: vec![Vec::new(); n],
+            team_buf: vec![Vec::new(); n],
+            channel: TeamChannel::new(opts.faults, members, scn.seed),
             events: Vec::new(),
         };
         ls.sensors.sample(&ls.world, &mut ls.in_flight);
@@ -97,8 +134,8 @@ impl Lockstep {
         self.world.now_us()
     }
 
-    /// One millisecond: deliver due frames, tick every brain, step the world, sample sensors.
-    /// Returns the events of this step.
+    /// One millisecond: deliver due frames and shares, tick every brain, step the world, sample
+    /// the sensors. Returns the events of this step.
     pub fn step(&mut self) -> &[Event] {
         let now = self.world.now_us();
         // Frames due now, in delivery order (ties keep sampling order).
@@ -118,15 +155,21 @@ impl Lockstep {
                 SensorFrame::Odometry(f) => self.odom_buf[d.robot].push(f),
             }
         }
+        self.channel.deliver(now, &mut self.team_buf);
         for (i, brain) in self.brains.iter_mut().enumerate() {
             let inputs = BrainInputs {
                 vision: &self.vision_buf[i],
                 odometry: &self.odom_buf[i],
+                team: &self.team_buf[i],
             };
-            let cmd = brain.tick(now, &inputs);
-            self.world.set_command(i, cmd);
+            let out = brain.tick(now, &inputs);
+            self.world.set_command(i, out.cmd);
+            if let Some(share) = out.share {
+                self.channel.send(now, i, &share);
+            }
             self.vision_buf[i].clear();
             self.odom_buf[i].clear();
+            self.team_buf[i].clear();
         }
         let first_new = self.events.len();
         self.events.extend(self.world.step());
@@ -136,8 +179,12 @@ impl Lockstep {
 
     /// Runs a whole scenario and reports it.
     pub fn run(scn: &Scenario) -> Report {
+        Self::run_with(scn, &RunOptions::default())
+    }
+
+    pub fn run_with(scn: &Scenario, opts: &RunOptions) -> Report {
         let started = Instant::now();
-        let mut ls = Lockstep::new(scn);
+        let mut ls = Lockstep::with_options(scn, opts);
         let steps = (scn.duration_s * 1e6 / DT_US as f64).round() as u64;
         for _ in 0..steps {
             ls.step();

@@ -3,6 +3,8 @@
 
 mod lockstep;
 mod report;
+mod team_channel;
 
-pub use lockstep::{brain_config, build_world, Lockstep};
+pub use lockstep::{brain_config, build_world, Lockstep, RunOptions};
 pub use report::{FinalBall, FinalRobot, FinalState, Report};
+pub use team_channel::{ChannelFaults, TeamChannel};

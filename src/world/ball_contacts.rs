@@ -3,15 +3,30 @@
 use super::{Event, EventKind, World};
 use crate::field::GoalSide;
 use crate::geom::{closest_on_segment, Vec2};
+use crate::params::ContactModel;
 use crate::physics::bounce::{bounce, Surface};
 use crate::physics::footprint::Face;
+use crate::push::bounce_model::report_model;
 
 /// Impacts slower than this are resting contact, not events.
 const EVENT_MIN_APPROACH_MPS: f64 = 0.05;
 
+/// One impact about to be resolved.
+struct Touch {
+    surface: Surface,
+    restitution: f64,
+    /// The robot and the face touched, for robots.
+    robot: Option<(String, Face)>,
+    /// What was touched otherwise.
+    object: Option<&'static str>,
+    /// Use the report's law instead of physics (robot housings only, when configured).
+    report_law: bool,
+}
+
 pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
     let r_ball = w.params.ball.radius_m;
     let t_s = w.t_us as f64 * 1e-6;
+    let c = w.params.contact.clone();
     for i in 0..w.robots.len() {
         let robot = &w.robots[i];
         let p_robot = robot.pose.field_to_robot(w.ball.pos);
@@ -22,40 +37,40 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
         let normal = near.normal.rotated(robot.pose.heading_rad);
         let contact = robot.pose.robot_to_field(near.point);
         w.ball.pos += normal * (r_ball - near.signed_distance);
-        let surface = Surface {
-            velocity: robot.point_velocity(contact),
-            normal,
+        let touch = Touch {
+            surface: Surface {
+                velocity: robot.point_velocity(contact),
+                normal,
+            },
+            restitution: c.restitution,
+            robot: Some((robot.name(), near.face)),
+            object: None,
+            report_law: c.model == ContactModel::Report,
         };
-        let name = robot.name();
-        hit(
-            w,
-            events,
-            t_s,
-            surface,
-            w.params.contact.restitution,
-            Some((name, near.face)),
-            None,
-        );
+        hit(w, events, t_s, touch);
     }
+    let solid = |surface: Surface, restitution: f64, object: &'static str| Touch {
+        surface,
+        restitution,
+        robot: None,
+        object: Some(object),
+        report_law: false,
+    };
     for k in 0..w.obstacles.len() {
         let o = &w.obstacles[k];
         if let Some(n) = (w.ball.pos - o.pos).normalized() {
             let overlap = r_ball + o.radius_m - w.ball.pos.distance(o.pos);
             if overlap > 0.0 {
                 w.ball.pos += n * overlap;
-                let surface = Surface {
-                    velocity: o.vel,
-                    normal: n,
-                };
-                hit(
-                    w,
-                    events,
-                    t_s,
-                    surface,
-                    w.params.contact.post_restitution,
-                    None,
-                    Some("obstacle"),
+                let touch = solid(
+                    Surface {
+                        velocity: o.vel,
+                        normal: n,
+                    },
+                    c.post_restitution,
+                    "obstacle",
                 );
+                hit(w, events, t_s, touch);
             }
         }
     }
@@ -64,19 +79,15 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
             let overlap = r_ball + w.field.post_radius_m - w.ball.pos.distance(post);
             if let (true, Some(n)) = (overlap > 0.0, (w.ball.pos - post).normalized()) {
                 w.ball.pos += n * overlap;
-                let surface = Surface {
-                    velocity: Vec2::ZERO,
-                    normal: n,
-                };
-                hit(
-                    w,
-                    events,
-                    t_s,
-                    surface,
-                    w.params.contact.post_restitution,
-                    None,
-                    Some("post"),
+                let touch = solid(
+                    Surface {
+                        velocity: Vec2::ZERO,
+                        normal: n,
+                    },
+                    c.post_restitution,
+                    "post",
                 );
+                hit(w, events, t_s, touch);
             }
         }
         for (a, b) in net_segments(w, side) {
@@ -84,19 +95,15 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
             let d = w.ball.pos.distance(q);
             if let (true, Some(n)) = (d < r_ball, (w.ball.pos - q).normalized()) {
                 w.ball.pos += n * (r_ball - d);
-                let surface = Surface {
-                    velocity: Vec2::ZERO,
-                    normal: n,
-                };
-                hit(
-                    w,
-                    events,
-                    t_s,
-                    surface,
-                    w.params.contact.net_restitution,
-                    None,
-                    Some("net"),
+                let touch = solid(
+                    Surface {
+                        velocity: Vec2::ZERO,
+                        normal: n,
+                    },
+                    c.net_restitution,
+                    "net",
                 );
+                hit(w, events, t_s, touch);
             }
         }
     }
@@ -116,19 +123,20 @@ fn net_segments(w: &World, side: GoalSide) -> [(Vec2, Vec2); 3] {
     ]
 }
 
-fn hit(
-    w: &mut World,
-    events: &mut Vec<Event>,
-    t_s: f64,
-    surface: Surface,
-    restitution: f64,
-    robot: Option<(String, Face)>,
-    object: Option<&'static str>,
-) {
+fn hit(w: &mut World, events: &mut Vec<Event>, t_s: f64, touch: Touch) {
     let v_in = w.ball.vel;
-    let Some(v_out) = bounce(v_in, surface, restitution, w.params.contact.friction_mu) else {
+    let surface = touch.surface;
+    let Some(mut v_out) = bounce(
+        v_in,
+        surface,
+        touch.restitution,
+        w.params.contact.friction_mu,
+    ) else {
         return;
     };
+    if touch.report_law {
+        v_out = report_model(v_in, surface.normal, surface.velocity, touch.restitution);
+    }
     w.ball.vel = v_out;
     let approach = -(v_in - surface.velocity).dot(surface.normal);
     if approach < EVENT_MIN_APPROACH_MPS {
@@ -139,8 +147,8 @@ fn hit(
     e.ball_vel_out = Some(v_out.to_array());
     e.face_vel = Some(surface.velocity.to_array());
     e.normal = Some(surface.normal.to_array());
-    e.object = object;
-    if let Some((name, face)) = robot {
+    e.object = touch.object;
+    if let Some((name, face)) = touch.robot {
         e.robot = Some(name);
         e.face = Some(face);
     }

@@ -1,0 +1,139 @@
+//! `dynpush eval`: the lab's batch evaluation of a push scenario.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use clap::Args;
+use dynpush::lab::{evaluate, write_svg, EvalOptions};
+use dynpush::play::Planner;
+use dynpush::scenario::ScenarioFile;
+use dynpush::sim::{ChannelFaults, RunOptions};
+
+use crate::cmd_sim::parse_planner;
+use crate::UsageError;
+
+#[derive(Args)]
+pub struct EvalArgs {
+    /// Scenario file (TOML) with an attacker_assist (and usually an attacker_main).
+    #[arg(long)]
+    scenario: PathBuf,
+    /// Number of randomized trials.
+    #[arg(long, default_value_t = 100)]
+    trials: u64,
+    /// Push planner: report2013, report2014 or dynpush.
+    #[arg(long, default_value = "dynpush", value_parser = parse_planner)]
+    planner: Planner,
+    /// Seed of the run (default: the scenario's).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Fraction of team messages dropped, 0 to 1.
+    #[arg(long, default_value_t = 0.0)]
+    loss: f64,
+    /// Delay of every team message, milliseconds.
+    #[arg(long, default_value_t = 0.0)]
+    latency_ms: f64,
+    /// Worker threads (default: every core). Results do not depend on it.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+    /// Draw paths, impacts and the first trial's mu-field to this SVG file.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
+    if !(0.0..=1.0).contains(&a.loss) {
+        return Err(UsageError(format!("--loss must lie in [0, 1], got {}", a.loss)).into());
+    }
+    if !(0.0..=10_000.0).contains(&a.latency_ms) {
+        return Err(UsageError(format!(
+            "--latency-ms must lie in [0, 10000], got {}",
+            a.latency_ms
+        ))
+        .into());
+    }
+    if a.trials == 0 || a.trials > 1_000_000 {
+        return Err(UsageError(format!(
+            "--trials must lie in [1, 1000000], got {}",
+            a.trials
+        ))
+        .into());
+    }
+    if a.threads == Some(0) {
+        return Err(UsageError("--threads must be at least 1".into()).into());
+    }
+    let file = ScenarioFile::load(&a.scenario)?;
+    if !file
+        .robots
+        .iter()
+        .any(|r| r.role == dynpush::scenario::RoleSpec::AttackerAssist)
+    {
+        return Err(UsageError(format!(
+            "{}: the lab needs a robot with role attacker_assist",
+            a.scenario.display()
+        ))
+        .into());
+    }
+    let opts = EvalOptions {
+        trials: a.trials,
+        seed: a.seed.unwrap_or(file.seed),
+        run: RunOptions {
+            planner: a.planner,
+            faults: ChannelFaults {
+                loss: a.loss,
+                latency_us: (a.latency_ms * 1000.0).round() as u64,
+                jitter_us: 0,
+            },
+        },
+        threads: a
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        record: if a.plot.is_some() { 20 } else { 0 },
+        progress: true,
+    };
+    let report = evaluate(&file, &opts);
+    if let Some(path) = &a.plot {
+        let records: Vec<_> = report
+            .results
+            .iter()
+            .filter_map(|r| r.record.as_ref())
+            .collect();
+        let title = format!(
+            "{} — {} — {}/{} pushed in",
+            file.name, report.planner, report.successes, report.trials
+        );
+        std::fs::write(path, write_svg(&file.field, &records, &title))
+            .with_context(|| format!("cannot write {}", path.display()))?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!(
+            "{} with {}: {}/{} = {:.1} % (95 % Wilson {:.1}–{:.1} %)",
+            report.scenario,
+            report.planner,
+            report.successes,
+            report.trials,
+            100.0 * report.success_rate,
+            100.0 * report.wilson95[0],
+            100.0 * report.wilson95[1]
+        );
+        let fails: Vec<String> = report
+            .failures
+            .iter()
+            .filter(|(_, n)| **n > 0)
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect();
+        if !fails.is_empty() {
+            println!("failures: {}", fails.join(", "));
+        }
+        println!(
+            "{:.1} trials/s, {:.0}× real time on {} threads ({:.1} s wall)",
+            report.trials_per_s, report.realtime_factor, report.threads, report.wall_time_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,14 @@
+//! The lab (report chapter 4): many randomized trials of a push scenario, run in lockstep far
+//! faster than real time, judged from the world's ground truth, summed up with Wilson intervals.
+
+mod eval;
+mod outcome;
+mod plot;
+mod trial;
+mod wilson;
+
+pub use eval::{evaluate, EvalOptions, EvalReport};
+pub use outcome::{FailureClass, Outcome, OutcomeTracker};
+pub use plot::write_svg;
+pub use trial::{run_trial, trial_seed, TrialRecord, TrialResult};
+pub use wilson::wilson95;

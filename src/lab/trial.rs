@@ -1,0 +1,141 @@
+//! One trial: a scenario drawn from a seed, run in lockstep until the outcome is decided.
+
+use serde::Serialize;
+
+use super::outcome::{Outcome, OutcomeTracker};
+use crate::brain::Role;
+use crate::field::GoalSide;
+use crate::geom::Vec2;
+use crate::mu::MuGrid;
+use crate::scenario::ScenarioFile;
+use crate::sim::{Lockstep, RunOptions};
+use crate::world::{EventKind, DT_US};
+
+/// Paths and impacts of a trial, for plots.
+#[derive(Debug, Clone, Default)]
+pub struct TrialRecord {
+    pub ball: Vec<Vec2>,
+    pub robots: Vec<(String, Vec<Vec2>)>,
+    pub obstacles: Vec<(Vec2, f64)>,
+    pub impacts: Vec<Vec2>,
+    /// The passer's mu-field at its first search.
+    pub mu: Option<MuGrid>,
+    pub intercept: Option<Vec2>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct TrialResult {
+    pub index: u64,
+    pub seed: u64,
+    pub outcome: Outcome,
+    pub sim_time_s: f64,
+    #[serde(skip)]
+    pub record: Option<TrialRecord>,
+}
+
+/// The seed of trial `index` of a run seeded `seed`: independent of how trials are spread over
+/// threads, so a run is identical on any number of cores (splitmix64 of both).
+pub fn trial_seed(seed: u64, index: u64) -> u64 {
+    let mut z = seed
+        ^ index
+            .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+            .wrapping_add(0x6A09_E667_F3BC_C909);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// Samples of paths are kept every this many steps.
+const RECORD_EVERY: u64 = 20;
+
+pub fn run_trial(
+    file: &ScenarioFile,
+    index: u64,
+    seed: u64,
+    opts: &RunOptions,
+    record: bool,
+) -> TrialResult {
+    let scn = file.resolve(seed);
+    let mut ls = Lockstep::with_options(&scn, opts);
+    let name = |role: Role| {
+        scn.robots
+            .iter()
+            .find(|r| r.role == role)
+            .map(|r| format!("{}{}", r.team, r.id))
+    };
+    let pusher = name(Role::AttackerAssist).unwrap_or_default();
+    let passer = name(Role::AttackerMain);
+    let goal = match scn
+        .robots
+        .iter()
+        .find(|r| r.role == Role::AttackerAssist)
+        .map(|r| r.team)
+    {
+        Some(dynpush_proto::Team::B) => GoalSide::MinusY,
+        _ => GoalSide::PlusY,
+    };
+    let mut tracker = OutcomeTracker::new(pusher.clone(), passer, goal);
+    let mut rec = record.then(|| TrialRecord {
+        robots: scn
+            .robots
+            .iter()
+            .map(|r| (format!("{}{}", r.team, r.id), Vec::new()))
+            .collect(),
+        obstacles: ls
+            .world
+            .obstacles
+            .iter()
+            .map(|o| (o.pos, o.radius_m))
+            .collect(),
+        ..TrialRecord::default()
+    });
+    let steps = (scn.duration_s * 1e6 / DT_US as f64).round() as u64;
+    for k in 0..steps {
+        let events = ls.step();
+        if let Some(r) = &mut rec {
+            for e in events {
+                if e.kind == EventKind::Contact && e.robot.as_deref() == Some(pusher.as_str()) {
+                    r.impacts.push(Vec2::new(e.ball_pos[0], e.ball_pos[1]));
+                }
+            }
+        }
+        tracker.observe(events);
+        if let Some(r) = &mut rec {
+            if k % RECORD_EVERY == 0 {
+                r.ball.push(ls.world.ball.pos);
+                for (i, body) in ls.world.robots.iter().enumerate() {
+                    r.robots[i].1.push(body.pose.pos);
+                }
+            }
+            if r.mu.is_none() {
+                if let Some((grid, _)) = ls
+                    .brains
+                    .iter()
+                    .find_map(|b| b.passer.as_ref())
+                    .and_then(|p| p.last_search.as_ref())
+                {
+                    r.mu = Some(grid.clone());
+                }
+            }
+            if r.intercept.is_none() {
+                r.intercept = ls
+                    .brains
+                    .iter()
+                    .find_map(|b| b.passer.as_ref())
+                    .and_then(|p| p.plan.as_ref())
+                    .map(|p| p.intercept);
+            }
+        }
+        if tracker.decided().is_some() {
+            break;
+        }
+    }
+    let outcome = tracker.finish(ls.world.ball.vel.norm() > 0.05 && ls.world.ball.in_play);
+    TrialResult {
+        index,
+        seed,
+        outcome,
+        sim_time_s: ls.now_us() as f64 * 1e-6,
+        record: rec,
+    }
+}

@@ -1,0 +1,384 @@
+//! The passer (`attacker_main`): get the ball, agree with the pusher, find a depth pass with the
+//! mu-field and its check, wait until the pusher is in place, aim and kick.
+
+use dynpush_proto::team::{KickShare, PushShare, TeamShare};
+
+use super::handshake::{Handshake, PushState};
+use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
+use super::skill_selector::{Skill, SkillSelector};
+use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
+use crate::brain::fetch_ball;
+use crate::clock::Micros;
+use crate::geom::{segment_distance, wrap_angle, Pose2, Vec2};
+use crate::mu::{MuGrid, Peak};
+use crate::push::arrival::{speed_after, start_speed_for};
+use crate::push::depth_pass::{best_spots, lane_clear, DepthPassInput};
+use crate::push::kick_effort::kick_effort;
+
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PassPlan {
+    pub intercept: Vec2,
+    /// Planned ball speed at the intercept.
+    pub arrival_mps: f64,
+    pub value: f64,
+    /// For `dynpush`, the pusher's plan the passer checked the lanes of.
+    pub pusher_plan: Option<PushPlan>,
+}
+
+/// Heading error within which the passer kicks ...
+const AIM_RAD: f64 = 0.01;
+/// ... for this many ticks in a row.
+const AIM_TICKS: u32 = 20;
+const CHECK_PERIOD_US: Micros = 100_000;
+const MAX_REPOSITIONS: u32 = 3;
+/// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
+const LANE_MARGIN_M: f64 = 0.15;
+
+#[derive(Debug, Clone)]
+pub struct Passer {
+    pub hs: Handshake,
+    pub plan: Option<PassPlan>,
+    pusher_ref: Option<Vec2>,
+    next_check_us: Micros,
+    aligned_ticks: u32,
+    /// The kick as commanded, once given.
+    pub kick: Option<KickShare>,
+    repositions: u32,
+    reposition_to: Option<Vec2>,
+    selector: SkillSelector,
+    /// The mu-field of the last search and its top five (for plots and status).
+    pub last_search: Option<(MuGrid, Vec<Peak>)>,
+}
+
+impl Passer {
+    pub fn new(hs: Handshake) -> Self {
+        Passer {
+            hs,
+            plan: None,
+            pusher_ref: None,
+            next_check_us: 0,
+            aligned_ticks: 0,
+            kick: None,
+            repositions: 0,
+            reposition_to: None,
+            selector: SkillSelector::default(),
+            last_search: None,
+        }
+    }
+
+    pub fn hear(&mut self, now: Micros, share: &TeamShare) {
+        self.hs.hear(now, share.push.state, share.push.attempt);
+    }
+
+    pub fn share(&self, target: Vec2) -> PushShare {
+        PushShare {
+            state: self.hs.state as u8,
+            attempt: self.hs.attempt,
+            intercept: self.plan.as_ref().map(|p| p.intercept.to_array()),
+            arrival_speed_mps: self.plan.as_ref().map_or(0.0, |p| p.arrival_mps),
+            push_target: target.to_array(),
+            kick: self.kick,
+        }
+    }
+
+    pub fn tick(&mut self, ctx: &PlayContext) -> PlayOutput {
+        let now = ctx.now;
+        self.hs.step(now);
+        match self.hs.state {
+            PushState::GoToStart => {
+                if ctx.ball_held {
+                    self.hs.set(now, PushState::Ready);
+                    return PlayOutput::stop(true);
+                }
+                match ctx.ball {
+                    Some(b) => {
+                        let (target, v) = fetch_ball(ctx.brain, ctx.pose, b.pos);
+                        PlayOutput::goto(target, v, true)
+                    }
+                    None => PlayOutput::stop(true),
+                }
+            }
+            PushState::Ready => {
+                self.reset_attempt();
+                if !ctx.ball_held {
+                    self.hs.set(now, PushState::GoToStart);
+                }
+                PlayOutput::stop(true)
+            }
+            PushState::DriveToPosition | PushState::WaitForPass => self.position_and_pass(ctx),
+            PushState::Pass => {
+                if self.kick.is_some_and(|k| now > k.t_us + 3_000_000) {
+                    self.hs.set(now, PushState::Done);
+                }
+                PlayOutput::stop(false)
+            }
+            PushState::Done => PlayOutput::stop(false),
+            PushState::Abort | PushState::PreOriented | PushState::Push => {
+                self.reset_attempt();
+                PlayOutput::stop(ctx.ball_held)
+            }
+        }
+    }
+
+    fn reset_attempt(&mut self) {
+        self.plan = None;
+        self.pusher_ref = None;
+        self.aligned_ticks = 0;
+        self.reposition_to = None;
+    }
+
+    fn position_and_pass(&mut self, ctx: &PlayContext) -> PlayOutput {
+        let now = ctx.now;
+        if !ctx.ball_held {
+            self.hs.abort(now, "lost the ball");
+            return PlayOutput::stop(true);
+        }
+        let Some((partner, _)) = ctx.partner else {
+            return PlayOutput::stop(true);
+        };
+        let partner_pos = Vec2::new(partner.pose[0], partner.pose[1]);
+        let pusher_ref = *self.pusher_ref.get_or_insert(partner_pos);
+
+        if let Some(to) = self.reposition_to {
+            if ctx.pose.pos.distance(to) < 0.05 && ctx.vel.v_mps.norm() < 0.05 {
+                self.reposition_to = None;
+                self.next_check_us = now;
+            } else {
+                return PlayOutput::goto(
+                    Pose2 {
+                        pos: to,
+                        heading_rad: ctx.pose.heading_rad,
+                    },
+                    1.0,
+                    true,
+                );
+            }
+        }
+
+        if now >= self.next_check_us {
+            self.next_check_us = now + CHECK_PERIOD_US;
+            let still_clear = self.plan.as_ref().is_some_and(|p| self.lanes_clear(ctx, p));
+            if !still_clear {
+                let candidate = self.search(ctx, pusher_ref);
+                let push_chance = candidate
+                    .as_ref()
+                    .map_or(0.0, |c| 0.6 + 0.4 * c.value.clamp(0.0, 1.0));
+                let repos_chance = if self.repositions < MAX_REPOSITIONS {
+                    0.5
+                } else {
+                    0.0
+                };
+                match self.selector.choose([push_chance, repos_chance, 0.3]) {
+                    Skill::DepthPassPush => {
+                        self.plan = candidate;
+                        self.aligned_ticks = 0;
+                        self.hs.set(now, PushState::WaitForPass);
+                    }
+                    Skill::Reposition => {
+                        self.repositions += 1;
+                        self.plan = None;
+                        self.reposition_to = Some(self.reposition_spot(ctx, pusher_ref));
+                        self.hs.set(now, PushState::DriveToPosition);
+                    }
+                    Skill::Wait => {
+                        self.plan = None;
+                        self.hs.set(now, PushState::DriveToPosition);
+                    }
+                }
+            }
+        }
+
+        let Some(plan) = self.plan.clone() else {
+            return PlayOutput::stop(true);
+        };
+        let want = (plan.intercept - ctx.pose.pos).angle();
+        let err = wrap_angle(want - ctx.pose.heading_rad);
+        self.aligned_ticks = if err.abs() < AIM_RAD {
+            self.aligned_ticks + 1
+        } else {
+            0
+        };
+        let partner_ready = PushState::from_u8(partner.push.state) == Some(PushState::PreOriented)
+            && partner
+                .push
+                .intercept
+                .is_some_and(|i| Vec2::new(i[0], i[1]).distance(plan.intercept) < SAME_INTERCEPT_M);
+        if partner_ready && self.aligned_ticks >= AIM_TICKS {
+            let effort = self.effort(ctx, &plan, partner_pos);
+            let from = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
+            let speed = ctx.brain.kicker.speed_for_effort(effort);
+            self.kick = Some(KickShare {
+                // The kicker fires when the command reaches it.
+                t_us: now + (ctx.brain.robot.actuation_delay_ms * 1000.0) as Micros,
+                from: from.to_array(),
+                vel: (ctx.pose.forward() * speed + ctx.vel.v_mps).to_array(),
+            });
+            self.hs.set(now, PushState::Pass);
+            return PlayOutput {
+                motion: super::Motion::Stop,
+                handler_on: true,
+                kick_effort: effort.max(1e-3),
+            };
+        }
+        PlayOutput::goto(
+            Pose2 {
+                pos: ctx.pose.pos,
+                heading_rad: want,
+            },
+            0.5,
+            true,
+        )
+    }
+
+    fn effort(&self, ctx: &PlayContext, plan: &PassPlan, pusher: Vec2) -> f64 {
+        let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
+        let d_bi = ball.distance(plan.intercept);
+        match ctx.brain.play.planner {
+            Planner::Report2013 | Planner::Report2014 | Planner::Report2014Fixed => {
+                let toward = ctx
+                    .vel
+                    .v_mps
+                    .dot((plan.intercept - ball).normalized().unwrap_or(Vec2::ZERO));
+                kick_effort(
+                    &ctx.brain.play.kick_effort,
+                    d_bi,
+                    toward,
+                    pusher.distance(plan.intercept),
+                )
+            }
+            Planner::Dynpush => {
+                let decel = ctx
+                    .ball
+                    .map_or(ctx.brain.ball_filter.a_prior_mps2, |b| b.decel_mps2);
+                ctx.brain
+                    .kicker
+                    .effort_for_speed(start_speed_for(plan.arrival_mps, decel, d_bi))
+            }
+        }
+    }
+
+    pub fn plan_geometry(ctx: &PlayContext) -> PlanGeometry {
+        let b = ctx.brain;
+        PlanGeometry {
+            face_distance_m: b.robot.face_distance_m,
+            ball_radius_m: b.ball_radius_m,
+            a_max_mps2: b.robot.a_max_mps2,
+            v_max_mps: b.robot.v_max_mps,
+            restitution: b.restitution,
+            friction_mu: b.friction_mu,
+            decel_mps2: ctx
+                .ball
+                .map_or(b.ball_filter.a_prior_mps2, |e| e.decel_mps2),
+        }
+    }
+
+    /// The report's check (§3.5.1) for every planner; `dynpush` also checks the pusher's run-up,
+    /// its waiting spot and the pushed ball's way to the goal.
+    fn lanes_clear(&self, ctx: &PlayContext, plan: &PassPlan) -> bool {
+        let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
+        let r = ctx.brain.ball_radius_m;
+        if !lane_clear(ball, plan.intercept, ctx.obstacles, r + LANE_MARGIN_M) {
+            return false;
+        }
+        let Some(pp) = &plan.pusher_plan else {
+            return ctx.brain.play.planner != Planner::Dynpush;
+        };
+        let body = ctx.brain.robot.body_radius_m();
+        let impact = plan.intercept - pp.normal * (ctx.brain.robot.face_distance_m + r);
+        let spot_free = ctx
+            .obstacles
+            .iter()
+            .all(|&(c, rad)| segment_distance(c, pp.wait_pose.pos, impact) > body + rad + 0.1);
+        spot_free && lane_clear(plan.intercept, ctx.push_target, ctx.obstacles, r + 0.1)
+    }
+
+    fn search(&mut self, ctx: &PlayContext, pusher: Vec2) -> Option<PassPlan> {
+        let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
+        let opponents: Vec<Vec2> = ctx.obstacles.iter().map(|o| o.0).collect();
+        let mates = [pusher];
+        let inp = DepthPassInput {
+            field: &ctx.brain.field,
+            ball,
+            pusher,
+            target: ctx.push_target,
+            teammates: &mates,
+            opponents: &opponents,
+        };
+        let (top, grid) = best_spots(&inp, &ctx.brain.play.depth_pass);
+        let geometry = Self::plan_geometry(ctx);
+        let mut found = None;
+        for peak in &top {
+            let arrival = match ctx.brain.play.planner {
+                Planner::Dynpush => ctx.brain.play.dynpush_arrival_mps,
+                _ => {
+                    let d_bi = ball.distance(peak.pos);
+                    let effort = kick_effort(
+                        &ctx.brain.play.kick_effort,
+                        d_bi,
+                        0.0,
+                        pusher.distance(peak.pos),
+                    );
+                    speed_after(
+                        ctx.brain.kicker.speed_for_effort(effort),
+                        geometry.decel_mps2,
+                        d_bi,
+                    )
+                }
+            };
+            let pusher_plan = match ctx.brain.play.planner {
+                Planner::Dynpush => {
+                    let heading = ctx.partner.map_or(0.0, |(p, _)| p.pose[2]);
+                    match dynpush_plan(
+                        &geometry,
+                        ball,
+                        peak.pos,
+                        arrival,
+                        ctx.push_target,
+                        heading,
+                        PASS_RUN_UP,
+                    ) {
+                        Some(p) => Some(p),
+                        None => continue,
+                    }
+                }
+                _ => None,
+            };
+            let plan = PassPlan {
+                intercept: peak.pos,
+                arrival_mps: arrival,
+                value: peak.value,
+                pusher_plan,
+            };
+            if self.lanes_clear(ctx, &plan) {
+                found = Some(plan);
+                break;
+            }
+        }
+        self.last_search = Some((grid, top));
+        found
+    }
+
+    /// A metre sideways from the line to the pusher, on the side away from the nearest
+    /// opponent, kept a metre and a half inside the lines.
+    fn reposition_spot(&self, ctx: &PlayContext, pusher: Vec2) -> Vec2 {
+        let p = ctx.pose.pos;
+        let side = (pusher - p)
+            .normalized()
+            .unwrap_or(Vec2::new(0.0, 1.0))
+            .perp();
+        let nearest = ctx
+            .obstacles
+            .iter()
+            .min_by(|a, b| a.0.distance(p).total_cmp(&b.0.distance(p)));
+        let sign = match nearest {
+            Some(&(c, _)) if (c - p).dot(side) > 0.0 => -1.0,
+            _ => 1.0,
+        };
+        let to = p + side * sign;
+        let f = &ctx.brain.field;
+        Vec2::new(
+            to.x.clamp(-f.half_width() + 1.5, f.half_width() - 1.5),
+            to.y.clamp(-f.half_length() + 1.5, f.half_length() - 1.5),
+        )
+    }
+}

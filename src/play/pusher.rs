@@ -1,0 +1,524 @@
+//! The pusher (`attacker_assist`): agree with the passer, wait pre-oriented where the plan says,
+//! and when the ball comes, drive onto it with a push face (report §3.1–3.3, §3.7).
+
+use dynpush_proto::team::{PushShare, TeamShare};
+
+use super::handshake::{Handshake, PushState};
+use super::passer::Passer;
+use super::push_plan::{dynpush_plan, report_plan, PushPlan, PASS_RUN_UP, SOLO_RUN_UP};
+use super::{Motion, Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
+use crate::clock::Micros;
+use crate::fusion::BallEstimate;
+use crate::geom::{wrap_angle, FieldVel, Pose2, Vec2};
+use crate::motion::BangBang1D;
+use crate::push::arrival::{arrival_time, pusher_speed, speed_after};
+use crate::push::bounce_model::{physics_model, report_model};
+use crate::push::push_angle::dynamic_push_normal;
+
+/// In place: within this of the waiting pose ...
+const IN_PLACE_M: f64 = 0.03;
+const IN_PLACE_RAD: f64 = 0.025;
+/// ... and this slow, for this many ticks.
+const IN_PLACE_MPS: f64 = 0.08;
+const IN_PLACE_TICKS: u32 = 10;
+/// A ball this fast, heading for the intercept, means the pass is on.
+const BALL_MOVING_MPS: f64 = 0.8;
+/// A solo push wants the ball to arrive at least this fast.
+const SOLO_MIN_ARRIVAL_MPS: f64 = 0.45;
+/// How much faster than planned the run-up may go to catch up.
+const MAX_OVERSPEED_MPS: f64 = 0.15;
+/// Fastest the run-up may back away to make room.
+const MAX_BACK_MPS: f64 = 1.0;
+/// Freeze the face angle this close to impact: the last frames are too noisy to steer by.
+const FREEZE_S: f64 = 0.08;
+
+#[derive(Debug, Clone)]
+pub struct Pusher {
+    pub hs: Handshake,
+    pub plan: Option<PushPlan>,
+    start: Option<Vec2>,
+    in_place_ticks: u32,
+    push_started_us: Option<Micros>,
+    pushed_seen_us: Option<Micros>,
+    last_cmd: Option<(Micros, FieldVel)>,
+    /// Turtle velocity the report variants feed back into their angle search (§3.2.2).
+    last_vt: Vec2,
+    normal_now: Option<Vec2>,
+    /// Direction of the pass when the push began.
+    pass_dir: Option<Vec2>,
+    pub solo: bool,
+    /// A solo push has left its approach and is running up.
+    running: bool,
+    next_solo_plan_us: Micros,
+}
+
+impl Pusher {
+    pub fn new(hs: Handshake) -> Self {
+        Pusher {
+            hs,
+            plan: None,
+            start: None,
+            in_place_ticks: 0,
+            push_started_us: None,
+            pushed_seen_us: None,
+            last_cmd: None,
+            last_vt: Vec2::ZERO,
+            normal_now: None,
+            pass_dir: None,
+            solo: false,
+            running: false,
+            next_solo_plan_us: 0,
+        }
+    }
+
+    pub fn hear(&mut self, now: Micros, share: &TeamShare) {
+        self.hs.hear(now, share.push.state, share.push.attempt);
+    }
+
+    pub fn share(&self, target: Vec2) -> PushShare {
+        PushShare {
+            state: self.hs.state as u8,
+            attempt: self.hs.attempt,
+            intercept: self.plan.as_ref().map(|p| p.intercept.to_array()),
+            arrival_speed_mps: 0.0,
+            push_target: target.to_array(),
+            kick: None,
+        }
+    }
+
+    pub fn tick(&mut self, ctx: &PlayContext) -> PlayOutput {
+        let now = ctx.now;
+        self.hs.step(now);
+        match self.hs.state {
+            PushState::GoToStart => {
+                self.start = Some(ctx.pose.pos);
+                self.hs.set(now, PushState::Ready);
+                PlayOutput::stop(false)
+            }
+            PushState::Ready => {
+                if let Some(out) = self.maybe_solo(ctx) {
+                    return out;
+                }
+                self.plan = None;
+                PlayOutput::stop(false)
+            }
+            PushState::DriveToPosition | PushState::PreOriented => self.position(ctx),
+            PushState::Push => self.push(ctx),
+            PushState::Done => PlayOutput::stop(false),
+            PushState::Abort | PushState::WaitForPass | PushState::Pass => {
+                self.plan = None;
+                PlayOutput::stop(false)
+            }
+        }
+    }
+
+    /// No passer in the play, and a ball rolls by: push it on our own (the slow-ball runs of
+    /// §3.3, where the ball is set rolling in the simulator).
+    fn maybe_solo(&mut self, ctx: &PlayContext) -> Option<PlayOutput> {
+        if ctx.partner.is_some() {
+            return None;
+        }
+        let b = ctx.ball?;
+        if b.vel.norm() < 0.3 || b.vel_sigma_mps > 0.3 {
+            return None;
+        }
+        let plan = self.solo_plan(ctx, &b)?;
+        self.solo = true;
+        self.plan = Some(plan);
+        self.push_started_us = Some(ctx.now);
+        self.hs.set(ctx.now, PushState::Push);
+        Some(self.push(ctx))
+    }
+
+    /// A point on the ball's path we can reach in time, where the ball still rolls at a useful
+    /// speed: scored by the time to spare (up to half a second) and the ball's speed there, so
+    /// a small error in the estimated deceleration cannot leave the ball stopping short.
+    fn solo_plan(&self, ctx: &PlayContext, b: &BallEstimate) -> Option<PushPlan> {
+        let speed = b.vel.norm();
+        let d = b.vel.normalized()?;
+        let decel = b.decel_mps2.max(0.05);
+        let stop = speed * speed / (2.0 * decel);
+        let robot = &ctx.brain.robot;
+        (1..=17)
+            .filter_map(|k| {
+                let along = stop * k as f64 * 0.05;
+                let intercept = b.pos + d * along;
+                let t_ball = arrival_time(speed, decel, along)?;
+                let plan =
+                    self.make_plan(ctx, b.pos, intercept, speed_after(speed, decel, along))?;
+                // To the waiting pose (rest to rest), then the run-up from standstill.
+                let dist = ctx.pose.pos.distance(plan.wait_pose.pos);
+                let approach = BangBang1D::plan(0.0, 0.0, dist, robot.v_max_mps, robot.a_max_mps2)
+                    .duration_s();
+                let run_up = if plan.push_speed_mps > 0.0 {
+                    2.0 * plan.run_up_m / plan.push_speed_mps
+                } else {
+                    0.0
+                };
+                let slack = t_ball - approach - run_up - 0.2;
+
+                (slack > 0.0).then_some((plan, slack))
+            })
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(p, _)| p)
+    }
+
+    fn make_plan(
+        &self,
+        ctx: &PlayContext,
+        ball: Vec2,
+        intercept: Vec2,
+        arrival: f64,
+    ) -> Option<PushPlan> {
+        match ctx.brain.play.planner {
+            Planner::Dynpush => {
+                let frac = if self.solo || ctx.partner.is_none() {
+                    SOLO_RUN_UP
+                } else {
+                    PASS_RUN_UP
+                };
+                dynpush_plan(
+                    &Passer::plan_geometry(ctx),
+                    ball,
+                    intercept,
+                    arrival,
+                    ctx.push_target,
+                    ctx.pose.heading_rad,
+                    frac,
+                )
+            }
+            Planner::Report2013 | Planner::Report2014 | Planner::Report2014Fixed => report_plan(
+                ball,
+                intercept,
+                ctx.push_target,
+                self.start.unwrap_or(ctx.pose.pos),
+                ctx.brain.play.report_standoff_m,
+                ctx.pose.heading_rad,
+            ),
+        }
+    }
+
+    fn position(&mut self, ctx: &PlayContext) -> PlayOutput {
+        let now = ctx.now;
+        let Some((partner, _)) = ctx.partner else {
+            return PlayOutput::stop(false);
+        };
+        let Some(i) = partner.push.intercept.map(|i| Vec2::new(i[0], i[1])) else {
+            self.plan = None;
+            return PlayOutput::stop(false);
+        };
+        let replan = self
+            .plan
+            .as_ref()
+            .is_none_or(|p| p.intercept.distance(i) > SAME_INTERCEPT_M);
+        if replan {
+            let ball = partner
+                .ball
+                .map_or(Vec2::new(partner.pose[0], partner.pose[1]), |b| {
+                    Vec2::new(b.pos[0], b.pos[1])
+                });
+            self.plan = self.make_plan(ctx, ball, i, partner.push.arrival_speed_mps);
+            self.in_place_ticks = 0;
+            self.hs.set(now, PushState::DriveToPosition);
+        }
+        let Some(plan) = self.plan else {
+            return PlayOutput::stop(false);
+        };
+        // The pass is on: the passer says so, or we see the ball coming.
+        let passed = PushState::from_u8(partner.push.state) == Some(PushState::Pass);
+        let coming = ctx.ball.is_some_and(|b| {
+            b.vel.norm() > BALL_MOVING_MPS && b.vel.dot(plan.intercept - b.pos) > 0.0
+        });
+        if self.hs.state == PushState::PreOriented && (passed || coming) {
+            self.push_started_us = Some(now);
+            self.hs.set(now, PushState::Push);
+            return self.push(ctx);
+        }
+        let w = plan.wait_pose;
+        let here = ctx.pose.pos.distance(w.pos) < IN_PLACE_M
+            && wrap_angle(ctx.pose.heading_rad - w.heading_rad).abs() < IN_PLACE_RAD
+            && ctx.vel.v_mps.norm() < IN_PLACE_MPS;
+        self.in_place_ticks = if here { self.in_place_ticks + 1 } else { 0 };
+        if self.in_place_ticks >= IN_PLACE_TICKS {
+            self.hs.set(now, PushState::PreOriented);
+        }
+        PlayOutput::goto(w, ctx.brain.robot.v_max_mps, false)
+    }
+
+    fn push(&mut self, ctx: &PlayContext) -> PlayOutput {
+        let now = ctx.now;
+        let Some(plan) = self.plan else {
+            self.hs.set(now, PushState::Done);
+            return PlayOutput::stop(false);
+        };
+        let started = self.push_started_us.unwrap_or(now);
+        let plan = if self.solo {
+            self.plan.unwrap_or(plan)
+        } else {
+            plan
+        };
+        if let Some(b) = ctx.ball {
+            // The ball is on the face side and leaving it: the push is made.
+            let rel = b.pos - ctx.pose.pos;
+            let n = self.normal_now.unwrap_or(plan.normal);
+            if self.pushed_seen_us.is_none()
+                && now > started + 150_000
+                && rel.dot(n) > 0.0
+                && (b.vel - ctx.vel.v_mps).dot(n) > 0.5
+                && rel.norm() < 1.5
+            {
+                self.pushed_seen_us = Some(now);
+            }
+        }
+        if self.pushed_seen_us.is_some_and(|t| now > t + 300_000) || now > started + 5_000_000 {
+            self.hs.set(now, PushState::Done);
+            self.last_cmd = None;
+            return PlayOutput::stop(false);
+        }
+        let Some(ball) = ctx.ball else {
+            return PlayOutput::stop(false);
+        };
+        if self.solo && !self.running && ctx.brain.play.planner == Planner::Dynpush {
+            if now >= self.next_solo_plan_us {
+                self.next_solo_plan_us = now + 100_000;
+                // Keep the intercept we are driving to while it still works: a plan hopping
+                // between candidates would never be reached.
+                let kept = Self::intercept_on_path(&plan, &ball, ball.decel_mps2)
+                    .filter(|f| f.2 >= SOLO_MIN_ARRIVAL_MPS * 0.8)
+                    .and_then(|f| self.make_plan(ctx, ball.pos, f.0, f.2));
+                if let Some(p) = kept.or_else(|| self.solo_plan(ctx, &ball)) {
+                    self.plan = Some(PushPlan {
+                        face: plan.face,
+                        ..p
+                    });
+                }
+            }
+            let plan = self.plan.unwrap_or(plan);
+            let w = plan.wait_pose;
+            let in_place = ctx.pose.pos.distance(w.pos) < IN_PLACE_M * 2.0
+                && wrap_angle(ctx.pose.heading_rad - w.heading_rad).abs() < IN_PLACE_RAD * 2.0;
+            let t_ball =
+                Self::intercept_on_path(&plan, &ball, ball.decel_mps2).map_or(0.0, |f| f.3);
+            let run_up = 2.0 * plan.run_up_m / plan.push_speed_mps.max(0.1);
+            if in_place || t_ball < run_up + 0.1 {
+                self.running = true;
+            } else {
+                return PlayOutput::goto(w, ctx.brain.robot.v_max_mps, false);
+            }
+        }
+        match ctx.brain.play.planner {
+            Planner::Dynpush => self.dynpush_push(ctx, &plan, &ball),
+            Planner::Report2013 | Planner::Report2014 | Planner::Report2014Fixed => {
+                self.report_push(ctx, &plan, &ball)
+            }
+        }
+    }
+
+    /// Where the ball will cross the plan's intercept, projected onto its estimated path, and
+    /// when; falls back to a point short of where it stops.
+    fn intercept_on_path(
+        plan: &PushPlan,
+        ball: &BallEstimate,
+        decel: f64,
+    ) -> Option<(Vec2, Vec2, f64, f64)> {
+        let speed = ball.vel.norm();
+        let d = ball.vel.normalized()?;
+        let stop = speed * speed / (2.0 * decel.max(0.05));
+        let along = (plan.intercept - ball.pos).dot(d).clamp(0.0, stop * 0.9);
+        let i = ball.pos + d * along;
+        let t = arrival_time(speed, decel, along)?;
+        Some((i, d, speed_after(speed, decel, along), t))
+    }
+
+    /// `dynpush`: run up along the face normal so the face meets the ball at the planned speed
+    /// at the moment the ball gets there; re-solved every tick from the ball filter (with its
+    /// online deceleration), the face angle by the real bounce law. The impact point is where
+    /// the ball's path crosses the robot's own run-up line, so a ball kicked a little off line
+    /// changes *when* the face meets it, not *whether*.
+    fn dynpush_push(
+        &mut self,
+        ctx: &PlayContext,
+        plan: &PushPlan,
+        ball: &BallEstimate,
+    ) -> PlayOutput {
+        let now = ctx.now;
+        let r = ctx.brain;
+        let s = plan.push_speed_mps;
+        let contact = r.robot.face_distance_m + r.ball_radius_m;
+        let dt = self.last_cmd.map_or(1e-3, |(t, _)| {
+            (now.saturating_sub(t) as f64 * 1e-6).clamp(1e-3, 0.02)
+        });
+        let base = match self.last_cmd {
+            Some((t, v))
+                if now.saturating_sub(t) < 50_000 && (v.v_mps - ctx.vel.v_mps).norm() < 0.4 =>
+            {
+                v
+            }
+            _ => ctx.vel,
+        };
+        let a_max = r.robot.a_max_mps2;
+        let mut n = self.normal_now.unwrap_or(plan.normal);
+        let speed = ball.vel.norm();
+        let d = ball.vel.normalized();
+        // Trust the estimate only once it has settled on a ball rolling roughly the planned way
+        // (the direction of the pass, fixed when the push began).
+        let planned = *self.pass_dir.get_or_insert_with(|| {
+            (plan.intercept - ball.pos)
+                .normalized()
+                .unwrap_or(plan.normal)
+        });
+        let usable = d.filter(|d| {
+            speed > 0.4 && ball.vel_sigma_mps < 0.35 && (self.solo || d.dot(planned) > 0.9)
+        });
+        let mut t_go = f64::INFINITY;
+        let mut x = -plan.run_up_m;
+        let mut passed = self.pushed_seen_us.is_some();
+        if let (Some(d), false) = (usable, passed) {
+            // Where the path crosses the run-up line pos + n·μ (two lines, solved by crosses).
+            let w = ball.pos - ctx.pose.pos;
+            let nd = n.cross(d);
+            if nd.abs() > 0.2 {
+                let mu = w.cross(d) / nd;
+                let lambda = w.cross(n) / nd;
+                let v_i = speed_after(speed, ball.decel_mps2, lambda.max(0.0));
+                if lambda <= 0.0 || v_i <= 0.05 {
+                    passed = lambda <= 0.0;
+                } else {
+                    let i = ball.pos + d * lambda;
+                    let t_b = arrival_time(speed, ball.decel_mps2, lambda).unwrap_or(f64::INFINITY);
+                    if t_b > FREEZE_S {
+                        let v_in = d * v_i;
+                        let out_dir = (ctx.push_target - i).normalized().unwrap_or(n);
+                        let model =
+                            |m: Vec2| physics_model(v_in, m, m * s, r.restitution, r.friction_mu);
+                        if let Some((m, _, _)) =
+                            dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians())
+                        {
+                            // Turn the face at most 90°/s: one noisy frame must not spin us.
+                            let max_turn = std::f64::consts::FRAC_PI_2 * dt;
+                            let turn = wrap_angle(m.angle() - n.angle()).clamp(-max_turn, max_turn);
+                            n = Vec2::from_angle(n.angle() + turn);
+                        }
+                    }
+                    x = contact - mu;
+                    t_go = t_b - r.robot.actuation_delay_ms * 1e-3;
+                }
+            }
+        }
+        self.normal_now = Some(n);
+        if passed && self.pushed_seen_us.is_none() {
+            self.pushed_seen_us = Some(now);
+        }
+        let vn = base.v_mps.dot(n);
+        let vn_cmd = if passed {
+            // Through the ball, then stop.
+            if self.pushed_seen_us.is_some_and(|p| now > p + 200_000) {
+                (vn - a_max * dt).max(0.0)
+            } else {
+                vn.max(s.min(vn + a_max * dt))
+            }
+        } else if t_go.is_finite() && t_go > 0.01 {
+            // Minimum-effort guidance to (x = 0, v = s) at t_go. With time to spare and too
+            // little run-up left it backs up first, as the minimum-effort path does.
+            let a = (6.0 * (-x - vn * t_go) / (t_go * t_go) - 2.0 * (s - vn) / t_go)
+                .clamp(-a_max, a_max);
+            // Late is better than fast: lateness moves the contact along the flat face, speed
+            // turns the ball.
+            (vn + a * dt).clamp(-MAX_BACK_MPS, s + MAX_OVERSPEED_MPS)
+        } else if t_go.is_finite() {
+            (vn + a_max * dt).min(s)
+        } else {
+            // No usable estimate yet: hold still, or keep going once running.
+            (vn - a_max * dt).max(0.0)
+        };
+        // Sideways motion is not wanted: the run-up line is the robot's own.
+        let t = n.perp();
+        let vt = base.v_mps.dot(t);
+        let vt_cmd = vt - vt.clamp(-a_max * dt, a_max * dt);
+        let v = (n * vn_cmd + t * vt_cmd).clamp_norm(r.robot.v_max_mps);
+        let heading = plan.face.heading_for_normal(n);
+        let dh = wrap_angle(heading - ctx.pose.heading_rad);
+        let omega = BangBang1D::plan(
+            0.0,
+            base.omega_radps,
+            dh,
+            r.robot.omega_max_radps,
+            r.robot.alpha_max_radps2,
+        )
+        .sample(dt)
+        .1;
+        let cmd = FieldVel {
+            v_mps: v,
+            omega_radps: omega,
+        };
+        self.last_cmd = Some((now, cmd));
+        PlayOutput {
+            motion: Motion::Velocity(cmd),
+            handler_on: false,
+            kick_effort: 0.0,
+        }
+    }
+
+    /// The report variants (§3.2.2, §3.3, §3.7): speed from eq. 3.7 with the fixed
+    /// deceleration of eq. 3.6, the face angle by brute force over the report's bounce model, and
+    /// the trajectory target moved past the intercept, with the offset applied at the moved
+    /// target as the report's implementation does.
+    fn report_push(
+        &mut self,
+        ctx: &PlayContext,
+        plan: &PushPlan,
+        ball: &BallEstimate,
+    ) -> PlayOutput {
+        let r = ctx.brain;
+        let decel = r.ball_filter.a_prior_mps2;
+        let Some((i, d, v_i, t_b)) = Self::intercept_on_path(plan, ball, decel) else {
+            return PlayOutput::goto(
+                Pose2 {
+                    pos: ctx.pose.pos,
+                    heading_rad: ctx.pose.heading_rad,
+                },
+                0.5,
+                false,
+            );
+        };
+        let v_in = d * v_i.max(0.05);
+        let out_dir = (ctx.push_target - i).normalized().unwrap_or(plan.normal);
+        let vt = self.last_vt;
+        let n = if t_b < FREEZE_S {
+            self.normal_now.unwrap_or(plan.normal)
+        } else {
+            let model = |n: Vec2| report_model(v_in, n, vt, r.restitution);
+            dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians())
+                .map_or(plan.normal, |x| x.0)
+        };
+        self.normal_now = Some(n);
+        // §3.3: the ball-radius correction was always there; 2014 adds the baseplate radius, so
+        // the distance is the face's, not the centre's.
+        let offset = match r.play.planner {
+            Planner::Report2013 => n * r.ball_radius_m,
+            _ => n * (r.ball_radius_m + r.robot.face_distance_m),
+        };
+        let target = i - offset;
+        let s_n = target.distance(ctx.pose.pos);
+        let speed = pusher_speed(s_n, t_b).min(r.robot.v_max_mps);
+        let dir_t = (target - ctx.pose.pos).normalized().unwrap_or(n);
+        self.last_vt = dir_t * speed;
+        // §3.2.2: the vector to the intercept is set to the length |v_t| so the planner does not
+        // brake on arrival; §3.7: the offset is then applied at that moved point.
+        let to_i = (i - ctx.pose.pos).normalized().unwrap_or(n);
+        let moved = match r.play.planner {
+            // The report's future work (§5.1): the offset at the intercept point.
+            Planner::Report2014Fixed => ctx.pose.pos + dir_t * speed.max(0.05),
+            _ => ctx.pose.pos + to_i * speed.max(0.05) - offset,
+        };
+        let heading = plan.face.heading_for_normal(n);
+        PlayOutput::goto(
+            Pose2 {
+                pos: moved,
+                heading_rad: heading,
+            },
+            speed.max(0.05),
+            false,
+        )
+    }
+}

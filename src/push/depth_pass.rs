@@ -1,0 +1,282 @@
+//! The depth-pass mu-field (report §3.5, sub-fields 0–9) and the check after it (§3.5.1).
+//!
+//! Shapes and weights are this project's reading of Figure 3.7 (the report gives the list, not
+//! the numbers); each sub-field is tagged with its number so plots and tests can look at it alone.
+
+use serde::{Deserialize, Serialize};
+
+use crate::field::Field;
+use crate::geom::{closest_on_segment, Vec2};
+use crate::mu::{MuField, MuGrid, Peak, Shape};
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DepthPassParams {
+    /// Weights of sub-fields 0–9.
+    pub weights: [f64; 10],
+    /// Half width of the long ellipse between pusher and target (field 0).
+    pub lane_half_width_m: f64,
+    /// No pass closer than this to the goal line (field 5).
+    pub goal_clearance_m: f64,
+    /// Depth: nothing behind the middle line plus this (field 7).
+    pub depth_m: f64,
+    /// No pass nearer the passer than about this (field 9).
+    pub min_pass_m: f64,
+    /// Grid resolution of the search.
+    pub grid_m: f64,
+}
+
+impl Default for DepthPassParams {
+    fn default() -> Self {
+        DepthPassParams {
+            weights: [1.0, -0.6, -1.0, -1.0, 0.2, -1.0, -0.7, -1.0, -1.0, -1.2],
+            lane_half_width_m: 1.2,
+            goal_clearance_m: 2.5,
+            depth_m: 1.0,
+            min_pass_m: 1.5,
+            grid_m: 0.2,
+        }
+    }
+}
+
+/// What the passer knows when it looks for a depth pass.
+#[derive(Debug, Clone)]
+pub struct DepthPassInput<'a> {
+    pub field: &'a Field,
+    pub ball: Vec2,
+    pub pusher: Vec2,
+    pub target: Vec2,
+    /// Teammates other than the passer (the pusher included: do not pass *at* it).
+    pub teammates: &'a [Vec2],
+    pub opponents: &'a [Vec2],
+}
+
+fn dir(a: Vec2, b: Vec2) -> Vec2 {
+    (b - a).normalized().unwrap_or(Vec2::new(0.0, 1.0))
+}
+
+/// The total field: sub-fields 0–9 of Figure 3.7, plus a border term (10) keeping the pass on
+/// the field.
+pub fn depth_pass_field(inp: &DepthPassInput, p: &DepthPassParams) -> MuField {
+    let w = p.weights;
+    let mut f = MuField::default();
+    let pt = dir(inp.pusher, inp.target);
+    let mid_pt = inp.pusher + (inp.target - inp.pusher) * 0.5;
+    let half_pt = inp.pusher.distance(inp.target) * 0.5;
+    // 0: a long ellipse between the pusher and the target: the pass goes in here.
+    f.add(
+        0,
+        w[0],
+        Shape::Ellipse {
+            centre: mid_pt,
+            major_dir: pt,
+            a_m: half_pt + 0.3,
+            b_m: p.lane_half_width_m,
+            edge_m: 0.4,
+        },
+    );
+    // 1, 2: not at a robot.
+    for &m in inp.teammates {
+        f.add(
+            1,
+            w[1],
+            Shape::Gauss {
+                centre: m,
+                sigma_m: 0.5,
+            },
+        );
+    }
+    for &o in inp.opponents {
+        f.add(
+            2,
+            w[2],
+            Shape::Gauss {
+                centre: o,
+                sigma_m: 0.7,
+            },
+        );
+        // 3: not in an opponent's shadow as seen from the ball.
+        let d = dir(inp.ball, o);
+        f.add(
+            3,
+            w[3],
+            Shape::Ellipse {
+                centre: o + d * 1.5,
+                major_dir: d,
+                a_m: 1.5,
+                b_m: 0.45,
+                edge_m: 0.2,
+            },
+        );
+    }
+    // 4: a little blur around field 0.
+    f.add(
+        4,
+        w[4],
+        Shape::Ellipse {
+            centre: mid_pt,
+            major_dir: pt,
+            a_m: half_pt + 1.8,
+            b_m: p.lane_half_width_m + 1.5,
+            edge_m: 1.0,
+        },
+    );
+    // 5: not too close to the goal.
+    let attack = Vec2::new(0.0, inp.target.y.signum());
+    f.add(
+        5,
+        w[5],
+        Shape::HalfPlane {
+            point: inp.target - attack * p.goal_clearance_m,
+            normal: attack,
+            edge_m: 0.3,
+        },
+    );
+    // 6: a large push angle: not on the line from the ball to the target.
+    let bt = dir(inp.ball, inp.target);
+    f.add(
+        6,
+        w[6],
+        Shape::Ellipse {
+            centre: inp.ball + (inp.target - inp.ball) * 0.5,
+            major_dir: bt,
+            a_m: inp.ball.distance(inp.target) * 0.5,
+            b_m: 0.9,
+            edge_m: 0.3,
+        },
+    );
+    // 7: a depth pass: nothing behind the middle line plus a metre.
+    f.add(
+        7,
+        w[7],
+        Shape::HalfPlane {
+            point: attack * p.depth_m,
+            normal: -attack,
+            edge_m: 0.3,
+        },
+    );
+    // 8: not behind the pusher.
+    f.add(
+        8,
+        w[8],
+        Shape::HalfPlane {
+            point: inp.pusher,
+            normal: -pt,
+            edge_m: 0.3,
+        },
+    );
+    // 9: not right next to the passer.
+    f.add(
+        9,
+        w[9],
+        Shape::Gauss {
+            centre: inp.ball,
+            sigma_m: p.min_pass_m,
+        },
+    );
+    // 10: stay a metre inside the lines.
+    let (hx, hy) = (inp.field.half_width() - 1.0, inp.field.half_length() - 1.0);
+    for (pt, n) in [
+        (Vec2::new(hx, 0.0), Vec2::new(1.0, 0.0)),
+        (Vec2::new(-hx, 0.0), Vec2::new(-1.0, 0.0)),
+        (Vec2::new(0.0, hy), Vec2::new(0.0, 1.0)),
+        (Vec2::new(0.0, -hy), Vec2::new(0.0, -1.0)),
+    ] {
+        f.add(
+            10,
+            -2.0,
+            Shape::HalfPlane {
+                point: pt,
+                normal: n,
+                edge_m: 0.2,
+            },
+        );
+    }
+    f
+}
+
+/// The search: the field on a grid over the attacked half, and its five best spots.
+pub fn best_spots(inp: &DepthPassInput, p: &DepthPassParams) -> (Vec<Peak>, MuGrid) {
+    let f = depth_pass_field(inp, p);
+    let (hx, hy) = (inp.field.half_width(), inp.field.half_length());
+    let s = inp.target.y.signum();
+    let (y0, y1) = if s >= 0.0 { (0.0, hy) } else { (-hy, 0.0) };
+    let grid = MuGrid::evaluate(&f, Vec2::new(-hx, y0), Vec2::new(hx, y1), p.grid_m);
+    (grid.top(5, 0.6), grid)
+}
+
+/// §3.5.1: no obstacle in the rectangle along the line from `from` to `to`, `half_width_m` each
+/// side. Obstacles are (centre, radius).
+pub fn lane_clear(from: Vec2, to: Vec2, obstacles: &[(Vec2, f64)], half_width_m: f64) -> bool {
+    obstacles
+        .iter()
+        .all(|&(c, r)| closest_on_segment(c, from, to).0.distance(c) >= half_width_m + r)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn input<'a>(field: &'a Field, opponents: &'a [Vec2], mates: &'a [Vec2]) -> DepthPassInput<'a> {
+        DepthPassInput {
+            field,
+            ball: Vec2::new(-3.0, 0.5),
+            pusher: Vec2::new(2.5, 2.5),
+            target: Vec2::new(0.0, 9.0),
+            teammates: mates,
+            opponents,
+        }
+    }
+
+    #[test]
+    fn the_best_spot_is_a_depth_pass_ahead_of_the_pusher() {
+        let f = Field::MSL2014;
+        let mates = [Vec2::new(2.5, 2.5)];
+        let (top, _) = best_spots(&input(&f, &[], &mates), &DepthPassParams::default());
+        assert_eq!(top.len(), 5);
+        let best = top[0].pos;
+        // Between the pusher and the goal, in front of the pusher, short of the goal.
+        assert!(best.y > 2.5 + 0.5 && best.y < 9.0 - 2.0, "{best:?}");
+        assert!(best.distance(Vec2::new(-3.0, 0.5)) > 2.0);
+        let along = (best - Vec2::new(2.5, 2.5)).dot(
+            (Vec2::new(0.0, 9.0) - Vec2::new(2.5, 2.5))
+                .normalized()
+                .unwrap(),
+        );
+        assert!(along > 0.5, "ahead of the pusher: {along}");
+    }
+
+    #[test]
+    fn an_opponent_pushes_the_spot_away_and_shadows_behind_it() {
+        let f = Field::MSL2014;
+        let mates = [Vec2::new(2.5, 2.5)];
+        let p = DepthPassParams::default();
+        let (free, _) = best_spots(&input(&f, &[], &mates), &p);
+        let opp = [free[0].pos];
+        let inp = input(&f, &opp, &mates);
+        let (top, _) = best_spots(&inp, &p);
+        assert!(
+            top[0].pos.distance(opp[0]) > 0.8,
+            "{:?} vs {:?}",
+            top[0],
+            opp
+        );
+        let field = depth_pass_field(&inp, &p);
+        let behind = opp[0] + (opp[0] - inp.ball).normalized().unwrap() * 1.2;
+        assert!(field.sub_value(3, behind) < -0.5);
+        assert!(
+            field.sub_value(7, Vec2::new(0.0, -2.0)) < -0.9,
+            "no pass behind the middle line"
+        );
+    }
+
+    #[test]
+    fn the_check_after_the_field_sees_an_obstacle_in_the_lane() {
+        let from = Vec2::new(0.0, 0.0);
+        let to = Vec2::new(0.0, 4.0);
+        assert!(lane_clear(from, to, &[(Vec2::new(1.0, 2.0), 0.25)], 0.3));
+        assert!(!lane_clear(from, to, &[(Vec2::new(0.4, 2.0), 0.25)], 0.3));
+        // Beyond the ends of the lane it does not count.
+        assert!(lane_clear(from, to, &[(Vec2::new(0.0, 5.0), 0.25)], 0.3));
+    }
+}

@@ -1,0 +1,221 @@
+//! The lab through the binary: the report's contract, determinism across thread counts, bad
+//! input, and each report experiment run as a scenario test.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use serde_json::Value;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_dynpush"))
+}
+
+fn scenario(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("deploy/scenarios")
+        .join(name)
+}
+
+fn eval(file: &str, extra: &[&str]) -> Value {
+    let out = bin()
+        .args(["eval", "--json", "--scenario"])
+        .arg(scenario(file))
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Everything but the timing, which is the machine's, not the run's.
+fn results_only(mut v: Value) -> String {
+    let o = v.as_object_mut().unwrap();
+    for k in ["wall_time_s", "trials_per_s", "realtime_factor", "threads"] {
+        assert!(o.remove(k).is_some(), "missing {k}");
+    }
+    serde_json::to_string(&v).unwrap()
+}
+
+#[test]
+fn eval_report_has_the_contract_fields() {
+    let r = eval("push-no-obstacles.toml", &["--trials", "4"]);
+    for k in [
+        "scenario",
+        "planner",
+        "trials",
+        "successes",
+        "success_rate",
+        "wilson95",
+        "failures",
+        "sim_time_s",
+        "wall_time_s",
+        "trials_per_s",
+        "realtime_factor",
+    ] {
+        assert!(r.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(r["planner"], "dynpush");
+    assert_eq!(r["trials"], 4);
+    let f = r["failures"].as_object().unwrap();
+    for class in [
+        "no_pass",
+        "pass_blocked",
+        "pusher_late",
+        "wrong_face",
+        "wide",
+        "timeout",
+    ] {
+        assert!(f.contains_key(class), "failure class {class}");
+    }
+    let failed: u64 = f.values().map(|v| v.as_u64().unwrap()).sum();
+    assert_eq!(failed + r["successes"].as_u64().unwrap(), 4);
+    let [lo, hi] = [
+        r["wilson95"][0].as_f64().unwrap(),
+        r["wilson95"][1].as_f64().unwrap(),
+    ];
+    let rate = r["success_rate"].as_f64().unwrap();
+    assert!(lo <= rate && rate <= hi);
+}
+
+#[test]
+fn same_seed_same_results_on_one_thread_and_on_two() {
+    let args = [
+        "--trials",
+        "8",
+        "--seed",
+        "11",
+        "--loss",
+        "0.3",
+        "--latency-ms",
+        "20",
+    ];
+    let one = results_only(eval(
+        "push-two-obstacles.toml",
+        &[&args[..], &["--threads", "1"]].concat(),
+    ));
+    let two = results_only(eval(
+        "push-two-obstacles.toml",
+        &[&args[..], &["--threads", "2"]].concat(),
+    ));
+    assert_eq!(one, two);
+    let other = results_only(eval(
+        "push-two-obstacles.toml",
+        &["--trials", "8", "--seed", "12", "--threads", "2"],
+    ));
+    assert_ne!(one, other, "another seed draws other trials");
+}
+
+#[test]
+fn bad_flags_and_files_exit_2() {
+    let cases: [&[&str]; 6] = [
+        &["--loss", "1.5"],
+        &["--latency-ms", "-3"],
+        &["--trials", "0"],
+        &["--planner", "report1999"],
+        &["--threads", "0"],
+        &["--trials", "many"],
+    ];
+    for extra in cases {
+        let out = bin()
+            .args(["eval", "--scenario"])
+            .arg(scenario("push-no-obstacles.toml"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{extra:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(!out.stderr.is_empty());
+    }
+    // A scenario with nobody to push.
+    let out = bin()
+        .args(["eval", "--scenario"])
+        .arg(scenario("static-bounce.toml"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("attacker_assist"));
+    let out = bin()
+        .args(["eval", "--scenario", "/no/such/file.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn plot_draws_paths_impacts_and_the_mu_field() {
+    let path = std::env::temp_dir().join(format!("dynpush-plot-{}.svg", std::process::id()));
+    let out = bin()
+        .args(["eval", "--trials", "3", "--scenario"])
+        .arg(scenario("push-no-obstacles.toml"))
+        .arg("--plot")
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let svg = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert!(
+        svg.matches("<polyline").count() >= 3,
+        "ball and robot paths"
+    );
+    assert!(
+        svg.matches("fill-opacity=\"0.45\"").count() > 1000,
+        "the mu-field heat map"
+    );
+    assert!(svg.contains("stroke=\"#ffeb3b\""), "impact crosses");
+}
+
+/// One report experiment as a scenario test. `floor` is the measured level of `dynpush` at
+/// this seed (README's table), kept as a regression floor; where it is below the issue's
+/// target the README says so.
+fn experiment(file: &str, floor: u64, extra: &[&str]) {
+    let r = eval(file, &[&["--trials", "50"], extra].concat());
+    let s = r["successes"].as_u64().unwrap();
+    assert!(
+        s >= floor,
+        "{file}: {s}/50 pushed in, floor {floor}; failures {}",
+        r["failures"]
+    );
+}
+
+#[test]
+fn experiment_no_obstacles() {
+    experiment("push-no-obstacles.toml", 49, &[]);
+}
+
+#[test]
+fn experiment_no_obstacles_at_30_percent_loss() {
+    experiment(
+        "push-no-obstacles.toml",
+        48,
+        &["--loss", "0.3", "--latency-ms", "15"],
+    );
+}
+
+#[test]
+fn experiment_two_obstacles() {
+    experiment("push-two-obstacles.toml", 47, &[]);
+}
+
+#[test]
+fn experiment_obstacles_in_the_pushers_path() {
+    experiment("push-pusher-path.toml", 42, &[]);
+}
+
+#[test]
+fn experiment_slow_balls() {
+    experiment("push-slow-balls.toml", 25, &[]);
+}
