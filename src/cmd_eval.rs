@@ -129,6 +129,15 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
             .collect();
         if !fails.is_empty() {
             println!("failures: {}", fails.join(", "));
+            if let Some(f) = report.failed_trials.first() {
+                println!(
+                    "replay the first ({}): dynpush sim --headless --scenario {} --planner {} --seed {}",
+                    f.failure,
+                    a.scenario.display(),
+                    report.planner,
+                    f.seed
+                );
+            }
         }
         println!(
             "{:.1} trials/s, {:.0}× real time on {} threads ({:.1} s wall)",

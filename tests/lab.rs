@@ -178,44 +178,46 @@ fn plot_draws_paths_impacts_and_the_mu_field() {
     assert!(svg.contains("stroke=\"#ffeb3b\""), "impact crosses");
 }
 
-/// One report experiment as a scenario test. `floor` is the measured level of `dynpush` at
-/// this seed (README's table), kept as a regression floor; where it is below the issue's
-/// target the README says so.
-fn experiment(file: &str, floor: u64, extra: &[&str]) {
+/// One report experiment as a scenario test at 50 trials. Where `dynpush` meets the issue's
+/// target the target is asserted (99 % of 50 is 50, 95 % is 48); elsewhere the measured level at
+/// this seed is kept as a regression floor, and README says the target is not met.
+fn experiment(file: &str, at_least: u64, extra: &[&str]) {
     let r = eval(file, &[&["--trials", "50"], extra].concat());
     let s = r["successes"].as_u64().unwrap();
     assert!(
-        s >= floor,
-        "{file}: {s}/50 pushed in, floor {floor}; failures {}",
+        s >= at_least,
+        "{file}: {s}/50 pushed in, want {at_least}; failures {}",
         r["failures"]
     );
 }
 
 #[test]
-fn experiment_no_obstacles() {
-    experiment("push-no-obstacles.toml", 49, &[]);
+fn experiment_no_obstacles_meets_99_percent() {
+    experiment("push-no-obstacles.toml", 50, &[]);
 }
 
 #[test]
-fn experiment_no_obstacles_at_30_percent_loss() {
+fn experiment_no_obstacles_loses_at_most_2_points_at_30_percent_loss() {
     experiment(
         "push-no-obstacles.toml",
-        48,
+        49,
         &["--loss", "0.3", "--latency-ms", "15"],
     );
 }
 
 #[test]
-fn experiment_two_obstacles() {
-    experiment("push-two-obstacles.toml", 47, &[]);
+fn experiment_two_obstacles_floor() {
+    // Target 97 % (49 of 50); measured 48 at this seed, 98 % over 500.
+    experiment("push-two-obstacles.toml", 48, &[]);
 }
 
 #[test]
-fn experiment_obstacles_in_the_pushers_path() {
-    experiment("push-pusher-path.toml", 42, &[]);
+fn experiment_obstacles_in_the_pushers_path_meets_95_percent() {
+    experiment("push-pusher-path.toml", 48, &[]);
 }
 
 #[test]
-fn experiment_slow_balls() {
-    experiment("push-slow-balls.toml", 25, &[]);
+fn experiment_slow_balls_floor() {
+    // Target 99 %; not met (see README): measured 36 of 50 at this seed.
+    experiment("push-slow-balls.toml", 34, &[]);
 }

@@ -152,8 +152,11 @@ pub struct BallFilter {
     pub stats: BallFilterStats,
 }
 
-/// Below this speed the deceleration is unobservable and the direction undefined.
+/// Below this speed the direction is undefined.
 const MOVING_MPS: f64 = 0.05;
+/// Below this speed the deceleration is not learnt: a slow ball is as often one carried or
+/// nudged by a robot as one rolling freely, and tells little about the carpet anyway.
+const LEARN_DECEL_MPS: f64 = 0.5;
 const A_MIN: f64 = 0.05;
 const A_MAX: f64 = 3.0;
 const MAX_PREDICT_STEP_S: f64 = 0.005;
@@ -214,10 +217,12 @@ impl BallFilter {
             out[1] += u.y * travel;
             out[2] = u.x * v_new;
             out[3] = u.y * v_new;
-            f[(0, 4)] = -0.5 * dt * dt * u.x;
-            f[(1, 4)] = -0.5 * dt * dt * u.y;
-            f[(2, 4)] = -dt * u.x;
-            f[(3, 4)] = -dt * u.y;
+            if speed > LEARN_DECEL_MPS {
+                f[(0, 4)] = -0.5 * dt * dt * u.x;
+                f[(1, 4)] = -0.5 * dt * dt * u.y;
+                f[(2, 4)] = -dt * u.x;
+                f[(3, 4)] = -dt * u.y;
+            }
         } else {
             out[0] += v.x * dt;
             out[1] += v.y * dt;

@@ -46,8 +46,20 @@ pub struct EvalReport {
     pub trials_per_s: f64,
     pub realtime_factor: f64,
     pub threads: usize,
+    /// The first failed trials: `dynpush sim --headless --scenario FILE --seed SEED` replays one.
+    pub failed_trials: Vec<FailedTrial>,
     #[serde(skip)]
     pub results: Vec<TrialResult>,
+}
+
+/// How many failed trials a report lists.
+const LIST_FAILED: usize = 20;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct FailedTrial {
+    pub index: u64,
+    pub seed: u64,
+    pub failure: &'static str,
 }
 
 pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
@@ -106,6 +118,18 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
             Outcome::Failure(c) => *failures.entry(c.name()).or_default() += 1,
         }
     }
+    let failed_trials = results
+        .iter()
+        .filter_map(|r| match r.outcome {
+            Outcome::Failure(c) => Some(FailedTrial {
+                index: r.index,
+                seed: r.seed,
+                failure: c.name(),
+            }),
+            Outcome::Success => None,
+        })
+        .take(LIST_FAILED)
+        .collect();
     EvalReport {
         scenario: file.name.clone(),
         planner: o.run.planner.name(),
@@ -126,6 +150,7 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
         trials_per_s: o.trials as f64 / wall.max(1e-9),
         realtime_factor: sim_time_s / wall.max(1e-9),
         threads,
+        failed_trials,
         results,
     }
 }

@@ -31,6 +31,8 @@ const AIM_RAD: f64 = 0.01;
 const AIM_TICKS: u32 = 20;
 const CHECK_PERIOD_US: Micros = 100_000;
 const MAX_REPOSITIONS: u32 = 3;
+/// How many of the mu-field's best spots `dynpush` tries.
+const DYNPUSH_CANDIDATES: usize = 12;
 /// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
 const LANE_MARGIN_M: f64 = 0.15;
 
@@ -304,7 +306,14 @@ impl Passer {
             teammates: &mates,
             opponents: &opponents,
         };
-        let (top, grid) = best_spots(&inp, &ctx.brain.play.depth_pass);
+        // The report keeps the top five; `dynpush` also checks the run-up and the pushed lane,
+        // which rules more spots out, so it looks further down the list.
+        let k = if ctx.brain.play.planner == Planner::Dynpush {
+            DYNPUSH_CANDIDATES
+        } else {
+            5
+        };
+        let (top, grid) = best_spots(&inp, &ctx.brain.play.depth_pass, k);
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;
         for peak in &top {

@@ -27,6 +27,10 @@ const BALL_MOVING_MPS: f64 = 0.8;
 const SOLO_MIN_ARRIVAL_MPS: f64 = 0.45;
 /// How much faster than planned the run-up may go to catch up.
 const MAX_OVERSPEED_MPS: f64 = 0.15;
+/// A push whose pass the passer does not confirm within this long was a false start.
+const FALSE_START_US: Micros = 1_000_000;
+/// The last part of the run-up, in which speed wins over timing.
+const FINAL_S: f64 = 0.25;
 /// Fastest the run-up may back away to make room.
 const MAX_BACK_MPS: f64 = 1.0;
 /// Freeze the face angle this close to impact: the last frames are too noisy to steer by.
@@ -226,9 +230,12 @@ impl Pusher {
         };
         // The pass is on: the passer says so, or we see the ball coming.
         let passed = PushState::from_u8(partner.push.state) == Some(PushState::Pass);
-        let coming = ctx.ball.is_some_and(|b| {
-            b.vel.norm() > BALL_MOVING_MPS && b.vel.dot(plan.intercept - b.pos) > 0.0
-        });
+        // A ball the passer still holds moves when the passer turns: not a pass.
+        let held = partner.ball.is_some_and(|b| b.held);
+        let coming = !held
+            && ctx.ball.is_some_and(|b| {
+                b.vel.norm() > BALL_MOVING_MPS && b.vel.dot(plan.intercept - b.pos) > 0.0
+            });
         if self.hs.state == PushState::PreOriented && (passed || coming) {
             self.push_started_us = Some(now);
             self.hs.set(now, PushState::Push);
@@ -274,6 +281,22 @@ impl Pusher {
             self.hs.set(now, PushState::Done);
             self.last_cmd = None;
             return PlayOutput::stop(false);
+        }
+        // A false start (no kick from the passer, no ball on its way): back to waiting.
+        let partner_passed = ctx
+            .partner
+            .is_some_and(|(p, _)| PushState::from_u8(p.push.state) == Some(PushState::Pass));
+        if !self.solo
+            && !partner_passed
+            && self.pushed_seen_us.is_none()
+            && now > started + FALSE_START_US
+        {
+            self.push_started_us = None;
+            self.pass_dir = None;
+            self.normal_now = None;
+            self.last_cmd = None;
+            self.hs.set(now, PushState::PreOriented);
+            return PlayOutput::goto(plan.wait_pose, ctx.brain.robot.v_max_mps, false);
         }
         let Some(ball) = ctx.ball else {
             return PlayOutput::stop(false);
@@ -422,9 +445,15 @@ impl Pusher {
             // little run-up left it backs up first, as the minimum-effort path does.
             let a = (6.0 * (-x - vn * t_go) / (t_go * t_go) - 2.0 * (s - vn) / t_go)
                 .clamp(-a_max, a_max);
-            // Late is better than fast: lateness moves the contact along the flat face, speed
-            // turns the ball.
-            (vn + a * dt).clamp(-MAX_BACK_MPS, s + MAX_OVERSPEED_MPS)
+            // Off time is better than off speed: early or late moves the contact along the flat
+            // face, the wrong speed turns the ball. So no sprinting to catch up, and no braking
+            // below the push speed in the last moments to avoid being early.
+            let v = (vn + a * dt).clamp(-MAX_BACK_MPS, s + MAX_OVERSPEED_MPS);
+            if t_go < FINAL_S {
+                v.max(vn.min(s))
+            } else {
+                v
+            }
         } else if t_go.is_finite() {
             (vn + a_max * dt).min(s)
         } else {

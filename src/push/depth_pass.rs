@@ -195,14 +195,15 @@ pub fn depth_pass_field(inp: &DepthPassInput, p: &DepthPassParams) -> MuField {
     f
 }
 
-/// The search: the field on a grid over the attacked half, and its five best spots.
-pub fn best_spots(inp: &DepthPassInput, p: &DepthPassParams) -> (Vec<Peak>, MuGrid) {
+/// The search: the field on a grid over the attacked half, and its `k` best spots (the report
+/// keeps five, §2.2.4).
+pub fn best_spots(inp: &DepthPassInput, p: &DepthPassParams, k: usize) -> (Vec<Peak>, MuGrid) {
     let f = depth_pass_field(inp, p);
     let (hx, hy) = (inp.field.half_width(), inp.field.half_length());
     let s = inp.target.y.signum();
     let (y0, y1) = if s >= 0.0 { (0.0, hy) } else { (-hy, 0.0) };
     let grid = MuGrid::evaluate(&f, Vec2::new(-hx, y0), Vec2::new(hx, y1), p.grid_m);
-    (grid.top(5, 0.6), grid)
+    (grid.top(k, 0.6), grid)
 }
 
 /// §3.5.1: no obstacle in the rectangle along the line from `from` to `to`, `half_width_m` each
@@ -232,7 +233,7 @@ mod tests {
     fn the_best_spot_is_a_depth_pass_ahead_of_the_pusher() {
         let f = Field::MSL2014;
         let mates = [Vec2::new(2.5, 2.5)];
-        let (top, _) = best_spots(&input(&f, &[], &mates), &DepthPassParams::default());
+        let (top, _) = best_spots(&input(&f, &[], &mates), &DepthPassParams::default(), 5);
         assert_eq!(top.len(), 5);
         let best = top[0].pos;
         // Between the pusher and the goal, in front of the pusher, short of the goal.
@@ -251,10 +252,10 @@ mod tests {
         let f = Field::MSL2014;
         let mates = [Vec2::new(2.5, 2.5)];
         let p = DepthPassParams::default();
-        let (free, _) = best_spots(&input(&f, &[], &mates), &p);
+        let (free, _) = best_spots(&input(&f, &[], &mates), &p, 5);
         let opp = [free[0].pos];
         let inp = input(&f, &opp, &mates);
-        let (top, _) = best_spots(&inp, &p);
+        let (top, _) = best_spots(&inp, &p, 5);
         assert!(
             top[0].pos.distance(opp[0]) > 0.8,
             "{:?} vs {:?}",
