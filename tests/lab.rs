@@ -218,6 +218,6 @@ fn experiment_obstacles_in_the_pushers_path_meets_95_percent() {
 
 #[test]
 fn experiment_slow_balls_floor() {
-    // Target 99 %; not met (see README): measured 36 of 50 at this seed.
-    experiment("push-slow-balls.toml", 34, &[]);
+    // Target 99 %; not met (see README): measured 43 of 50 at this seed.
+    experiment("push-slow-balls.toml", 41, &[]);
 }

@@ -23,6 +23,8 @@ const IN_PLACE_MPS: f64 = 0.08;
 const IN_PLACE_TICKS: u32 = 10;
 /// A ball this fast, heading for the intercept, means the pass is on.
 const BALL_MOVING_MPS: f64 = 0.8;
+/// A solo push is planned once the ball's velocity is known this well.
+const SOLO_START_SIGMA_MPS: f64 = 0.6;
 /// A solo push wants the ball to arrive at least this fast.
 const SOLO_MIN_ARRIVAL_MPS: f64 = 0.45;
 /// How much faster than planned the run-up may go to catch up.
@@ -123,7 +125,9 @@ impl Pusher {
             return None;
         }
         let b = ctx.ball?;
-        if b.vel.norm() < 0.3 || b.vel_sigma_mps > 0.3 {
+        // Seen end-on, a ball's speed stays uncertain for long; waiting for a tight estimate
+        // (0.3 m/s) left too little time (59 % of slow balls scored, 81 % with this).
+        if b.vel.norm() < 0.3 || b.vel_sigma_mps > SOLO_START_SIGMA_MPS {
             return None;
         }
         let plan = self.solo_plan(ctx, &b)?;
