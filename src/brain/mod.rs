@@ -202,6 +202,12 @@ impl Brain {
         }
         let pose = self.fusion.pose(now);
         let vel = self.fusion.velocity();
+        // Once per tick, and only for roles that drive to targets or play.
+        let obstacles = if matches!(self.role, Role::Idle | Role::Drive { .. }) {
+            Vec::new()
+        } else {
+            self.obstacles(now)
+        };
         let out = match self.role.clone() {
             Role::Idle => PlayOutput::stop(false),
             Role::Goto { target } => PlayOutput::goto(target, self.cfg.robot.v_max_mps, false),
@@ -232,7 +238,7 @@ impl Brain {
                     kick_effort: k.kick_effort,
                 }
             }
-            Role::AttackerMain | Role::AttackerAssist => self.play(now, pose, vel),
+            Role::AttackerMain | Role::AttackerAssist => self.play(now, pose, vel, &obstacles),
         };
         let v = match out.motion {
             Motion::Stop => {
@@ -240,10 +246,9 @@ impl Brain {
                 FieldVel::default()
             }
             Motion::Goto { target, v_max_mps } => {
-                let obstacles: Vec<Circle> = self
-                    .obstacles(now)
-                    .into_iter()
-                    .map(|(centre, radius_m)| Circle { centre, radius_m })
+                let obstacles: Vec<Circle> = obstacles
+                    .iter()
+                    .map(|&(centre, radius_m)| Circle { centre, radius_m })
                     .collect();
                 self.goto
                     .command(now, pose, vel, target, &obstacles, v_max_mps)
@@ -263,8 +268,13 @@ impl Brain {
         }
     }
 
-    fn play(&mut self, now: Micros, pose: Pose2, vel: FieldVel) -> PlayOutput {
-        let obstacles = self.obstacles(now);
+    fn play(
+        &mut self,
+        now: Micros,
+        pose: Pose2,
+        vel: FieldVel,
+        obstacles: &[(Vec2, f64)],
+    ) -> PlayOutput {
         let ball = self.ball(now);
         let push_target = self.push_target();
         let partner_tag = if self.passer.is_some() {
@@ -287,7 +297,7 @@ impl Brain {
             vel,
             ball,
             ball_held: self.fusion.ball_held,
-            obstacles: &obstacles,
+            obstacles,
             partner,
             push_target,
         };
