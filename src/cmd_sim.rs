@@ -7,7 +7,45 @@ use dynpush::scenario::Scenario;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::{Lockstep, Report, RunOptions};
 
+use crate::server::{serve, ServerOptions};
+use crate::shell::ZenohArgs;
 use crate::UsageError;
+
+/// The sim server: the world in real time on the bus.
+fn real_time(a: SimArgs, scn: Scenario) -> anyhow::Result<ExitCode> {
+    if !(1.0..=1000.0).contains(&a.world_hz) {
+        return Err(UsageError(format!(
+            "--world-hz {}: must be within 1..=1000",
+            a.world_hz
+        ))
+        .into());
+    }
+    let duration_s = if a.forever {
+        None
+    } else {
+        Some(a.duration.unwrap_or(scn.duration_s))
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    let summary = rt.block_on(serve(ServerOptions {
+        scenario: scn,
+        duration_s,
+        end_when_decided_s: a.end_when_decided,
+        world_hz: a.world_hz,
+        zenoh: a.zenoh,
+    }))?;
+    if a.json {
+        println!("{summary}");
+    } else {
+        println!(
+            "dynpush sim: done: {} goals, {} of {} pushes scored",
+            summary["goals"], summary["push_successes"], summary["push_attempts"]
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
 
 #[derive(Args)]
 pub struct SimArgs {
@@ -30,6 +68,20 @@ pub struct SimArgs {
     /// Push planner: report2013, report2014 or dynpush.
     #[arg(long, default_value = "dynpush", value_parser = parse_planner)]
     planner: Planner,
+    /// Real time: stop after this many simulated seconds (default: the scenario's duration_s).
+    #[arg(long)]
+    duration: Option<f64>,
+    /// Real time: run until SIGINT/SIGTERM instead of for a duration.
+    #[arg(long, conflicts_with = "duration")]
+    forever: bool,
+    /// Real time: stop this many seconds after the push play's outcome is decided.
+    #[arg(long, value_name = "S")]
+    end_when_decided: Option<f64>,
+    /// Real time: ground-truth rate on dynpush/sim/world, Hz.
+    #[arg(long, default_value_t = 50.0)]
+    world_hz: f64,
+    #[command(flatten)]
+    zenoh: ZenohArgs,
 }
 
 pub fn parse_planner(s: &str) -> Result<Planner, String> {
@@ -42,14 +94,11 @@ pub fn parse_planner(s: &str) -> Result<Planner, String> {
 }
 
 pub fn run(a: SimArgs) -> anyhow::Result<ExitCode> {
-    if !a.headless {
-        return Err(UsageError(
-            "the real-time sim server is not part of this build yet; run with --headless".into(),
-        )
-        .into());
-    }
     let file = ScenarioFile::load(&a.scenario)?;
     let scn = file.resolve(a.seed.unwrap_or(file.seed));
+    if !a.headless {
+        return real_time(a, scn);
+    }
     let opts = RunOptions {
         planner: a.planner,
         ..RunOptions::default()

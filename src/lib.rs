@@ -2,6 +2,7 @@
 //! the 2014 TU/e report. Pure cores (world, brain, referee) here; I/O shells in the binary.
 
 pub mod brain;
+pub mod bus;
 pub mod clock;
 pub mod field;
 pub mod fusion;
@@ -14,9 +15,11 @@ pub mod physics;
 pub mod play;
 pub mod push;
 pub mod rng;
+pub mod rt;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+pub mod team;
 pub mod world;
 
 pub use dynpush_proto as proto;

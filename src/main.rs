@@ -4,7 +4,11 @@
 mod cmd_bench;
 mod cmd_check;
 mod cmd_eval;
+mod cmd_match;
 mod cmd_sim;
+mod daemon;
+mod server;
+mod shell;
 
 use std::process::ExitCode;
 
@@ -23,8 +27,14 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Run a scenario: `--headless` runs world and brains in lockstep and prints a report.
+    /// The sim server: the world in real time on zenoh (`--headless`: world and brains in
+    /// lockstep in this process, printing a report).
     Sim(cmd_sim::SimArgs),
+    /// One robot's daemon: the brain at 1 kHz, vision fusion, the team bus.
+    Robot(daemon::RobotArgs),
+    /// A whole match on this machine: the sim server and one robot daemon per scenario robot,
+    /// as child processes on 127.0.0.1.
+    Match(cmd_match::MatchArgs),
     /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
     Check(cmd_check::CheckArgs),
     /// Evaluate a push scenario over many randomized trials (the lab).
@@ -55,6 +65,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Sim(a) => cmd_sim::run(a),
+        Command::Robot(a) => daemon::run(a),
+        Command::Match(a) => cmd_match::run(a),
         Command::Check(a) => cmd_check::run(a),
         Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),

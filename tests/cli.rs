@@ -1,22 +1,15 @@
 //! The `dynpush` binary on the scenario files in `deploy/scenarios/`: the physics checks again
 //! through the CLI, determinism of the report, and clear errors for bad input.
 
+mod common;
+
+use common::{bin, scenario};
 use std::path::PathBuf;
-use std::process::{Command, Output};
+use std::process::Output;
 
 use serde_json::Value;
 
 const E: f64 = 0.71;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_dynpush"))
-}
-
-fn scenario(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("deploy/scenarios")
-        .join(name)
-}
 
 fn sim_json(file: &std::path::Path, seed: Option<u64>) -> Value {
     let mut c = bin();

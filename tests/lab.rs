@@ -1,20 +1,11 @@
 //! The lab through the binary: the report's contract, determinism across thread counts, bad
 //! input, and each report experiment run as a scenario test.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
+
+use common::{bin, scenario};
 
 use serde_json::Value;
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_dynpush"))
-}
-
-fn scenario(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("deploy/scenarios")
-        .join(name)
-}
 
 fn eval(file: &str, extra: &[&str]) -> Value {
     let out = bin()

@@ -180,6 +180,29 @@ impl Brain {
         }
     }
 
+    /// A teammate left the team (liveliness token gone): forget it and, when it was the push
+    /// partner, abort the play at once (issue 4: within 300 ms of the partner vanishing).
+    pub fn peer_vanished(&mut self, now: Micros, id: RobotId) {
+        let Some(i) = self.mates.iter().position(|m| m.id == id) else {
+            return;
+        };
+        let gone = self.mates.remove(i);
+        let partner_tag = match self.role {
+            Role::AttackerMain => RoleTag::AttackerAssist,
+            Role::AttackerAssist => RoleTag::AttackerMain,
+            _ => return,
+        };
+        if gone.share.role != partner_tag {
+            return;
+        }
+        if let Some(p) = &mut self.passer {
+            p.hs.partner_vanished(now);
+        }
+        if let Some(p) = &mut self.pusher {
+            p.hs.partner_vanished(now);
+        }
+    }
+
     /// A teammate's (or our own) kick as a prior for the ball filter: the kicker's command is
     /// known to a few per cent and a degree or two, far better than a ball seen end-on.
     fn take_kick(&mut self, k: &dynpush_proto::team::KickShare) {

@@ -3,12 +3,10 @@
 use serde::Serialize;
 
 use super::outcome::{Outcome, OutcomeTracker};
-use crate::brain::Role;
-use crate::field::GoalSide;
 use crate::geom::Vec2;
 use crate::mu::MuGrid;
 use crate::scenario::ScenarioFile;
-use crate::sim::{Lockstep, RunOptions};
+use crate::sim::{push_roles, Lockstep, RunOptions};
 use crate::world::{EventKind, DT_US};
 
 /// Paths and impacts of a trial, for plots.
@@ -57,23 +55,8 @@ pub fn run_trial(
 ) -> TrialResult {
     let scn = file.resolve(seed);
     let mut ls = Lockstep::with_options(&scn, opts);
-    let name = |role: Role| {
-        scn.robots
-            .iter()
-            .find(|r| r.role == role)
-            .map(|r| format!("{}{}", r.team, r.id))
-    };
-    let pusher = name(Role::AttackerAssist).unwrap_or_default();
-    let passer = name(Role::AttackerMain);
-    let goal = match scn
-        .robots
-        .iter()
-        .find(|r| r.role == Role::AttackerAssist)
-        .map(|r| r.team)
-    {
-        Some(dynpush_proto::Team::B) => GoalSide::MinusY,
-        _ => GoalSide::PlusY,
-    };
+    let (pusher, passer, goal) = push_roles(&scn);
+    let pusher = pusher.unwrap_or_default();
     let mut tracker = OutcomeTracker::new(pusher.clone(), passer, goal);
     let mut rec = record.then(|| TrialRecord {
         robots: scn

@@ -114,6 +114,8 @@ pub struct Handshake {
     pub partner: Option<PartnerView>,
     /// Why the last abort happened.
     pub last_abort: Option<&'static str>,
+    /// When the last abort happened (team clock).
+    pub last_abort_us: Option<Micros>,
     pub aborts: u32,
 }
 
@@ -126,6 +128,7 @@ impl Handshake {
             entered_us: 0,
             partner: None,
             last_abort: None,
+            last_abort_us: None,
             aborts: 0,
         }
     }
@@ -140,6 +143,7 @@ impl Handshake {
     pub fn abort(&mut self, now: Micros, why: &'static str) {
         if self.state != PushState::Abort {
             self.last_abort = Some(why);
+            self.last_abort_us = Some(now);
             self.aborts += 1;
             self.set(now, PushState::Abort);
         }
@@ -165,6 +169,17 @@ impl Handshake {
             if self.state != PushState::GoToStart {
                 self.set(now, PushState::Ready);
             }
+        }
+    }
+
+    /// The partner's presence token went away (its process died or its link lease ran out):
+    /// an engaged play cannot finish, so it aborts now rather than at the silence timeout.
+    pub fn partner_vanished(&mut self, now: Micros) {
+        self.partner = None;
+        // A pusher already driving onto a passed ball finishes on its own sight of it.
+        if (self.state.engaged() || self.state == PushState::Ready) && self.state != PushState::Push
+        {
+            self.abort(now, "partner vanished");
         }
     }
 
@@ -221,6 +236,20 @@ mod tests {
     use super::*;
     use crate::rng::{SimRng, Stream};
     use proptest::prelude::*;
+
+    #[test]
+    fn a_vanished_partner_aborts_at_once_except_during_the_push() {
+        let mut a = Handshake::new(HandshakeParams::default());
+        a.set(0, PushState::WaitForPass);
+        a.partner_vanished(10);
+        assert_eq!(a.state, PushState::Abort);
+        assert_eq!(a.last_abort, Some("partner vanished"));
+        let mut b = Handshake::new(HandshakeParams::default());
+        b.set(0, PushState::Push);
+        b.partner_vanished(10);
+        assert_eq!(b.state, PushState::Push);
+        assert!(b.partner.is_none());
+    }
 
     #[test]
     fn both_ready_moves_both_on() {

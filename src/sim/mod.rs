@@ -2,9 +2,13 @@
 //! fast as the CPU allows.
 
 mod lockstep;
+mod match_tally;
 mod report;
 mod team_channel;
+mod watchdog;
 
 pub use lockstep::{brain_config, build_world, Lockstep, RunOptions};
+pub use match_tally::{push_roles, MatchTally, TallyReport};
 pub use report::{FinalBall, FinalRobot, FinalState, Report};
 pub use team_channel::{ChannelFaults, TeamChannel};
+pub use watchdog::{Watchdog, COMMAND_TIMEOUT_US};

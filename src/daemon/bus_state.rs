@@ -1,0 +1,85 @@
+//! The team-bus side of a robot: counters of what was sent, received, lost and refused, and the
+//! merged team worldmodel. Written by zenoh callbacks and the bus tasks, read by `status`.
+
+use dynpush::bus::{PeerStats, Rejects, SeqTracker};
+use dynpush::rt::Percentiles;
+use dynpush::team::TeamWorld;
+use serde::Serialize;
+
+#[derive(Debug)]
+pub struct BusState {
+    pub tracker: SeqTracker,
+    pub rejects: Rejects,
+    pub sensor_latency_ms: Percentiles,
+    pub sent: u64,
+    pub bytes_sent: u64,
+    pub injected_drops: u64,
+    /// Inputs the motion task's queue could not take (it fell behind).
+    pub input_overflow: u64,
+    pub peers_vanished: u64,
+    pub world: TeamWorld,
+    pub started: std::time::Instant,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BusReport {
+    pub sent: u64,
+    pub received: u64,
+    pub lost: u64,
+    pub loss_rate: f64,
+    pub rejected: u64,
+    pub rejected_by_kind: std::collections::BTreeMap<&'static str, u64>,
+    pub latency_p50_ms: f64,
+    pub latency_p99_ms: f64,
+    pub bytes_per_s: f64,
+    pub injected_drops: u64,
+    pub sensor_latency_p50_ms: f64,
+    pub sensor_latency_p99_ms: f64,
+    pub input_overflow: u64,
+    pub peers_vanished: u64,
+    pub peers: Vec<PeerStats>,
+}
+
+impl BusState {
+    pub fn new() -> Self {
+        BusState {
+            tracker: SeqTracker::default(),
+            rejects: Rejects::default(),
+            sensor_latency_ms: Percentiles::new(8192),
+            sent: 0,
+            bytes_sent: 0,
+            injected_drops: 0,
+            input_overflow: 0,
+            peers_vanished: 0,
+            world: TeamWorld::default(),
+            started: std::time::Instant::now(),
+        }
+    }
+
+    pub fn report(&self) -> BusReport {
+        let (received, lost) = self.tracker.totals();
+        let (p50, p99) = self.tracker.latency_all_ms();
+        let elapsed = self.started.elapsed().as_secs_f64().max(1e-3);
+        BusReport {
+            sent: self.sent,
+            received,
+            lost,
+            loss_rate: if received + lost == 0 {
+                0.0
+            } else {
+                lost as f64 / (received + lost) as f64
+            },
+            rejected: self.rejects.total(),
+            rejected_by_kind: self.rejects.by_kind().clone(),
+            latency_p50_ms: p50,
+            latency_p99_ms: p99,
+            bytes_per_s: self.bytes_sent as f64 / elapsed,
+            injected_drops: self.injected_drops,
+            sensor_latency_p50_ms: self.sensor_latency_ms.quantile(0.5),
+            sensor_latency_p99_ms: self.sensor_latency_ms.quantile(0.99),
+            input_overflow: self.input_overflow,
+            peers_vanished: self.peers_vanished,
+            peers: self.tracker.stats(),
+        }
+    }
+}

@@ -1,0 +1,331 @@
+//! The sim server (`dynpush sim` without `--headless`): the pure world stepped at 1 kHz in real
+//! time on its own thread, sensor frames published when they fall due (so the simulated camera
+//! latency is real latency on the bus), commands applied as they arrive, ground truth for
+//! viewers, and the 100 ms command watchdog.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use anyhow::Context;
+use dynpush::bus::Rejects;
+use dynpush::clock::{Clock, Micros};
+use dynpush::proto::robot_to_sim::RobotCommand;
+use dynpush::proto::{decode, encode, keys, Expect, RobotId, Team};
+use dynpush::rt::{LoopStats, Pacer, TeamClock};
+use dynpush::scenario::Scenario;
+use dynpush::sensors::{Delivery, SensorFrame, Sensors};
+use dynpush::sim::{build_world, MatchTally, TallyReport, Watchdog};
+use serde::Serialize;
+use serde_json::json;
+use tokio::sync::mpsc;
+use zenoh::qos::CongestionControl;
+
+use crate::daemon::{wrap, zerr};
+use crate::shell::{key_robot_id, shutdown_signal, ZenohArgs};
+
+pub struct ServerOptions {
+    pub scenario: Scenario,
+    /// Stop after this much simulated time (`None`: run until a signal).
+    pub duration_s: Option<f64>,
+    /// Stop this long after the push play's outcome is decided.
+    pub end_when_decided_s: Option<f64>,
+    pub world_hz: f64,
+    pub zenoh: ZenohArgs,
+}
+
+/// One thing for the publisher task to send.
+enum Out {
+    Vision(usize, Vec<u8>),
+    Odometry(usize, Vec<u8>),
+    World(Vec<u8>),
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
+struct RobotView {
+    name: String,
+    halted: bool,
+    halts: u32,
+    silence_ms: Option<f64>,
+    commands: u64,
+}
+
+#[derive(Debug, Clone, Default, Serialize)]
+struct SimStatus {
+    scenario: String,
+    sim_time_s: f64,
+    tally: Option<TallyReport>,
+    robots: Vec<RobotView>,
+    world_loop: LoopStats,
+}
+
+/// What the command callback writes and the sim thread reads each tick.
+struct Inbox {
+    watchdogs: Vec<Watchdog>,
+    commands: Vec<u64>,
+    rejects: Rejects,
+}
+
+pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
+    let scn = o.scenario;
+    let session = o.zenoh.open().await?;
+    let clock = TeamClock;
+    let members: Vec<(Team, RobotId)> = scn.robots.iter().map(|r| (r.team, r.id)).collect();
+    let inbox = Arc::new(Mutex::new(Inbox {
+        watchdogs: vec![Watchdog::default(); members.len()],
+        commands: vec![0; members.len()],
+        rejects: Rejects::default(),
+    }));
+    let cmd_sub = {
+        let (inbox, members) = (inbox.clone(), members.clone());
+        session
+            .declare_subscriber(format!("{}/sim/*/*/cmd", keys::PREFIX))
+            .callback(move |s| {
+                let key = s.key_expr().as_str();
+                let key_team = key.split('/').nth(2).and_then(Team::parse);
+                let key_id = key_robot_id(key);
+                let Ok(mut ib) = inbox.lock() else { return };
+                match decode::<RobotCommand>(&s.payload().to_bytes(), Expect { team: key_team }) {
+                    Ok(env) if key_id != Some(env.robot) => ib.rejects.count_kind("key_mismatch"),
+                    Ok(env) => match members.iter().position(|&m| m == (env.team, env.robot)) {
+                        Some(i) => {
+                            ib.watchdogs[i].command_arrived(env.body, clock.now_us());
+                            ib.commands[i] += 1;
+                        }
+                        None => ib.rejects.count_kind("unknown_robot"),
+                    },
+                    Err(e) => ib.rejects.count(&e),
+                }
+            })
+            .await
+            .map_err(zerr)?
+    };
+    let mut vision_pubs = Vec::new();
+    let mut odom_pubs = Vec::new();
+    for &(team, id) in &members {
+        for (list, key) in [
+            (&mut vision_pubs, keys::sim_vision(team, id)),
+            (&mut odom_pubs, keys::sim_odom(team, id)),
+        ] {
+            list.push(
+                session
+                    .declare_publisher(key)
+                    .congestion_control(CongestionControl::Drop)
+                    .express(true)
+                    .await
+                    .map_err(zerr)?,
+            );
+        }
+    }
+    let world_pub = session
+        .declare_publisher(keys::sim_world())
+        .congestion_control(CongestionControl::Drop)
+        .await
+        .map_err(zerr)?;
+    let (out_tx, mut out_rx) = mpsc::unbounded_channel::<Out>();
+    let publisher = tokio::spawn(async move {
+        while let Some(o) = out_rx.recv().await {
+            let _ = match o {
+                Out::Vision(i, b) => vision_pubs[i].put(b).await,
+                Out::Odometry(i, b) => odom_pubs[i].put(b).await,
+                Out::World(b) => world_pub.put(b).await,
+            };
+        }
+    });
+
+    let status = Arc::new(Mutex::new(SimStatus {
+        scenario: scn.name.clone(),
+        ..SimStatus::default()
+    }));
+    let queryable = session
+        .declare_queryable(format!("{}/sim/status", keys::PREFIX))
+        .await
+        .map_err(zerr)?;
+    let status_task = {
+        let (status, inbox) = (status.clone(), inbox.clone());
+        tokio::spawn(async move {
+            while let Ok(q) = queryable.recv_async().await {
+                let mut v =
+                    serde_json::to_value(&*status.lock().expect("status lock")).unwrap_or_default();
+                if let Ok(ib) = inbox.lock() {
+                    v["rejected"] = json!(ib.rejects.total());
+                    v["rejected_by_kind"] = json!(ib.rejects.by_kind());
+                }
+                let _ = q
+                    .reply(format!("{}/sim/status", keys::PREFIX), v.to_string())
+                    .await;
+            }
+        })
+    };
+
+    let stop = Arc::new(AtomicBool::new(false));
+    let world_thread = {
+        let (stop, inbox, status) = (stop.clone(), inbox.clone(), status.clone());
+        let members = members.clone();
+        let scn = scn.clone();
+        let (duration_s, end_when_decided_s, world_hz) =
+            (o.duration_s, o.end_when_decided_s, o.world_hz);
+        std::thread::Builder::new()
+            .name("world".into())
+            .spawn(move || {
+                world_loop(WorldLoop {
+                    scn,
+                    members,
+                    inbox,
+                    status,
+                    out: out_tx,
+                    stop,
+                    duration_s,
+                    end_when_decided_s,
+                    world_every: (1000.0 / world_hz.clamp(1.0, 1000.0)).round() as u64,
+                })
+            })
+            .context("starting the world thread")?
+    };
+    println!("dynpush sim: ready ({} robots)", members.len());
+    let done = {
+        let stop = stop.clone();
+        tokio::task::spawn_blocking(move || {
+            while !stop.load(Ordering::Relaxed) {
+                std::thread::sleep(Duration::from_millis(20));
+            }
+        })
+    };
+    tokio::select! {
+        _ = shutdown_signal() => {}
+        _ = done => {}
+    }
+    stop.store(true, Ordering::Relaxed);
+    let (tally, loop_stats, sim_time_s) = tokio::task::spawn_blocking(move || world_thread.join())
+        .await?
+        .map_err(|_| anyhow::anyhow!("the world thread panicked"))?;
+    status_task.abort();
+    publisher.abort();
+    drop(cmd_sub);
+    let _ = session.close().await;
+    let ib = inbox
+        .lock()
+        .map_err(|_| anyhow::anyhow!("inbox lock poisoned"))?;
+    Ok(json!({
+        "scenario": scn.name,
+        "sim_time_s": sim_time_s,
+        "goals": tally.goals,
+        "push_attempts": tally.push_attempts,
+        "push_successes": tally.push_successes,
+        "outcomes": tally.outcomes,
+        "world_loop": loop_stats,
+        "rejected": ib.rejects.total(),
+        "halts": ib.watchdogs.iter().map(|w| w.halts).collect::<Vec<_>>(),
+    }))
+}
+
+struct WorldLoop {
+    scn: Scenario,
+    members: Vec<(Team, RobotId)>,
+    inbox: Arc<Mutex<Inbox>>,
+    status: Arc<Mutex<SimStatus>>,
+    out: mpsc::UnboundedSender<Out>,
+    stop: Arc<AtomicBool>,
+    duration_s: Option<f64>,
+    end_when_decided_s: Option<f64>,
+    world_every: u64,
+}
+
+/// The world at 1 kHz. World time runs from the team clock's reading at start, so sensor stamps
+/// are team time, which every robot's brain also runs on.
+fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
+    let clock = TeamClock;
+    let mut world = build_world(&w.scn);
+    let mut sensors = Sensors::new(&w.scn.params, w.members.len(), w.scn.seed);
+    let mut in_flight: Vec<Delivery> = Vec::new();
+    let mut tally = MatchTally::new(&w.scn);
+    let mut seq = vec![0u32; w.members.len()];
+    let mut world_seq = 0u32;
+    let epoch: Micros = clock.now_us();
+    let end_us = w.duration_s.map(|s| (s * 1e6) as Micros);
+    let mut decided_at: Option<Micros> = None;
+    sensors.sample(&world, &mut in_flight);
+    let mut pacer = Pacer::new(Duration::from_millis(1));
+    while !w.stop.load(Ordering::Relaxed) {
+        pacer.wait();
+        let now_wall = clock.now_us();
+        let t = world.now_us();
+        if let Ok(mut ib) = w.inbox.lock() {
+            for (i, wd) in ib.watchdogs.iter_mut().enumerate() {
+                world.set_command(i, wd.command(now_wall));
+            }
+        }
+        let events = world.step();
+        tally.observe(&events);
+        sensors.sample(&world, &mut in_flight);
+        // Frames due now go out in delivery order, stamped in team time.
+        in_flight.sort_by_key(|d| d.deliver_at_us);
+        let due = in_flight.partition_point(|d| d.deliver_at_us <= t);
+        for d in in_flight.drain(..due) {
+            let (team, id) = w.members[d.robot];
+            // The envelope says when the frame left (for the bus latency); the frame itself
+            // when it was captured, in world time.
+            let stamp = clock.now_us();
+            let s = &mut seq[d.robot];
+            *s = s.wrapping_add(1);
+            let msg = match d.frame {
+                SensorFrame::Vision(mut f) => {
+                    f.capture_us += epoch;
+                    Out::Vision(d.robot, encode(&wrap(team, id, *s, stamp, f)))
+                }
+                SensorFrame::Odometry(mut f) => {
+                    f.stamp_us += epoch;
+                    Out::Odometry(d.robot, encode(&wrap(team, id, *s, stamp, f)))
+                }
+            };
+            let _ = w.out.send(msg);
+        }
+        let k = pacer.stats().ticks;
+        if k % w.world_every == 0 {
+            let mut snap = world.snapshot();
+            snap.t_us += epoch;
+            world_seq = world_seq.wrapping_add(1);
+            let _ = w.out.send(Out::World(encode(&wrap(
+                Team::A,
+                0,
+                world_seq,
+                epoch + t,
+                snap,
+            ))));
+        }
+        if k % 50 == 0 {
+            if let (Ok(mut st), Ok(ib)) = (w.status.try_lock(), w.inbox.try_lock()) {
+                st.sim_time_s = world.now_us() as f64 * 1e-6;
+                st.tally = Some(tally.report());
+                st.world_loop = pacer.stats();
+                st.robots = w
+                    .members
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (team, id))| RobotView {
+                        name: format!("{team}{id}"),
+                        halted: ib.watchdogs[i].halted,
+                        halts: ib.watchdogs[i].halts,
+                        silence_ms: ib.watchdogs[i]
+                            .silence_us(now_wall)
+                            .map(|s| s as f64 * 1e-3),
+                        commands: ib.commands[i],
+                    })
+                    .collect();
+            }
+        }
+        if tally.decided() && decided_at.is_none() {
+            decided_at = Some(world.now_us());
+        }
+        let after_decided = match (decided_at, w.end_when_decided_s) {
+            (Some(at), Some(s)) => world.now_us() >= at + (s * 1e6) as Micros,
+            _ => false,
+        };
+        if end_us.is_some_and(|e| world.now_us() >= e) || after_decided {
+            w.stop.store(true, Ordering::Relaxed);
+        }
+    }
+    let moving = world.ball.vel.norm() > 0.05 && world.ball.in_play;
+    tally.finish(moving);
+    (tally.report(), pacer.stats(), world.now_us() as f64 * 1e-6)
+}

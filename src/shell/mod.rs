@@ -1,0 +1,66 @@
+//! What every real-time shell (sim server, robot daemon) shares: opening a zenoh session from
+//! the command line's options, and waiting for SIGINT/SIGTERM.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use dynpush::bus::{zenoh_config, EndpointOverrides};
+
+#[derive(Args, Debug, Clone, Default)]
+pub struct ZenohArgs {
+    /// Zenoh config file (JSON5); default: the built-in loopback config
+    /// (deploy/zenoh/loopback.json5: 127.0.0.1 only, multicast scouting off).
+    #[arg(long, value_name = "CONFIG")]
+    pub zenoh: Option<PathBuf>,
+    /// Endpoint to listen on (replaces the config's list; repeatable), e.g. tcp/127.0.0.1:7447.
+    #[arg(long, value_name = "ENDPOINT")]
+    pub listen: Vec<String>,
+    /// Endpoint to connect to (replaces the config's list; repeatable).
+    #[arg(long, value_name = "ENDPOINT")]
+    pub connect: Vec<String>,
+}
+
+impl ZenohArgs {
+    pub async fn open(&self) -> anyhow::Result<zenoh::Session> {
+        let cfg = zenoh_config(
+            self.zenoh.as_deref(),
+            &EndpointOverrides {
+                listen: self.listen.clone(),
+                connect: self.connect.clone(),
+            },
+        )
+        .map_err(|e| crate::UsageError(e.to_string()))?;
+        zenoh::open(cfg)
+            .await
+            .map_err(|e| anyhow::anyhow!("{e}"))
+            .context("opening the zenoh session")
+    }
+}
+
+/// Resolves on SIGINT or SIGTERM.
+pub async fn shutdown_signal() {
+    use tokio::signal::unix::{signal, SignalKind};
+    let (Ok(mut int), Ok(mut term)) = (
+        signal(SignalKind::interrupt()),
+        signal(SignalKind::terminate()),
+    ) else {
+        // Without signal handlers a shell still stops on its duration or by SIGKILL.
+        std::future::pending::<()>().await;
+        return;
+    };
+    tokio::select! {
+        _ = int.recv() => {}
+        _ = term.recv() => {}
+    }
+}
+
+/// The robot id in a key `dynpush/team/{team}/{id}/...` or `dynpush/sim/{team}/{id}/...`.
+pub fn key_robot_id(key: &str) -> Option<u8> {
+    key.split('/').nth(3)?.parse().ok()
+}
+
+/// Milliseconds between a sender's team-clock stamp and now (never negative).
+pub fn age_ms(stamp_us: u64, now_us: u64) -> f64 {
+    now_us.saturating_sub(stamp_us) as f64 * 1e-3
+}

@@ -1,0 +1,146 @@
+//! Push attempts and successes over a whole match, from the world's events: every kick by the
+//! passer opens an attempt, judged by the lab's own `OutcomeTracker`, so a match and the lab
+//! count success the same way (the ball enters the goal after touching a push face).
+
+use serde::Serialize;
+
+use crate::brain::Role;
+use crate::field::GoalSide;
+use crate::lab::{Outcome, OutcomeTracker};
+use crate::scenario::Scenario;
+use crate::world::{Event, EventKind};
+
+/// Names ("A2") of the pusher and the passer, and the goal the pusher attacks.
+pub fn push_roles(scn: &Scenario) -> (Option<String>, Option<String>, GoalSide) {
+    let name = |role: Role| {
+        scn.robots
+            .iter()
+            .find(|r| r.role == role)
+            .map(|r| format!("{}{}", r.team, r.id))
+    };
+    let goal = match scn
+        .robots
+        .iter()
+        .find(|r| r.role == Role::AttackerAssist)
+        .map(|r| r.team)
+    {
+        Some(dynpush_proto::Team::B) => GoalSide::MinusY,
+        _ => GoalSide::PlusY,
+    };
+    (name(Role::AttackerAssist), name(Role::AttackerMain), goal)
+}
+
+#[derive(Debug, Clone)]
+pub struct MatchTally {
+    pusher: Option<String>,
+    passer: Option<String>,
+    goal: GoalSide,
+    current: Option<OutcomeTracker>,
+    pub attempts: u32,
+    pub successes: u32,
+    pub goals_a: u32,
+    pub goals_b: u32,
+    pub outcomes: Vec<Outcome>,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TallyReport {
+    pub goals: u32,
+    pub goals_a: u32,
+    pub goals_b: u32,
+    pub push_attempts: u32,
+    pub push_successes: u32,
+    pub outcomes: Vec<String>,
+}
+
+impl MatchTally {
+    pub fn new(scn: &Scenario) -> Self {
+        let (pusher, passer, goal) = push_roles(scn);
+        // A scenario without a passer sets the ball rolling itself: that is the one attempt.
+        let current = match (&pusher, &passer) {
+            (Some(p), None) => Some(OutcomeTracker::new(p.clone(), None, goal)),
+            _ => None,
+        };
+        MatchTally {
+            attempts: u32::from(current.is_some()),
+            pusher,
+            passer,
+            goal,
+            current,
+            successes: 0,
+            goals_a: 0,
+            goals_b: 0,
+            outcomes: Vec::new(),
+        }
+    }
+
+    pub fn observe(&mut self, events: &[Event]) {
+        for e in events {
+            if e.kind == EventKind::Goal {
+                match e.team {
+                    Some(dynpush_proto::Team::B) => self.goals_b += 1,
+                    _ => self.goals_a += 1,
+                }
+            }
+            let passer_kick = e.kind == EventKind::Kick
+                && self.passer.is_some()
+                && e.robot.as_deref() == self.passer.as_deref();
+            if passer_kick && self.current.is_none() {
+                if let Some(p) = &self.pusher {
+                    self.attempts += 1;
+                    self.current = Some(OutcomeTracker::new(
+                        p.clone(),
+                        self.passer.clone(),
+                        self.goal,
+                    ));
+                }
+            }
+            if let Some(t) = &mut self.current {
+                t.observe(std::slice::from_ref(e));
+                if let Some(o) = t.decided() {
+                    self.close(o);
+                }
+            }
+        }
+    }
+
+    fn close(&mut self, o: Outcome) {
+        if o == Outcome::Success {
+            self.successes += 1;
+        }
+        self.outcomes.push(o);
+        self.current = None;
+    }
+
+    /// True once every attempt begun has its verdict and at least one was made.
+    pub fn decided(&self) -> bool {
+        self.attempts > 0 && self.current.is_none()
+    }
+
+    /// Closes an open attempt at the end of the match.
+    pub fn finish(&mut self, ball_moving: bool) {
+        if let Some(t) = self.current.take() {
+            let o = t.finish(ball_moving);
+            self.current = Some(t);
+            self.close(o);
+        }
+    }
+
+    pub fn report(&self) -> TallyReport {
+        TallyReport {
+            goals: self.goals_a + self.goals_b,
+            goals_a: self.goals_a,
+            goals_b: self.goals_b,
+            push_attempts: self.attempts,
+            push_successes: self.successes,
+            outcomes: self
+                .outcomes
+                .iter()
+                .map(|o| match o {
+                    Outcome::Success => "success".to_string(),
+                    Outcome::Failure(c) => c.name().to_string(),
+                })
+                .collect(),
+        }
+    }
+}

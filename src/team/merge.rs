@@ -1,0 +1,218 @@
+//! Inverse-covariance fusion of ball estimates from several robots. Each estimate is first
+//! predicted to the common time with the constant-deceleration model of the ball filter (the
+//! ball slows along its velocity and stops); its position variance grows by the velocity
+//! variance over the gap. Covariances are isotropic here because the shares carry one σ each.
+
+use std::collections::BTreeMap;
+
+use dynpush_proto::team::TeamShare;
+use dynpush_proto::RobotId;
+use serde::Serialize;
+
+use crate::clock::Micros;
+use crate::fusion::BallEstimate;
+use crate::geom::Vec2;
+
+/// DESIGN §5: ball 2 s, teammate 2 s.
+pub const BALL_EXPIRE_US: Micros = 2_000_000;
+pub const MATE_EXPIRE_US: Micros = 2_000_000;
+
+/// The estimate at `now` under constant deceleration along the velocity.
+pub fn predict_ball(b: &BallEstimate, now: Micros) -> BallEstimate {
+    let dt = now.saturating_sub(b.t_us) as f64 * 1e-6;
+    let speed = b.vel.norm();
+    let (pos, vel) = if speed < 1e-9 || b.decel_mps2 <= 0.0 {
+        (b.pos + b.vel * dt, b.vel)
+    } else {
+        let t_stop = speed / b.decel_mps2;
+        let t = dt.min(t_stop);
+        let dir = b.vel * (1.0 / speed);
+        let s = speed * t - 0.5 * b.decel_mps2 * t * t;
+        (b.pos + dir * s, dir * (speed - b.decel_mps2 * t))
+    };
+    BallEstimate {
+        pos,
+        vel,
+        decel_mps2: b.decel_mps2,
+        pos_sigma_m: (b.pos_sigma_m.powi(2) + (b.vel_sigma_mps * dt).powi(2)).sqrt(),
+        vel_sigma_mps: b.vel_sigma_mps,
+        t_us: now.max(b.t_us),
+    }
+}
+
+/// Fuses estimates taken at any times into one at `now`; `None` when there is none.
+pub fn fuse_balls(estimates: &[BallEstimate], now: Micros) -> Option<BallEstimate> {
+    let predicted: Vec<BallEstimate> = estimates.iter().map(|b| predict_ball(b, now)).collect();
+    if predicted.is_empty() {
+        return None;
+    }
+    let (mut wp, mut wv) = (0.0, 0.0);
+    let (mut pos, mut vel) = (Vec2::default(), Vec2::default());
+    let mut decel = 0.0;
+    for b in &predicted {
+        let ip = 1.0 / b.pos_sigma_m.max(1e-4).powi(2);
+        let iv = 1.0 / b.vel_sigma_mps.max(1e-4).powi(2);
+        pos += b.pos * ip;
+        vel += b.vel * iv;
+        decel += b.decel_mps2 * iv;
+        wp += ip;
+        wv += iv;
+    }
+    Some(BallEstimate {
+        pos: pos * (1.0 / wp),
+        vel: vel * (1.0 / wv),
+        decel_mps2: decel / wv,
+        pos_sigma_m: (1.0 / wp).sqrt(),
+        vel_sigma_mps: (1.0 / wv).sqrt(),
+        t_us: now,
+    })
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct MateView {
+    pub id: RobotId,
+    pub role: String,
+    pub pose: [f64; 3],
+    pub vel: [f64; 2],
+    pub push_state: u8,
+    pub age_ms: f64,
+}
+
+/// What the team knows now.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TeamWorldView {
+    pub ball: Option<BallEstimate>,
+    /// How many robots' estimates went into `ball`.
+    pub ball_sources: usize,
+    pub mates: Vec<MateView>,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct TeamWorld {
+    /// Latest share per teammate, by sender stamp, and when it arrived (receiver clock).
+    mates: BTreeMap<RobotId, (TeamShare, Micros)>,
+}
+
+impl TeamWorld {
+    /// Keeps the newest share by the sender's stamp (late frames can overtake).
+    pub fn hear(&mut self, id: RobotId, share: &TeamShare, now: Micros) {
+        match self.mates.get(&id) {
+            Some((old, _)) if old.t_us > share.t_us => {}
+            _ => {
+                self.mates.insert(id, (share.clone(), now));
+            }
+        }
+    }
+
+    pub fn forget(&mut self, id: RobotId) {
+        self.mates.remove(&id);
+    }
+
+    pub fn view(&self, own_ball: Option<BallEstimate>, now: Micros) -> TeamWorldView {
+        let fresh = |t: Micros, limit: Micros| now.saturating_sub(t) <= limit;
+        let mut balls: Vec<BallEstimate> = own_ball
+            .into_iter()
+            .filter(|b| fresh(b.t_us, BALL_EXPIRE_US))
+            .collect();
+        let mut mates = Vec::new();
+        for (id, (s, heard)) in &self.mates {
+            if !fresh(*heard, MATE_EXPIRE_US) {
+                continue;
+            }
+            if let Some(b) = &s.ball {
+                // A held ball is known to its holder far better than its σ says to others.
+                if fresh(s.t_us, BALL_EXPIRE_US) {
+                    balls.push(BallEstimate {
+                        pos: Vec2::new(b.pos[0], b.pos[1]),
+                        vel: Vec2::new(b.vel[0], b.vel[1]),
+                        decel_mps2: b.decel_mps2,
+                        pos_sigma_m: b.pos_sigma_m,
+                        vel_sigma_mps: b.vel_sigma_mps,
+                        t_us: s.t_us,
+                    });
+                }
+            }
+            let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
+            mates.push(MateView {
+                id: *id,
+                role: format!("{:?}", s.role),
+                pose: [
+                    s.pose[0] + s.vel[0] * dt,
+                    s.pose[1] + s.vel[1] * dt,
+                    s.pose[2],
+                ],
+                vel: s.vel,
+                push_state: s.push.state,
+                age_ms: now.saturating_sub(*heard) as f64 * 1e-3,
+            });
+        }
+        TeamWorldView {
+            ball_sources: balls.len(),
+            ball: fuse_balls(&balls, now),
+            mates,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn est(x: f64, vx: f64, sigma: f64, t_us: Micros) -> BallEstimate {
+        BallEstimate {
+            pos: Vec2::new(x, 0.0),
+            vel: Vec2::new(vx, 0.0),
+            decel_mps2: 0.5,
+            pos_sigma_m: sigma,
+            vel_sigma_mps: 0.1,
+            t_us,
+        }
+    }
+
+    #[test]
+    fn prediction_slows_the_ball_and_stops_it() {
+        // 2 m/s at 0.5 m/s² stops after 4 s and 4 m.
+        let p = predict_ball(&est(0.0, 2.0, 0.05, 0), 1_000_000);
+        assert!((p.pos.x - 1.75).abs() < 1e-9);
+        assert!((p.vel.x - 1.5).abs() < 1e-9);
+        let p = predict_ball(&est(0.0, 2.0, 0.05, 0), 10_000_000);
+        assert!((p.pos.x - 4.0).abs() < 1e-9);
+        assert!(p.vel.x.abs() < 1e-9);
+        assert!(p.pos_sigma_m > 0.05);
+    }
+
+    #[test]
+    fn inverse_covariance_weights_the_sharper_estimate() {
+        // σ 0.1 and 0.2: weights 4:1, fused σ = sqrt(1/(100+25)).
+        let f = fuse_balls(&[est(0.0, 0.0, 0.1, 0), est(1.0, 0.0, 0.2, 0)], 0).unwrap();
+        assert!((f.pos.x - 0.2).abs() < 1e-9, "{}", f.pos.x);
+        assert!((f.pos_sigma_m - (1.0f64 / 125.0).sqrt()).abs() < 1e-12);
+        assert!(fuse_balls(&[], 0).is_none());
+    }
+
+    #[test]
+    fn stale_mates_and_balls_expire() {
+        let share = TeamShare {
+            t_us: 0,
+            pose: [1.0, 2.0, 0.0],
+            vel: [0.0, 0.0],
+            ball: None,
+            role: dynpush_proto::team::RoleTag::Other,
+            push: dynpush_proto::team::PushShare {
+                state: 0,
+                attempt: 0,
+                intercept: None,
+                arrival_speed_mps: 0.0,
+                push_target: [0.0, 9.0],
+                kick: None,
+            },
+        };
+        let mut w = TeamWorld::default();
+        w.hear(3, &share, 0);
+        assert_eq!(w.view(None, 1_000_000).mates.len(), 1);
+        assert_eq!(w.view(None, MATE_EXPIRE_US + 1).mates.len(), 0);
+        let own = est(0.0, 0.0, 0.1, 0);
+        assert_eq!(w.view(Some(own), 1_000).ball_sources, 1);
+        assert_eq!(w.view(Some(own), BALL_EXPIRE_US + 1).ball_sources, 0);
+    }
+}

@@ -1,0 +1,425 @@
+//! The real processes on a real (private) network: the sim server, robot daemons and `dynpush
+//! match`, each test inside its own network namespace so nothing can leave the machine.
+
+mod common;
+
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use common::{bin, in_private_netns, pid_alive, scenario};
+use dynpush::bus::{zenoh_config, EndpointOverrides};
+use dynpush::clock::Clock;
+use dynpush::proto::team::TeamShare;
+use dynpush::proto::{encode, Envelope, Team, PROTOCOL_VERSION};
+use dynpush::rt::TeamClock;
+use serde_json::Value;
+
+/// A child process that is always stopped: SIGTERM, then SIGKILL, then reaped.
+struct Kid {
+    child: Child,
+}
+
+impl Kid {
+    fn pid(&self) -> u32 {
+        self.child.id()
+    }
+}
+
+fn send_signal(pid: u32, sig: &str) {
+    let _ = Command::new("kill").args([sig, &pid.to_string()]).status();
+}
+
+impl Drop for Kid {
+    fn drop(&mut self) {
+        if matches!(self.child.try_wait(), Ok(None)) {
+            send_signal(self.pid(), "-TERM");
+            let until = Instant::now() + Duration::from_secs(5);
+            while Instant::now() < until && matches!(self.child.try_wait(), Ok(None)) {
+                std::thread::sleep(Duration::from_millis(10));
+            }
+            let _ = self.child.kill();
+        }
+        let _ = self.child.wait();
+    }
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+/// The sim server, returned once it says it is ready.
+fn start_sim(port: u16, scn: &str) -> Kid {
+    let mut child = bin()
+        .args(["sim", "--forever", "--scenario"])
+        .arg(scenario(scn))
+        .args(["--listen", &format!("tcp/127.0.0.1:{port}")])
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("start sim");
+    let out = child.stdout.take().unwrap();
+    let (tx, rx) = mpsc::channel();
+    std::thread::spawn(move || {
+        for line in BufReader::new(out).lines().map_while(Result::ok) {
+            if line.contains("ready") {
+                let _ = tx.send(());
+            }
+        }
+    });
+    let kid = Kid { child };
+    rx.recv_timeout(Duration::from_secs(30))
+        .expect("the sim server came up");
+    kid
+}
+
+fn start_robot(port: u16, scn: &str, id: u8) -> Kid {
+    let child = bin()
+        .args([
+            "robot",
+            "--team",
+            "A",
+            "--id",
+            &id.to_string(),
+            "--scenario",
+        ])
+        .arg(scenario(scn))
+        .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
+        .stdout(Stdio::null())
+        .spawn()
+        .expect("start robot");
+    Kid { child }
+}
+
+struct Probe {
+    rt: tokio::runtime::Runtime,
+    session: zenoh::Session,
+}
+
+impl Probe {
+    fn connect(port: u16) -> Probe {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()
+            .unwrap();
+        let cfg = zenoh_config(
+            None,
+            &EndpointOverrides {
+                listen: vec!["tcp/127.0.0.1:0".into()],
+                connect: vec![format!("tcp/127.0.0.1:{port}")],
+            },
+        )
+        .unwrap();
+        let session = rt
+            .block_on(async { zenoh::open(cfg).await })
+            .expect("open zenoh");
+        Probe { rt, session }
+    }
+
+    /// The JSON a `status` queryable answers, or `None` when nobody answered.
+    fn status(&self, key: &str) -> Option<Value> {
+        self.rt.block_on(async {
+            let replies = self
+                .session
+                .get(key)
+                .timeout(Duration::from_millis(500))
+                .await
+                .ok()?;
+            while let Ok(reply) = replies.recv_async().await {
+                if let Ok(sample) = reply.result() {
+                    let bytes = sample.payload().to_bytes();
+                    return serde_json::from_slice(&bytes).ok();
+                }
+            }
+            None
+        })
+    }
+
+    /// Polls `key` until `pred` holds, for at most `within`.
+    fn wait_for(&self, key: &str, within: Duration, pred: impl Fn(&Value) -> bool) -> Value {
+        let until = Instant::now() + within;
+        let mut last = Value::Null;
+        while Instant::now() < until {
+            if let Some(v) = self.status(key) {
+                if pred(&v) {
+                    return v;
+                }
+                last = v;
+            }
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        panic!("{key}: condition not met within {within:?}; last status {last}");
+    }
+
+    fn put(&self, key: &str, bytes: Vec<u8>) {
+        self.rt
+            .block_on(async { self.session.put(key, bytes).await })
+            .expect("zenoh put");
+    }
+}
+
+#[test]
+fn a_two_robot_match_scores_and_leaves_no_child_behind() {
+    if !in_private_netns("a_two_robot_match_scores_and_leaves_no_child_behind") {
+        return;
+    }
+    let out = bin()
+        .args(["match", "--port", "0", "--json", "--scenario"])
+        .arg(scenario("push-no-obstacles.toml"))
+        .output()
+        .expect("run dynpush match");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    assert!(v["goals"].as_u64().unwrap() >= 1, "{v}");
+    assert!(v["push_successes"].as_u64().unwrap() >= 1, "{v}");
+    let robots = v["robots"].as_array().unwrap();
+    assert_eq!(robots.len(), 2);
+    for r in robots {
+        assert!(r["motion"]["ticks"].as_u64().unwrap() > 1000, "{r}");
+        assert!(r["bus"]["sent"].as_u64().unwrap() > 10, "{r}");
+        assert!(r["bus"]["received"].as_u64().unwrap() > 10, "{r}");
+        assert_eq!(r["bus"]["rejected"].as_u64(), Some(0), "{r}");
+    }
+    for c in v["children"].as_array().unwrap() {
+        let pid = c["pid"].as_u64().unwrap() as u32;
+        assert!(!pid_alive(pid), "child {c} still there");
+    }
+}
+
+#[test]
+fn ctrl_c_on_match_stops_every_child() {
+    if !in_private_netns("ctrl_c_on_match_stops_every_child") {
+        return;
+    }
+    let mut child = bin()
+        .args(["match", "--port", "0", "--json", "--scenario"])
+        .arg(scenario("push-no-obstacles.toml"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start match");
+    let err = child.stderr.take().unwrap();
+    let (tx, rx) = mpsc::channel::<String>();
+    std::thread::spawn(move || {
+        for line in BufReader::new(err).lines().map_while(Result::ok) {
+            let _ = tx.send(line);
+        }
+    });
+    let mut pids = Vec::new();
+    let mut up = 0;
+    let until = Instant::now() + Duration::from_secs(30);
+    while up < 2 && Instant::now() < until {
+        let Ok(line) = rx.recv_timeout(Duration::from_secs(1)) else {
+            continue;
+        };
+        if let Some(p) = line.split(" pid ").nth(1) {
+            pids.push(p.trim().parse::<u32>().unwrap());
+        }
+        if line.contains(": up (") {
+            up += 1;
+        }
+    }
+    assert_eq!(up, 2, "both robots came up");
+    assert_eq!(pids.len(), 3, "sim and two robots started: {pids:?}");
+    send_signal(child.id(), "-INT");
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130));
+    for pid in pids {
+        assert!(!pid_alive(pid), "child {pid} outlived the match");
+    }
+}
+
+#[test]
+fn killing_the_pusher_aborts_the_passer_and_the_sim_halts_it() {
+    if !in_private_netns("killing_the_pusher_aborts_the_passer_and_the_sim_halts_it") {
+        return;
+    }
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let _passer = start_robot(port, scn, 1);
+    let mut pusher = start_robot(port, scn, 2);
+    let probe = Probe::connect(port);
+    // Wait until the play is engaged: both robots agreed and drive to their positions.
+    probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(20), |v| {
+        matches!(
+            v["push_state"].as_str(),
+            Some("drive_to_position" | "wait_for_pass")
+        )
+    });
+    let killed_us = TeamClock.now_us();
+    send_signal(pusher.pid(), "-KILL");
+    let _ = pusher.child.wait();
+    let v = probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(3), |v| {
+        v["last_abort"] == "partner vanished"
+    });
+    let abort_us = v["last_abort_us"].as_u64().unwrap();
+    let after_ms = abort_us.saturating_sub(killed_us) as f64 * 1e-3;
+    println!("passer aborted {after_ms:.1} ms after the pusher was killed");
+    assert!(
+        after_ms <= 300.0,
+        "the passer aborted {after_ms:.0} ms after the kill"
+    );
+    let sim = probe.wait_for("dynpush/sim/status", Duration::from_secs(2), |v| {
+        v["robots"][1]["halted"] == true
+    });
+    assert!(
+        sim["robots"][1]["silence_ms"].as_f64().unwrap() >= 100.0,
+        "{sim}"
+    );
+    assert_eq!(
+        sim["robots"][0]["halted"], false,
+        "the passer still drives: {sim}"
+    );
+}
+
+fn share_frame(team: Team, robot: u8, version: u16) -> Vec<u8> {
+    let share = TeamShare {
+        t_us: 0,
+        pose: [0.0; 3],
+        vel: [0.0; 2],
+        ball: None,
+        role: dynpush::proto::team::RoleTag::Other,
+        push: dynpush::proto::team::PushShare {
+            state: 0,
+            attempt: 0,
+            intercept: None,
+            arrival_speed_mps: 0.0,
+            push_target: [0.0, 9.0],
+            kick: None,
+        },
+    };
+    let mut bytes = encode(&Envelope {
+        version: PROTOCOL_VERSION,
+        team,
+        robot,
+        seq: 0,
+        stamp_us: 0,
+        body: share,
+    });
+    bytes[..2].copy_from_slice(&version.to_le_bytes());
+    bytes
+}
+
+#[test]
+fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
+    if !in_private_netns("bad_frames_on_the_team_keys_are_rejected_and_counted") {
+        return;
+    }
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let robot = start_robot(port, scn, 1);
+    let probe = Probe::connect(port);
+    let key = "dynpush/team/A/1/status";
+    let before = probe.wait_for(key, Duration::from_secs(20), |v| {
+        v["motion"]["ticks"].as_u64() > Some(0)
+    });
+    let mut trailing = share_frame(Team::A, 7, PROTOCOL_VERSION);
+    trailing.push(0);
+    let frames: Vec<(&str, Vec<u8>)> = vec![
+        (
+            "dynpush/team/A/7/share",
+            b"garbage, not bincode at all".to_vec(),
+        ),
+        ("dynpush/team/A/7/share", vec![1]),
+        (
+            "dynpush/team/A/7/share",
+            share_frame(Team::B, 7, PROTOCOL_VERSION),
+        ),
+        (
+            "dynpush/team/A/7/share",
+            share_frame(Team::A, 7, PROTOCOL_VERSION + 1),
+        ),
+        ("dynpush/team/A/7/share", vec![0x5a; 20 * 1024]),
+        ("dynpush/team/A/7/share", trailing),
+        (
+            "dynpush/team/A/8/share",
+            share_frame(Team::A, 7, PROTOCOL_VERSION),
+        ),
+        ("dynpush/sim/A/1/vision", b"\x01\x00not a frame".to_vec()),
+        ("dynpush/sim/A/1/cmd", b"junk".to_vec()),
+    ];
+    for (k, f) in frames {
+        probe.put(k, f);
+    }
+    let v = probe.wait_for(key, Duration::from_secs(5), |v| {
+        v["bus"]["rejected"].as_u64() >= Some(8)
+    });
+    let kinds = &v["bus"]["rejected_by_kind"];
+    for kind in [
+        "malformed",
+        "truncated",
+        "wrong_team",
+        "wrong_version",
+        "oversize",
+        "trailing_bytes",
+        "key_mismatch",
+    ] {
+        assert!(
+            kinds[kind].as_u64() >= Some(1),
+            "{kind} not counted: {kinds}"
+        );
+    }
+    // Still running: the motion loop went on, and nothing bad reached the team worldmodel.
+    assert_eq!(v["bus"]["received"].as_u64(), Some(0), "{v}");
+    let ticks = v["motion"]["ticks"]
+        .as_u64()
+        .max(before["motion"]["ticks"].as_u64());
+    probe.wait_for(key, Duration::from_secs(3), |v| {
+        v["motion"]["ticks"].as_u64() > ticks
+    });
+    assert!(pid_alive(robot.pid()));
+    probe.wait_for("dynpush/sim/status", Duration::from_secs(3), |v| {
+        v["rejected"].as_u64() >= Some(1)
+    });
+}
+
+#[test]
+fn at_30_percent_loss_the_play_is_decided_and_the_loss_is_seen() {
+    if !in_private_netns("at_30_percent_loss_the_play_is_decided_and_the_loss_is_seen") {
+        return;
+    }
+    let out = bin()
+        .args([
+            "match",
+            "--port",
+            "0",
+            "--json",
+            "--loss",
+            "0.3",
+            "--scenario",
+        ])
+        .arg(scenario("push-no-obstacles.toml"))
+        .output()
+        .expect("run dynpush match");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    let attempts = v["push_attempts"].as_u64().unwrap();
+    assert!(attempts >= 1, "{v}");
+    assert_eq!(
+        v["outcomes"].as_array().unwrap().len() as u64,
+        attempts,
+        "{v}"
+    );
+    for r in v["robots"].as_array().unwrap() {
+        let bus = &r["bus"];
+        let rate = bus["loss_rate"].as_f64().unwrap();
+        assert!(bus["lost"].as_u64().unwrap() > 0, "{r}");
+        assert!(
+            (0.1..0.5).contains(&rate),
+            "loss rate {rate} seen by {}",
+            r["name"]
+        );
+    }
+}
