@@ -51,6 +51,10 @@ pub struct MatchArgs {
     /// `zenoh --connect tcp/127.0.0.1:PORT ...`.
     #[arg(long, default_value_t = 7447)]
     port: u16,
+    /// Run the sim's world thread and every robot's motion thread under SCHED_FIFO at this
+    /// priority (1..=99; needs root or CAP_SYS_NICE). The bare reference loop stays SCHED_OTHER.
+    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+    rt_priority: Option<i32>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -193,6 +197,11 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
     if !a.full {
         sim_args.extend(["--end-when-decided".into(), "1.0".into()]);
     }
+    let rt_args: Vec<String> = a
+        .rt_priority
+        .map(|p| vec!["--rt-priority".to_string(), p.to_string()])
+        .unwrap_or_default();
+    sim_args.extend(rt_args.iter().cloned());
     let (ready_tx, ready_rx) = mpsc::channel();
     let mut sim = spawn("sim", &sim_args, Some(ready_tx))?;
     let mut robots: Vec<Proc> = Vec::new();
@@ -202,7 +211,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             eprintln!("dynpush match: sim up on {endpoint}");
             for r in &scn.robots {
                 let name = format!("{}{}", r.team, r.id);
-                let args: Vec<String> = vec![
+                let mut args: Vec<String> = vec![
                     "robot".into(),
                     "--team".into(),
                     r.team.to_string(),
@@ -225,6 +234,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
                     "--listen".into(),
                     "tcp/127.0.0.1:0".into(),
                 ];
+                args.extend(rt_args.iter().cloned());
                 match spawn(&name, &args, None) {
                     Ok(p) => robots.push(p),
                     Err(e) => {
@@ -297,6 +307,13 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             })
         })
         .collect();
+    let children: Vec<Value> = std::iter::once(&mut sim)
+        .chain(robots.iter_mut())
+        .map(|p| {
+            let exit = p.child.try_wait().ok().flatten().and_then(|s| s.code());
+            json!({"name": p.name, "pid": p.child.id(), "exit": exit})
+        })
+        .collect();
     let machine = {
         let (cpu, cores, os) = crate::cmd_bench::machine();
         json!({"cpu": cpu, "cores": cores, "os": os})
@@ -307,6 +324,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         "planner": a.planner.name(),
         "loss": a.loss,
         "delay_ms": a.delay_ms,
+        "rt_priority": a.rt_priority,
         "zenoh": endpoint,
         "goals": sim_summary["goals"],
         "push_attempts": sim_summary["push_attempts"],
@@ -316,9 +334,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         "wall_time_s": started.elapsed().as_secs_f64(),
         "interrupted": interrupted,
         "robots": robot_reports,
-        "children": std::iter::once(&sim).chain(robots.iter())
-            .map(|p| json!({"name": p.name, "pid": p.child.id()}))
-            .collect::<Vec<_>>(),
+        "children": children,
         "bare_loop": bare,
         "sim": {
             "world_loop": sim_summary["world_loop"],

@@ -34,6 +34,7 @@ fn real_time(a: SimArgs, scn: Scenario) -> anyhow::Result<ExitCode> {
         duration_s,
         end_when_decided_s: a.end_when_decided,
         world_hz: a.world_hz,
+        rt_priority: a.rt_priority,
         zenoh: a.zenoh,
     }))?;
     if a.json {
@@ -80,6 +81,9 @@ pub struct SimArgs {
     /// Real time: ground-truth rate on dynpush/sim/world, Hz.
     #[arg(long, default_value_t = 50.0)]
     world_hz: f64,
+    /// Real time: run the world thread under SCHED_FIFO at this priority (1..=99).
+    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+    rt_priority: Option<i32>,
     #[command(flatten)]
     zenoh: ZenohArgs,
 }

@@ -189,6 +189,8 @@ fn a_two_robot_match_scores_and_leaves_no_child_behind() {
     for c in v["children"].as_array().unwrap() {
         let pid = c["pid"].as_u64().unwrap() as u32;
         assert!(!pid_alive(pid), "child {c} still there");
+        // Each shut down cleanly on SIGTERM (robots: halt, undeclare, exit 0) or finished.
+        assert_eq!(c["exit"].as_i64(), Some(0), "child {c}");
     }
 }
 
@@ -422,4 +424,121 @@ fn at_30_percent_loss_the_play_is_decided_and_the_loss_is_seen() {
             r["name"]
         );
     }
+}
+
+/// zenoh-cli (PyPI), the stock tool a team would use: `ZENOH_CLI` names its `zenoh` script, else
+/// `zenoh` on PATH. CI installs it into a venv and sets `DYNPUSH_REQUIRE_ZENOH_CLI=1`, so there
+/// a missing tool fails the test instead of skipping it.
+fn zenoh_cli() -> Option<std::path::PathBuf> {
+    let candidate = std::env::var_os("ZENOH_CLI")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| "zenoh".into());
+    let works = Command::new(&candidate)
+        .arg("--help")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if works {
+        return Some(candidate);
+    }
+    assert!(
+        std::env::var_os("DYNPUSH_REQUIRE_ZENOH_CLI").is_none(),
+        "zenoh-cli is required here but {} does not run",
+        candidate.display()
+    );
+    None
+}
+
+fn zenoh_cli_run(cli: &std::path::Path, port: u16, args: &[&str]) -> String {
+    let out = Command::new(cli)
+        .args([
+            "--mode",
+            "client",
+            "--connect",
+            &format!("tcp/127.0.0.1:{port}"),
+        ])
+        .args(["--cfg", "scouting/multicast/enabled:false"])
+        .args(args)
+        .output()
+        .expect("run zenoh-cli");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+#[test]
+fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
+    if !in_private_netns("zenoh_cli_lists_the_live_robots_and_reads_their_status") {
+        return;
+    }
+    let Some(cli) = zenoh_cli() else {
+        println!("zenoh-cli not installed: skipped (CI installs it)");
+        return;
+    };
+    let port = free_port();
+    let mut m = bin()
+        .args([
+            "match",
+            "--full",
+            "--duration",
+            "60",
+            "--port",
+            &port.to_string(),
+        ])
+        .arg("--scenario")
+        .arg(scenario("push-no-obstacles.toml"))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start match");
+    let err = m.stderr.take().unwrap();
+    let (tx, rx) = mpsc::channel::<()>();
+    std::thread::spawn(move || {
+        for line in BufReader::new(err).lines().map_while(Result::ok) {
+            if line.contains(": up (") {
+                let _ = tx.send(());
+            }
+        }
+    });
+    let kid = Kid { child: m };
+    for _ in 0..2 {
+        rx.recv_timeout(Duration::from_secs(30)).expect("robots up");
+    }
+    // Liveliness: both robots' tokens (the status queryables can take a moment to propagate).
+    let until = Instant::now() + Duration::from_secs(10);
+    let mut listed = String::new();
+    while Instant::now() < until {
+        listed = zenoh_cli_run(
+            &cli,
+            port,
+            &["liveliness", "get", "-k", "dynpush/**", "-t", "1"],
+        );
+        if listed.contains("dynpush/team/A/1/alive") && listed.contains("dynpush/team/A/2/alive") {
+            break;
+        }
+    }
+    assert!(listed.contains("dynpush/team/A/1/alive"), "{listed}");
+    assert!(listed.contains("dynpush/team/A/2/alive"), "{listed}");
+    let got = zenoh_cli_run(
+        &cli,
+        port,
+        &[
+            "get",
+            "-s",
+            "dynpush/team/A/2/status",
+            "--decoder",
+            "json",
+            "--line",
+            "{value}",
+        ],
+    );
+    let v: Value = serde_json::from_str(got.lines().next().unwrap_or("")).expect("status JSON");
+    assert_eq!(v["name"], "A2", "{v}");
+    assert_eq!(v["role"], "attacker_assist", "{v}");
+    assert!(v["motion"]["ticks"].as_u64() > Some(0), "{v}");
+    drop(kid);
 }

@@ -4,7 +4,7 @@
 
 mod bus_state;
 mod config;
-mod motion_task;
+pub mod motion_task;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -64,6 +64,10 @@ pub struct RobotArgs {
     /// Delay outgoing team messages by this many ms.
     #[arg(long)]
     delay_ms: Option<u64>,
+    /// Run the motion thread under SCHED_FIFO at this priority (1..=99; needs root or
+    /// CAP_SYS_NICE), as on a real robot. Default: the normal scheduler.
+    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+    rt_priority: Option<i32>,
     /// Stop by itself after this many seconds (default: run until SIGINT/SIGTERM).
     #[arg(long)]
     duration: Option<f64>,
@@ -151,6 +155,7 @@ pub fn run(a: RobotArgs) -> anyhow::Result<ExitCode> {
         brain,
         faults,
         duration_s: a.duration,
+        rt_priority: a.rt_priority,
         zenoh: zenoh_args,
     }))
 }
@@ -163,6 +168,7 @@ struct Daemon {
     brain: Brain,
     faults: Faults,
     duration_s: Option<f64>,
+    rt_priority: Option<i32>,
     zenoh: ZenohArgs,
 }
 
@@ -311,6 +317,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             cmd: cmd_tx,
             share: share_tx,
             snapshot: snapshot.clone(),
+            rt_priority: d.rt_priority,
         },
     )
     .context("starting the motion thread")?;
@@ -397,6 +404,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
                 "team": team.as_str(),
                 "id": id,
                 "role": role_name,
+                "rt_priority": d.rt_priority,
                 "push_state": snap.push_state,
                 "last_abort": snap.last_abort,
                 "last_abort_us": snap.last_abort_us,

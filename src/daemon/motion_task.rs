@@ -16,7 +16,7 @@ use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::sim_to_robot::{OdometryFrame, VisionFrame};
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::RobotId;
-use dynpush::rt::{LoopStats, Pacer, TeamClock};
+use dynpush::rt::{set_realtime_priority, LoopStats, Pacer, TeamClock};
 use tokio::sync::{mpsc, watch};
 
 pub enum MotionInput {
@@ -47,10 +47,13 @@ pub struct MotionWiring {
     pub cmd: watch::Sender<RobotCommand>,
     pub share: mpsc::UnboundedSender<TeamShare>,
     pub snapshot: Arc<Mutex<MotionSnapshot>>,
+    /// SCHED_FIFO priority for the motion thread (`None`: the default scheduler).
+    pub rt_priority: Option<i32>,
 }
 
 /// Ticks between snapshot updates (20 Hz): enough for a person, cheap for the loop.
 const SNAPSHOT_EVERY: u64 = 50;
+const STATS_EVERY: u64 = 500;
 
 pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
     let stop = Arc::new(AtomicBool::new(false));
@@ -59,6 +62,12 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
         .name("motion".into())
         .spawn(move || {
             tighten_timer_slack();
+            if let Some(p) = w.rt_priority {
+                match set_realtime_priority(p) {
+                    Ok(()) => tracing::info!(priority = p, "motion thread runs SCHED_FIFO"),
+                    Err(e) => tracing::warn!(priority = p, "motion thread stays SCHED_OTHER: {e}"),
+                }
+            }
             let clock = TeamClock;
             let mut pacer = Pacer::new(Duration::from_millis(1));
             let (mut vision, mut odometry, mut team) = (Vec::new(), Vec::new(), Vec::new());
@@ -93,20 +102,26 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                     // The receiver is gone only during shutdown.
                     let _ = w.share.send(s);
                 }
-                if pacer.stats().ticks % SNAPSHOT_EVERY == 0 {
+                if pacer.ticks() % SNAPSHOT_EVERY == 0 {
                     if let Ok(mut snap) = w.snapshot.try_lock() {
                         let hs = brain
                             .passer
                             .as_ref()
                             .map(|p| &p.hs)
                             .or(brain.pusher.as_ref().map(|p| &p.hs));
+                        // The loop's percentiles sort their samples: twice a second is plenty.
+                        let loop_stats = if pacer.ticks() % STATS_EVERY == 0 {
+                            pacer.stats()
+                        } else {
+                            snap.loop_stats
+                        };
                         *snap = MotionSnapshot {
                             brain: Some(brain.status(now)),
                             own_ball: brain.ball(now),
                             last_abort: hs.and_then(|h| h.last_abort),
                             last_abort_us: hs.and_then(|h| h.last_abort_us),
                             push_state: hs.map(|h| h.state.name()),
-                            loop_stats: pacer.stats(),
+                            loop_stats,
                         };
                     }
                 }
@@ -118,7 +133,7 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
 
 /// Linux lets a thread ask for 1 ns of timer slack instead of the default 50 µs: the kernel then
 /// does not defer our wake-ups to batch them with others'.
-fn tighten_timer_slack() {
+pub fn tighten_timer_slack() {
     #[cfg(target_os = "linux")]
     // SAFETY: PR_SET_TIMERSLACK takes an integer and only affects the calling thread.
     unsafe {

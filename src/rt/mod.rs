@@ -8,6 +8,32 @@ mod percentiles;
 pub use pacer::{bare_sleep_loop, LoopStats, Pacer};
 pub use percentiles::Percentiles;
 
+/// Asks the kernel to run the calling thread under SCHED_FIFO at `priority` (1..=99), as real
+/// robots run their motion loops. Needs root or CAP_SYS_NICE; returns the OS error otherwise.
+pub fn set_realtime_priority(priority: i32) -> std::io::Result<()> {
+    #[cfg(target_os = "linux")]
+    {
+        let param = libc::sched_param {
+            sched_priority: priority,
+        };
+        // SAFETY: plain syscall on the calling thread with a valid parameter block.
+        let rc =
+            unsafe { libc::pthread_setschedparam(libc::pthread_self(), libc::SCHED_FIFO, &param) };
+        if rc != 0 {
+            return Err(std::io::Error::from_raw_os_error(rc));
+        }
+        Ok(())
+    }
+    #[cfg(not(target_os = "linux"))]
+    {
+        let _ = priority;
+        Err(std::io::Error::new(
+            std::io::ErrorKind::Unsupported,
+            "SCHED_FIFO is Linux-only here",
+        ))
+    }
+}
+
 use std::time::{SystemTime, UNIX_EPOCH};
 
 use crate::clock::{Clock, Micros};

@@ -31,6 +31,7 @@ pub struct ServerOptions {
     /// Stop this long after the push play's outcome is decided.
     pub end_when_decided_s: Option<f64>,
     pub world_hz: f64,
+    pub rt_priority: Option<i32>,
     pub zenoh: ZenohArgs,
 }
 
@@ -163,11 +164,21 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         let (stop, inbox, status) = (stop.clone(), inbox.clone(), status.clone());
         let members = members.clone();
         let scn = scn.clone();
-        let (duration_s, end_when_decided_s, world_hz) =
-            (o.duration_s, o.end_when_decided_s, o.world_hz);
+        let (duration_s, end_when_decided_s, world_hz, rt_priority) = (
+            o.duration_s,
+            o.end_when_decided_s,
+            o.world_hz,
+            o.rt_priority,
+        );
         std::thread::Builder::new()
             .name("world".into())
             .spawn(move || {
+                crate::daemon::motion_task::tighten_timer_slack();
+                if let Some(p) = rt_priority {
+                    if let Err(e) = dynpush::rt::set_realtime_priority(p) {
+                        tracing::warn!(priority = p, "world thread stays SCHED_OTHER: {e}");
+                    }
+                }
                 world_loop(WorldLoop {
                     scn,
                     members,
@@ -280,7 +291,7 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
             };
             let _ = w.out.send(msg);
         }
-        let k = pacer.stats().ticks;
+        let k = pacer.ticks();
         if k % w.world_every == 0 {
             let mut snap = world.snapshot();
             snap.t_us += epoch;
@@ -297,7 +308,10 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
             if let (Ok(mut st), Ok(ib)) = (w.status.try_lock(), w.inbox.try_lock()) {
                 st.sim_time_s = world.now_us() as f64 * 1e-6;
                 st.tally = Some(tally.report());
-                st.world_loop = pacer.stats();
+                if k % 500 == 0 {
+                    // Sorting the loop's samples costs; twice a second is plenty.
+                    st.world_loop = pacer.stats();
+                }
                 st.robots = w
                     .members
                     .iter()

@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Multi-process match benchmark (issue 4): N real matches of the no-obstacle push (sim server +
+# two robot daemons over zenoh), N more at 30 % injected team-bus loss, and the 4-daemon load
+# case for the motion loops beside a bare 1 kHz sleep loop measured in the same runs.
+#
+#   deploy/match-bench.sh [N]        (default N = 20; about 10 s per match)
+#
+# As root it runs itself inside a private network namespace (nothing can leave the machine);
+# otherwise on 127.0.0.1 with the loopback config (explicit endpoints, no multicast).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+N=${1:-20}
+if [ "$(id -u)" = 0 ] && [ -z "${DYNPUSH_BENCH_NETNS:-}" ]; then
+  exec env DYNPUSH_BENCH_NETNS=1 unshare -n -- bash -c 'ip link set lo up && exec "$0" "$@"' "$0" "$@"
+fi
+cargo build --release --quiet
+bin=target/release/dynpush
+out=target/match-bench
+rm -rf "$out" && mkdir -p "$out"
+
+for s in $(seq 1 "$N"); do
+  echo "match $s of $N (and again at 30 % loss)" >&2
+  "$bin" match --port 0 --json --seed "$s" >"$out/clean-$s.json" 2>/dev/null || echo '{}' >"$out/clean-$s.json"
+  "$bin" match --port 0 --json --seed "$s" --loss 0.3 >"$out/loss-$s.json" 2>/dev/null || echo '{}' >"$out/loss-$s.json"
+done
+for k in 1 2 3; do
+  "$bin" match --port 0 --json --full --seed "$k" --scenario deploy/scenarios/match-four-robots.toml \
+    >"$out/four-$k.json" 2>/dev/null || echo '{}' >"$out/four-$k.json"
+  "$bin" match --port 0 --json --full --seed "$k" --rt-priority 20 \
+    --scenario deploy/scenarios/match-four-robots.toml >"$out/four-rt-$k.json" 2>/dev/null || echo '{}' >"$out/four-rt-$k.json"
+done
+
+echo "results kept in $out/" >&2
+python3 - "$out" "$N" <<'PY'
+import glob, json, os, sys
+d, n = sys.argv[1], int(sys.argv[2])
+def load(pattern):
+    runs = []
+    for p in sorted(glob.glob(os.path.join(d, pattern))):
+        try:
+            runs.append(json.load(open(p)))
+        except ValueError:
+            runs.append({})
+    return runs
+clean, lossy = load("clean-*.json"), load("loss-*.json")
+scored = sum(1 for r in clean if (r.get("push_successes") or 0) >= 1)
+machine = next((r["machine"] for r in clean if "machine" in r), {})
+print(f"machine: {machine.get('cpu','?')}, {machine.get('cores','?')} cores")
+print(f"no-obstacle push, {n} multi-process matches: scored in {scored}/{n} ({100*scored/n:.0f} %)")
+decided = sum(1 for r in lossy if r.get("push_attempts") and len(r.get("outcomes", [])) == r["push_attempts"])
+scored_l = sum(1 for r in lossy if (r.get("push_successes") or 0) >= 1)
+aborts = sum(sum((x.get("aborts") or 0) for x in r.get("robots", [])) for r in lossy)
+rates = [x["bus"]["loss_rate"] for r in lossy for x in r.get("robots", []) if x.get("bus")]
+print(f"30 % injected loss, {n} matches: every attempt decided in {decided}/{n}, scored in {scored_l}/{n}, "
+      f"{aborts} handshake aborts in all, measured loss {100*sum(rates)/max(len(rates),1):.1f} %")
+lat = [x["bus"]["latency_p99_ms"] for r in clean for x in r.get("robots", []) if x.get("bus")]
+sens = [x["bus"]["sensor_latency_p99_ms"] for r in clean for x in r.get("robots", []) if x.get("bus")]
+bw = [x["bus"]["bytes_per_s"] for r in clean for x in r.get("robots", []) if x.get("bus")]
+if lat:
+    lat.sort(); sens.sort()
+    print(f"team bus at 10 Hz: {max(bw):.0f} B/s per robot at most (payload); share latency p99 "
+          f"median {lat[len(lat)//2]:.2f} ms (worst {lat[-1]:.2f}); sim->robot frame latency p99 "
+          f"median {sens[len(sens)//2]:.2f} ms (worst {sens[-1]:.2f})")
+for label, runs in (("SCHED_OTHER", load("four-[0-9]*.json")), ("SCHED_FIFO 20", load("four-rt-*.json"))):
+    print(f"\n4 robot daemons + sim, {label} ({len(runs)} matches of 12 s):")
+    print("| run | loop | Hz | late p50 µs | late p99 µs | late max µs | overruns | skipped |")
+    print("|---|---|---|---|---|---|---|---|")
+    for i, r in enumerate(runs, 1):
+        rows = [("bare sleep loop", r.get("bare_loop", {})), ("sim world", r.get("sim", {}).get("world_loop") or {})]
+        rows += [(f"motion {x['name']}", x.get("motion") or {}) for x in r.get("robots", [])]
+        for name, m in rows:
+            if not m:
+                continue
+            print(f"| {i} | {name} | {m['hz']:.1f} | {m['late_p50_us']:.0f} | {m['late_p99_us']:.0f} | "
+                  f"{m['late_max_us']:.0f} | {m['overruns']} | {m.get('skipped', 0)} |")
+PY
