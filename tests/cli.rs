@@ -330,3 +330,101 @@ fn every_shipped_scenario_checks_out() {
     assert!(text.contains("0 with errors"), "{text}");
     assert!(!text.contains("\nerror"), "{text}");
 }
+
+#[test]
+fn bad_input_to_the_real_time_commands_exits_2_before_touching_the_network() {
+    let scn = scenario("push-no-obstacles.toml");
+    let dir = std::env::temp_dir().join(format!("dynpush-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad_cfg = dir.join("robot.toml");
+    std::fs::write(&bad_cfg, "scenario = \"x.toml\"\nshare_hzz = 10\n").unwrap();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (
+            vec![
+                "robot".into(),
+                "--team".into(),
+                "A".into(),
+                "--id".into(),
+                "1".into(),
+            ],
+            "no scenario",
+        ),
+        (
+            vec![
+                "robot".into(),
+                "--team".into(),
+                "A".into(),
+                "--id".into(),
+                "9".into(),
+                "--scenario".into(),
+                scn.display().to_string(),
+            ],
+            "has no robot A9",
+        ),
+        (
+            vec![
+                "robot".into(),
+                "--team".into(),
+                "A".into(),
+                "--id".into(),
+                "1".into(),
+                "--config".into(),
+                bad_cfg.display().to_string(),
+            ],
+            "share_hzz",
+        ),
+        (
+            vec![
+                "robot".into(),
+                "--team".into(),
+                "A".into(),
+                "--id".into(),
+                "1".into(),
+                "--scenario".into(),
+                scn.display().to_string(),
+                "--loss".into(),
+                "1.5".into(),
+            ],
+            "--loss",
+        ),
+        (
+            vec![
+                "sim".into(),
+                "--scenario".into(),
+                scn.display().to_string(),
+                "--zenoh".into(),
+                "/nonexistent/zenoh.json5".into(),
+            ],
+            "/nonexistent/zenoh.json5",
+        ),
+        (
+            vec![
+                "sim".into(),
+                "--scenario".into(),
+                scn.display().to_string(),
+                "--listen".into(),
+                "nonsense".into(),
+            ],
+            "listen",
+        ),
+        (vec!["match".into(), "--loss".into(), "2".into()], "--loss"),
+        (
+            vec![
+                "match".into(),
+                "--scenario".into(),
+                "/nonexistent.toml".into(),
+            ],
+            "nonexistent",
+        ),
+    ];
+    for (args, expect) in cases {
+        let out = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(expect),
+            "{args:?}: expected `{expect}` in: {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -281,6 +281,44 @@ fn killing_the_pusher_aborts_the_passer_and_the_sim_halts_it() {
     );
 }
 
+#[test]
+fn a_frozen_pusher_is_given_up_and_driven_again_when_it_thaws() {
+    if !in_private_netns("a_frozen_pusher_is_given_up_and_driven_again_when_it_thaws") {
+        return;
+    }
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let _passer = start_robot(port, scn, 1);
+    let pusher = start_robot(port, scn, 2);
+    let probe = Probe::connect(port);
+    probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(20), |v| {
+        matches!(
+            v["push_state"].as_str(),
+            Some("drive_to_position" | "wait_for_pass")
+        )
+    });
+    // A frozen process keeps its link open: only silence (the handshake's partner timeout) and,
+    // later, the link lease can tell.
+    let frozen_us = TeamClock.now_us();
+    send_signal(pusher.pid(), "-STOP");
+    let v = probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(3), |v| {
+        v["last_abort_us"].as_u64() > Some(frozen_us)
+    });
+    let why = v["last_abort"].as_str().unwrap_or_default().to_string();
+    let after_ms = (v["last_abort_us"].as_u64().unwrap() - frozen_us) as f64 * 1e-3;
+    println!("passer gave up a frozen pusher after {after_ms:.0} ms ({why})");
+    assert!(why == "partner lost" || why == "partner vanished", "{v}");
+    probe.wait_for("dynpush/sim/status", Duration::from_secs(2), |v| {
+        v["robots"][1]["halted"] == true
+    });
+    send_signal(pusher.pid(), "-CONT");
+    // Its commands return: the sim lets it drive again.
+    probe.wait_for("dynpush/sim/status", Duration::from_secs(5), |v| {
+        v["robots"][1]["halted"] == false
+    });
+}
+
 fn share_frame(team: Team, robot: u8, version: u16) -> Vec<u8> {
     let share = TeamShare {
         t_us: 0,

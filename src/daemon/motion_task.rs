@@ -113,7 +113,10 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                         let loop_stats = if pacer.ticks() % STATS_EVERY == 0 {
                             pacer.stats()
                         } else {
-                            snap.loop_stats
+                            LoopStats {
+                                ticks: pacer.ticks(),
+                                ..snap.loop_stats
+                            }
                         };
                         *snap = MotionSnapshot {
                             brain: Some(brain.status(now)),
