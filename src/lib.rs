@@ -14,6 +14,7 @@ pub mod params;
 pub mod physics;
 pub mod play;
 pub mod push;
+pub mod refbox;
 pub mod rng;
 pub mod rt;
 pub mod scenario;

@@ -5,6 +5,7 @@ mod cmd_bench;
 mod cmd_check;
 mod cmd_eval;
 mod cmd_match;
+mod cmd_refbox;
 mod cmd_sim;
 mod daemon;
 mod server;
@@ -35,6 +36,8 @@ enum Command {
     /// A whole match on this machine: the sim server and one robot daemon per scenario robot,
     /// as child processes on 127.0.0.1.
     Match(cmd_match::MatchArgs),
+    /// The referee-box emulator: the MSL RefBox protocol on TCP 28097 (`refbox send CMD` by hand).
+    Refbox(cmd_refbox::RefboxArgs),
     /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
     Check(cmd_check::CheckArgs),
     /// Evaluate a push scenario over many randomized trials (the lab).
@@ -67,6 +70,7 @@ fn main() -> ExitCode {
         Command::Sim(a) => cmd_sim::run(a),
         Command::Robot(a) => daemon::run(a),
         Command::Match(a) => cmd_match::run(a),
+        Command::Refbox(a) => cmd_refbox::run(a),
         Command::Check(a) => cmd_check::run(a),
         Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),

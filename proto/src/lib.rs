@@ -8,6 +8,7 @@
 mod codec;
 mod envelope;
 pub mod keys;
+pub mod refbox;
 pub mod robot_to_sim;
 pub mod sim_to_robot;
 pub mod team;

@@ -1,0 +1,455 @@
+//! `dynpush refbox`: a TCP server speaking the official MSL RefBox protocol (DESIGN §9) around the
+//! pure game state machine. Base stations are identified by source address through the team
+//! table; every command goes to every connected team with its `targetTeam`; WELCOME only to the
+//! team just accepted. Drivers: a timed script, and a control port for `dynpush refbox send`.
+//! Every command sent and every worldstate received is logged as one JSON line.
+
+use std::io::Write;
+use std::net::SocketAddr;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use clap::{Args, Subcommand};
+use dynpush::proto::refbox::{Command, Framer, Message, DEFAULT_PORT};
+use dynpush::proto::Team;
+use dynpush::refbox::{apply, parse_script, Change, GameState, Out, TeamTable};
+use serde_json::json;
+use tokio::io::{AsyncBufReadExt, AsyncReadExt, AsyncWriteExt, BufReader};
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::mpsc;
+
+use crate::daemon::parse_team;
+use crate::shell::shutdown_signal;
+use crate::UsageError;
+
+pub const DEFAULT_CONTROL_PORT: u16 = 28098;
+
+#[derive(Args, Debug)]
+pub struct RefboxArgs {
+    #[command(subcommand)]
+    action: Option<RefboxAction>,
+    /// Port base stations connect to.
+    #[arg(long, default_value_t = DEFAULT_PORT)]
+    port: u16,
+    /// Address to listen on (the official RefBox listens on every interface; loopback here).
+    #[arg(long, default_value = "127.0.0.1")]
+    bind: String,
+    /// Team table (`msl_teams.json` format); default: the official table.
+    #[arg(long)]
+    teams: Option<PathBuf>,
+    /// Timed command script (see `src/refbox/script.rs`).
+    #[arg(long)]
+    script: Option<PathBuf>,
+    /// Port on 127.0.0.1 for `dynpush refbox send` (0: none).
+    #[arg(long, default_value_t = DEFAULT_CONTROL_PORT)]
+    control_port: u16,
+    /// Score clients to push the score to over UDP every 50 ms (ip:port, repeatable);
+    /// default 127.0.0.1:12345 as in the official config.
+    #[arg(long = "score-client")]
+    score_clients: Vec<String>,
+    /// Log file (one JSON object per line); default: stderr.
+    #[arg(long)]
+    log: Option<PathBuf>,
+    /// Stop after this many seconds (default: run until SIGINT/SIGTERM).
+    #[arg(long)]
+    duration: Option<f64>,
+}
+
+#[derive(Subcommand, Debug)]
+enum RefboxAction {
+    /// Send one command by hand to a running `dynpush refbox`, e.g. `send KICKOFF A`.
+    Send {
+        command: String,
+        #[arg(value_parser = parse_team)]
+        team: Option<Team>,
+        robot: Option<u8>,
+        /// The emulator's control port.
+        #[arg(long, default_value = "127.0.0.1:28098")]
+        to: String,
+    },
+}
+
+struct Conn {
+    id: u64,
+    team: String,
+    target: String,
+    side: Team,
+    tx: mpsc::UnboundedSender<Vec<u8>>,
+}
+
+struct Referee {
+    game: GameState,
+    conns: Vec<Conn>,
+    next_id: u64,
+    started: Instant,
+    log: Box<dyn Write + Send>,
+    rejected: std::collections::BTreeMap<String, u64>,
+}
+
+impl Referee {
+    fn log(&mut self, v: serde_json::Value) {
+        let mut v = v;
+        v["t"] = json!(self.started.elapsed().as_secs_f64());
+        let _ = writeln!(self.log, "{v}");
+        let _ = self.log.flush();
+    }
+
+    fn count(&mut self, why: &str) {
+        *self.rejected.entry(why.to_string()).or_default() += 1;
+    }
+
+    /// Applies a change and sends what it produces to every connected team.
+    fn change(&mut self, c: &Change) -> Result<(), String> {
+        match apply(&self.game, c) {
+            Ok((next, outs)) => {
+                self.game = next;
+                for o in outs {
+                    self.send(&o);
+                }
+                Ok(())
+            }
+            Err(e) => {
+                self.log(
+                    json!({"dir": "rejected", "change": format!("{c:?}"), "why": e.to_string()}),
+                );
+                Err(e.to_string())
+            }
+        }
+    }
+
+    fn send(&mut self, o: &Out) {
+        let target = match o.target {
+            None => String::new(),
+            Some(side) => match self.conns.iter().find(|c| c.side == side) {
+                Some(c) => c.target.clone(),
+                None => {
+                    self.log(json!({"dir": "unsent", "command": o.command, "why": format!("no team {side} connected")}));
+                    return;
+                }
+            },
+        };
+        let msg = Message {
+            command: o.command,
+            target_team: target,
+            robot_id: if o.command.has_robot() { o.robot } else { None },
+        };
+        let frame = msg.to_frame();
+        for c in &self.conns {
+            let _ = c.tx.send(frame.clone());
+        }
+        self.log(json!({"dir": "out", "msg": msg}));
+    }
+}
+
+pub fn run(a: RefboxArgs) -> anyhow::Result<ExitCode> {
+    if let Some(RefboxAction::Send {
+        command,
+        team,
+        robot,
+        to,
+    }) = &a.action
+    {
+        return send_by_hand(command, *team, *robot, to);
+    }
+    let table = match &a.teams {
+        Some(p) => TeamTable::load(p).map_err(|e| UsageError(e.to_string()))?,
+        None => TeamTable::official(),
+    };
+    let script = match &a.script {
+        Some(p) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| UsageError(format!("script {}: {e}", p.display())))?;
+            parse_script(&text).map_err(|e| UsageError(format!("{}: {e}", p.display())))?
+        }
+        None => Vec::new(),
+    };
+    let mut score_clients: Vec<SocketAddr> = Vec::new();
+    for s in if a.score_clients.is_empty() {
+        vec!["127.0.0.1:12345".to_string()]
+    } else {
+        a.score_clients.clone()
+    } {
+        score_clients.push(
+            s.parse()
+                .map_err(|_| UsageError(format!("--score-client {s}: expected ip:port")))?,
+        );
+    }
+    let log: Box<dyn Write + Send> = match &a.log {
+        Some(p) => Box::new(
+            std::fs::File::create(p)
+                .map_err(|e| UsageError(format!("log {}: {e}", p.display())))?,
+        ),
+        None => Box::new(std::io::stderr()),
+    };
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    rt.block_on(serve(a, table, script, score_clients, log))
+}
+
+async fn serve(
+    a: RefboxArgs,
+    table: TeamTable,
+    script: Vec<dynpush::refbox::ScriptLine>,
+    score_clients: Vec<SocketAddr>,
+    log: Box<dyn Write + Send>,
+) -> anyhow::Result<ExitCode> {
+    let listener = TcpListener::bind((a.bind.as_str(), a.port))
+        .await
+        .with_context(|| format!("listening on {}:{}", a.bind, a.port))?;
+    let control = if a.control_port != 0 {
+        Some(
+            TcpListener::bind(("127.0.0.1", a.control_port))
+                .await
+                .with_context(|| format!("control port 127.0.0.1:{}", a.control_port))?,
+        )
+    } else {
+        None
+    };
+    let referee = Arc::new(Mutex::new(Referee {
+        game: GameState::default(),
+        conns: Vec::new(),
+        next_id: 0,
+        started: Instant::now(),
+        log,
+        rejected: Default::default(),
+    }));
+    println!(
+        "dynpush refbox: ready on {}:{} (control {})",
+        a.bind,
+        listener.local_addr()?.port(),
+        a.control_port
+    );
+    let table = Arc::new(table);
+    {
+        let referee = referee.clone();
+        tokio::spawn(async move {
+            loop {
+                let Ok((stream, peer)) = listener.accept().await else {
+                    continue;
+                };
+                tokio::spawn(base_station(stream, peer, table.clone(), referee.clone()));
+            }
+        });
+    }
+    if let Some(control) = control {
+        let referee = referee.clone();
+        tokio::spawn(async move {
+            while let Ok((stream, _)) = control.accept().await {
+                tokio::spawn(control_client(stream, referee.clone()));
+            }
+        });
+    }
+    {
+        // The script, on the emulator's clock.
+        let referee = referee.clone();
+        tokio::spawn(async move {
+            let t0 = Instant::now();
+            for line in script {
+                let at = t0 + Duration::from_secs_f64(line.at_s);
+                tokio::time::sleep_until(at.into()).await;
+                let _ = referee.lock().expect("referee lock").change(&line.change);
+            }
+        });
+    }
+    {
+        // Play time for repairs, and the score clients' 50 ms push.
+        let referee = referee.clone();
+        tokio::spawn(async move {
+            let udp = tokio::net::UdpSocket::bind("127.0.0.1:0").await.ok();
+            let mut tick = tokio::time::interval(Duration::from_millis(50));
+            loop {
+                tick.tick().await;
+                let payload = {
+                    let mut r = referee.lock().expect("referee lock");
+                    let _ = r.change(&Change::Tick { dt_ms: 50 });
+                    json!({
+                        "type": "teams",
+                        "phase": format!("{:?}", r.game.phase),
+                        "part": r.game.part,
+                        "teams": r.conns.iter().map(|c| json!({
+                            "side": c.side.as_str(), "team": c.team, "targetTeam": c.target,
+                            "score": r.game.score[usize::from(c.side == Team::B)],
+                        })).collect::<Vec<_>>(),
+                        "score": r.game.score,
+                    })
+                    .to_string()
+                };
+                if let Some(u) = &udp {
+                    for c in &score_clients {
+                        let _ = u.send_to(payload.as_bytes(), c).await;
+                    }
+                }
+            }
+        });
+    }
+    match a.duration {
+        Some(s) => {
+            tokio::select! {
+                _ = shutdown_signal() => {}
+                _ = tokio::time::sleep(Duration::from_secs_f64(s.max(0.0))) => {}
+            }
+        }
+        None => shutdown_signal().await,
+    }
+    let r = referee.lock().expect("referee lock");
+    println!(
+        "{}",
+        json!({"score": r.game.score, "phase": format!("{:?}", r.game.phase), "rejected": r.rejected})
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// One base station: identified by address, welcomed, then read for worldstates until it leaves.
+async fn base_station(
+    mut stream: TcpStream,
+    peer: SocketAddr,
+    table: Arc<TeamTable>,
+    referee: Arc<Mutex<Referee>>,
+) {
+    let Some(entry) = table.lookup(peer.ip()).cloned() else {
+        let mut r = referee.lock().expect("referee lock");
+        r.count("unknown_address");
+        r.log(json!({"dir": "refused", "peer": peer.to_string(), "why": "address not in the team table"}));
+        return;
+    };
+    let (tx, mut rx) = mpsc::unbounded_channel::<Vec<u8>>();
+    let (id, target) = {
+        let mut r = referee.lock().expect("referee lock");
+        let same = r.conns.iter().filter(|c| c.team == entry.team).count();
+        let target = if same == 0 {
+            entry.multicast.clone()
+        } else {
+            format!("{}:{same}", entry.multicast)
+        };
+        let side = if r.conns.iter().any(|c| c.side == Team::A) {
+            Team::B
+        } else {
+            Team::A
+        };
+        let id = r.next_id;
+        r.next_id += 1;
+        let welcome = Message {
+            command: Command::Welcome,
+            target_team: target.clone(),
+            robot_id: None,
+        };
+        let _ = tx.send(welcome.to_frame());
+        r.log(json!({"dir": "accepted", "peer": peer.to_string(), "team": entry.team, "targetTeam": target, "side": side.as_str()}));
+        r.log(json!({"dir": "out", "to": target, "msg": welcome}));
+        r.conns.push(Conn {
+            id,
+            team: entry.team.clone(),
+            target: target.clone(),
+            side,
+            tx,
+        });
+        (id, target)
+    };
+    let (mut rd, mut wr) = stream.split();
+    let writer = async {
+        while let Some(frame) = rx.recv().await {
+            if wr.write_all(&frame).await.is_err() {
+                break;
+            }
+        }
+    };
+    let reader = async {
+        let mut framer = Framer::default();
+        let mut buf = vec![0u8; 8192];
+        loop {
+            let n = match rd.read(&mut buf).await {
+                Ok(0) | Err(_) => break,
+                Ok(n) => n,
+            };
+            for m in framer.push(&buf[..n]) {
+                let mut r = referee.lock().expect("referee lock");
+                match m {
+                    Ok(v) if v["type"] == "worldstate" => {
+                        r.log(json!({"dir": "in", "from": target, "worldstate": v}))
+                    }
+                    Ok(v) => {
+                        r.count("not_a_worldstate");
+                        r.log(json!({"dir": "in_rejected", "from": target, "why": "not a worldstate", "msg": v}));
+                    }
+                    Err(e) => {
+                        r.count("bad_frame");
+                        r.log(json!({"dir": "in_rejected", "from": target, "why": e.to_string()}));
+                    }
+                }
+            }
+        }
+    };
+    tokio::select! {
+        _ = writer => {}
+        _ = reader => {}
+    }
+    let mut r = referee.lock().expect("referee lock");
+    r.conns.retain(|c| c.id != id);
+    r.log(json!({"dir": "left", "team": entry.team, "targetTeam": target}));
+}
+
+/// `dynpush refbox send`: one JSON line per command, answered `ok` or `error: …`.
+async fn control_client(stream: TcpStream, referee: Arc<Mutex<Referee>>) {
+    let (rd, mut wr) = stream.into_split();
+    let mut lines = BufReader::new(rd).lines();
+    while let Ok(Some(line)) = lines.next_line().await {
+        let reply = match serde_json::from_str::<serde_json::Value>(&line) {
+            Ok(v) => match v["command"].as_str().and_then(Command::parse) {
+                Some(command) => {
+                    let team = v["team"].as_str().and_then(Team::parse);
+                    let robot = v["robot"].as_u64().and_then(|r| u8::try_from(r).ok());
+                    let change = Change::Command {
+                        command,
+                        team,
+                        robot,
+                    };
+                    match referee.lock().expect("referee lock").change(&change) {
+                        Ok(()) => "ok".to_string(),
+                        Err(e) => format!("error: {e}"),
+                    }
+                }
+                None => "error: unknown command".to_string(),
+            },
+            Err(e) => format!("error: {e}"),
+        };
+        if wr.write_all(format!("{reply}\n").as_bytes()).await.is_err() {
+            break;
+        }
+    }
+}
+
+fn send_by_hand(
+    command: &str,
+    team: Option<Team>,
+    robot: Option<u8>,
+    to: &str,
+) -> anyhow::Result<ExitCode> {
+    let command = Command::parse(command).ok_or_else(|| {
+        UsageError(format!(
+            "unknown command `{command}` (one of: {})",
+            Command::ALL
+                .iter()
+                .map(|c| c.wire())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ))
+    })?;
+    let mut s = std::net::TcpStream::connect(to)
+        .with_context(|| format!("connecting to the refbox control port {to}"))?;
+    let line = json!({"command": command, "team": team.map(|t| t.as_str()), "robot": robot});
+    writeln!(s, "{line}")?;
+    let mut reply = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(s), &mut reply)?;
+    let reply = reply.trim();
+    println!("{reply}");
+    if reply == "ok" {
+        Ok(ExitCode::SUCCESS)
+    } else {
+        Err(UsageError(format!("the refbox refused {}: {reply}", command.wire())).into())
+    }
+}
