@@ -1,6 +1,7 @@
 //! The `dynpush` command: the I/O edge. Errors are `anyhow` here; exit code 2 means the user's
 //! input (flags, files) was wrong, 1 that something else failed.
 
+mod cmd_basestation;
 mod cmd_bench;
 mod cmd_check;
 mod cmd_eval;
@@ -38,6 +39,8 @@ enum Command {
     Match(cmd_match::MatchArgs),
     /// The referee-box emulator: the MSL RefBox protocol on TCP 28097 (`refbox send CMD` by hand).
     Refbox(cmd_refbox::RefboxArgs),
+    /// A team's base station: RefBox commands to the robots, the team's worldstate to the RefBox.
+    Basestation(cmd_basestation::BasestationArgs),
     /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
     Check(cmd_check::CheckArgs),
     /// Evaluate a push scenario over many randomized trials (the lab).
@@ -71,6 +74,7 @@ fn main() -> ExitCode {
         Command::Robot(a) => daemon::run(a),
         Command::Match(a) => cmd_match::run(a),
         Command::Refbox(a) => cmd_refbox::run(a),
+        Command::Basestation(a) => cmd_basestation::run(a),
         Command::Check(a) => cmd_check::run(a),
         Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),

@@ -580,3 +580,149 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     assert!(v["motion"]["ticks"].as_u64() > Some(0), "{v}");
     drop(kid);
 }
+
+/// A Python with the `jsonschema` package: `DYNPUSH_PYTHON`, else `python3`. CI installs it
+/// (with `DYNPUSH_REQUIRE_ZENOH_CLI=1` it must be there).
+fn python_with_jsonschema() -> Option<std::path::PathBuf> {
+    let py = std::env::var_os("DYNPUSH_PYTHON")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| "python3".into());
+    let ok = Command::new(&py)
+        .args(["-c", "import jsonschema"])
+        .stderr(Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    assert!(
+        ok || std::env::var_os("DYNPUSH_REQUIRE_ZENOH_CLI").is_none(),
+        "{} cannot import jsonschema",
+        py.display()
+    );
+    ok.then_some(py)
+}
+
+#[test]
+fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
+    if !in_private_netns("the_referee_stops_and_starts_the_robots_and_the_worldstate_validates") {
+        return;
+    }
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let _a1 = start_robot(port, scn, 1);
+    let _a2 = start_robot(port, scn, 2);
+    let dir = std::env::temp_dir().join(format!("dynpush-referee-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log = dir.join("refbox.jsonl");
+    let (rb_port, control) = (free_port(), free_port());
+    let mut refbox = bin()
+        .args([
+            "refbox",
+            "--port",
+            &rb_port.to_string(),
+            "--control-port",
+            &control.to_string(),
+        ])
+        .arg("--log")
+        .arg(&log)
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(refbox.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.contains("ready"), "{first}");
+    let _refbox = Kid { child: refbox };
+    let _bs = Kid {
+        child: bin()
+            .args([
+                "basestation",
+                "--team",
+                "A",
+                "--refbox",
+                &format!("127.0.0.1:{rb_port}"),
+            ])
+            .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    };
+    let probe = Probe::connect(port);
+    // The base station's worldstates reach the RefBox with both robots in them.
+    let until = Instant::now() + Duration::from_secs(20);
+    let mut ws = Value::Null;
+    while Instant::now() < until {
+        let text = std::fs::read_to_string(&log).unwrap_or_default();
+        if let Some(v) = text
+            .lines()
+            .filter_map(|l| serde_json::from_str::<Value>(l).ok())
+            .filter(|l| l["dir"] == "in")
+            .map(|l| l["worldstate"].clone())
+            .find(|w| w["robots"].as_array().is_some_and(|r| r.len() == 2))
+        {
+            ws = v;
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    assert!(
+        ws.is_object(),
+        "no worldstate with both robots reached the refbox"
+    );
+    if let Some(py) = python_with_jsonschema() {
+        let ws_file = dir.join("worldstate.json");
+        std::fs::write(&ws_file, ws.to_string()).unwrap();
+        let schema = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("deploy/refbox/MSLWMD-schema.json");
+        let out = Command::new(py)
+            .args([
+                "-c",
+                "import json, sys, jsonschema; \
+                 jsonschema.validate(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])))",
+            ])
+            .arg(&ws_file)
+            .arg(&schema)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}\n{ws}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let send = |args: &[&str]| {
+        let out = bin()
+            .args(["refbox", "send"])
+            .args(args)
+            .args(["--to", &format!("127.0.0.1:{control}")])
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    };
+    for c in [
+        &["FIRST_HALF"][..],
+        &["KICKOFF", "A"],
+        &["START"],
+        &["STOP"],
+    ] {
+        send(c);
+    }
+    for id in [1, 2] {
+        let v = probe.wait_for(
+            &format!("dynpush/team/A/{id}/status"),
+            Duration::from_secs(2),
+            |v| v["referee_stopped"] == true,
+        );
+        let cmd: Vec<f64> = serde_json::from_value(v["last_cmd"].clone()).unwrap();
+        assert_eq!(cmd, [0.0, 0.0, 0.0], "A{id} commands a halt after STOP");
+    }
+    send(&["START"]);
+    probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(2), |v| {
+        v["referee_stopped"] == false
+    });
+    std::fs::remove_dir_all(&dir).ok();
+}

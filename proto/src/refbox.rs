@@ -317,3 +317,13 @@ mod tests {
         assert_eq!(got[0].as_ref().unwrap()["ok"], true);
     }
 }
+
+/// A RefBox command as the base station forwards it to its robots on
+/// `dynpush/team/{team}/referee` (bincode in the envelope, like every team-bus frame).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RefereeFrame {
+    pub command: Command,
+    /// Whether the command is addressed to this team (`targetTeam` = "" or ours).
+    pub for_us: bool,
+    pub robot_id: Option<u8>,
+}

@@ -91,6 +91,8 @@ pub struct Brain {
     next_share_us: Micros,
     /// The last kick taken into the ball filter (sender's stamp).
     kick_seen_us: Option<Micros>,
+    /// The referee stopped play (STOP, PARK): stand still until START.
+    pub referee_stopped: bool,
 }
 
 impl Brain {
@@ -105,6 +107,7 @@ impl Brain {
             mates: Vec::new(),
             next_share_us: 0,
             kick_seen_us: None,
+            referee_stopped: false,
             role,
             cfg,
         }
@@ -180,6 +183,17 @@ impl Brain {
         }
     }
 
+    /// A referee command for this team (or both). Play stops on STOP and PARK and goes on at
+    /// START; without a referee a brain plays from the start (drills and the lab).
+    pub fn referee(&mut self, command: dynpush_proto::refbox::Command) {
+        use dynpush_proto::refbox::Command::*;
+        match command {
+            Stop | Park | HalfTime | EndGame | GameOver => self.referee_stopped = true,
+            Start => self.referee_stopped = false,
+            _ => {}
+        }
+    }
+
     /// A teammate left the team (liveliness token gone): forget it and, when it was the push
     /// partner, abort the play at once (issue 4: within 300 ms of the partner vanishing).
     pub fn peer_vanished(&mut self, now: Micros, id: RobotId) {
@@ -219,8 +233,10 @@ impl Brain {
     }
 
     fn decide(&mut self, now: Micros) -> RobotCommand {
-        if !self.fusion.self_pose.is_initialized() {
-            // Not localised yet: do nothing rather than drive blind.
+        if !self.fusion.self_pose.is_initialized() || self.referee_stopped {
+            // Not localised yet: do nothing rather than drive blind. Stopped by the referee:
+            // stand (the world brakes at the robot's deceleration limit).
+            self.goto.reset();
             return RobotCommand::HALT;
         }
         let pose = self.fusion.pose(now);

@@ -308,6 +308,26 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .await
             .map_err(zerr)?
     };
+    // Referee commands from the base station.
+    let referee_sub = {
+        let (tx, bus) = (in_tx.clone(), bus.clone());
+        session
+            .declare_subscriber(keys::team_referee(d.team))
+            .callback(move |s| {
+                match decode::<dynpush::proto::refbox::RefereeFrame>(
+                    &s.payload().to_bytes(),
+                    expect,
+                ) {
+                    Ok(env) if env.body.for_us => {
+                        hand_over(&tx, &bus, MotionInput::Referee(env.body.command))
+                    }
+                    Ok(_) => {}
+                    Err(e) => bus.lock().map(|mut b| b.rejects.count(&e)).unwrap_or(()),
+                }
+            })
+            .await
+            .map_err(zerr)?
+    };
     drop(in_tx);
 
     let motion = motion_task::spawn(
@@ -409,6 +429,8 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
                 "last_abort": snap.last_abort,
                 "last_abort_us": snap.last_abort_us,
                 "brain": snap.brain,
+                "referee_stopped": snap.referee_stopped,
+                "last_cmd": [snap.last_cmd.vx_mps, snap.last_cmd.vy_mps, snap.last_cmd.omega_radps],
                 "team_world": world,
                 "motion": snap.loop_stats,
                 "bus": report,
@@ -461,7 +483,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     let mut final_status = status();
     final_status["motion"] = serde_json::to_value(loop_stats)?;
     drop(token);
-    drop((vision_sub, odom_sub, share_sub, alive_sub));
+    drop((vision_sub, odom_sub, share_sub, alive_sub, referee_sub));
     let _ = session.close().await;
     println!("{final_status}");
     Ok(ExitCode::SUCCESS)

@@ -24,6 +24,7 @@ pub enum MotionInput {
     Odometry(OdometryFrame),
     Share(RobotId, TeamShare),
     PeerGone(RobotId),
+    Referee(dynpush::proto::refbox::Command),
 }
 
 /// What the motion task last published about itself, for `status` and the worldmodel task.
@@ -35,6 +36,8 @@ pub struct MotionSnapshot {
     pub last_abort_us: Option<u64>,
     pub push_state: Option<&'static str>,
     pub loop_stats: LoopStats,
+    pub last_cmd: RobotCommand,
+    pub referee_stopped: bool,
 }
 
 pub struct MotionTask {
@@ -81,6 +84,7 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                         MotionInput::Odometry(f) => odometry.push(f),
                         MotionInput::Share(id, s) => team.push((id, s)),
                         MotionInput::PeerGone(id) => gone.push(id),
+                        MotionInput::Referee(c) => brain.referee(c),
                     }
                 }
                 for id in gone.drain(..) {
@@ -125,6 +129,8 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                             last_abort_us: hs.and_then(|h| h.last_abort_us),
                             push_state: hs.map(|h| h.state.name()),
                             loop_stats,
+                            last_cmd: out.cmd,
+                            referee_stopped: brain.referee_stopped,
                         };
                     }
                 }
