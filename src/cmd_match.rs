@@ -55,6 +55,10 @@ pub struct MatchArgs {
     /// priority (1..=99; needs root or CAP_SYS_NICE). The bare reference loop stays SCHED_OTHER.
     #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
     rt_priority: Option<i32>,
+    /// No referee: the robots play at once (by default the RefBox emulator referees
+    /// automatically and a base station per team relays it).
+    #[arg(long)]
+    no_referee: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -100,7 +104,7 @@ fn spawn(name: &str, args: &[String], ready: Option<mpsc::Sender<()>>) -> anyhow
         let lines = lines.clone();
         std::thread::spawn(move || {
             for line in BufReader::new(out).lines().map_while(Result::ok) {
-                if line.contains("dynpush sim: ready") {
+                if line.contains(": ready") {
                     if let Some(r) = &ready {
                         let _ = r.send(());
                     }
@@ -162,6 +166,78 @@ fn last_json(p: &Proc) -> Option<Value> {
     None
 }
 
+fn rt_dir() -> std::path::PathBuf {
+    std::env::temp_dir()
+}
+
+/// The RefBox emulator in auto mode and one base station per team that has robots, once the
+/// emulator says it is ready.
+fn start_referee(
+    scn: &dynpush::scenario::Scenario,
+    sim_endpoint: &str,
+    dir: &std::path::Path,
+) -> anyhow::Result<Vec<Proc>> {
+    let port = free_port()?;
+    let log = dir.join(format!("dynpush-match-{}-refbox.jsonl", std::process::id()));
+    let (ready_tx, ready_rx) = mpsc::channel();
+    let refbox_args: Vec<String> = vec![
+        "refbox".into(),
+        "--auto".into(),
+        "--field".into(),
+        scn.field.name.into(),
+        "--port".into(),
+        port.to_string(),
+        "--control-port".into(),
+        "0".into(),
+        "--log".into(),
+        log.display().to_string(),
+        "--connect".into(),
+        sim_endpoint.into(),
+        "--listen".into(),
+        "tcp/127.0.0.1:0".into(),
+    ];
+    let mut procs = vec![spawn("refbox", &refbox_args, Some(ready_tx))?];
+    ready_rx
+        .recv_timeout(Duration::from_secs(30))
+        .map_err(|_| anyhow::anyhow!("the refbox emulator did not come up within 30 s"))?;
+    let mut teams: Vec<dynpush::proto::Team> = scn.robots.iter().map(|r| r.team).collect();
+    teams.sort();
+    teams.dedup();
+    for t in teams {
+        let args: Vec<String> = vec![
+            "basestation".into(),
+            "--team".into(),
+            t.to_string(),
+            "--refbox".into(),
+            format!("127.0.0.1:{port}"),
+            "--connect".into(),
+            sim_endpoint.into(),
+            "--listen".into(),
+            "tcp/127.0.0.1:0".into(),
+        ];
+        procs.push(spawn(&format!("basestation-{t}"), &args, None)?);
+        // The emulator gives sides in connection order (A first): wait for this one's
+        // acceptance in its log before starting the next.
+        let accepted = procs.len() - 1;
+        let until = Instant::now() + Duration::from_secs(15);
+        loop {
+            let n = std::fs::read_to_string(&log)
+                .unwrap_or_default()
+                .lines()
+                .filter(|l| l.contains("\"dir\":\"accepted\""))
+                .count();
+            if n >= accepted {
+                break;
+            }
+            if Instant::now() > until {
+                anyhow::bail!("base station {t} did not reach the refbox within 15 s");
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
+    Ok(procs)
+}
+
 fn free_port() -> anyhow::Result<u16> {
     Ok(std::net::TcpListener::bind("127.0.0.1:0")?
         .local_addr()?
@@ -195,7 +271,9 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         "--json".into(),
     ];
     if !a.full {
-        sim_args.extend(["--end-when-decided".into(), "1.0".into()]);
+        // Long enough after the goal for the referee's restart (KICKOFF, then START).
+        let after = if a.no_referee { 1.0 } else { 2.5 };
+        sim_args.extend(["--end-when-decided".into(), after.to_string()]);
     }
     let rt_args: Vec<String> = a
         .rt_priority
@@ -205,10 +283,17 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
     let (ready_tx, ready_rx) = mpsc::channel();
     let mut sim = spawn("sim", &sim_args, Some(ready_tx))?;
     let mut robots: Vec<Proc> = Vec::new();
+    let mut referee_procs: Vec<Proc> = Vec::new();
     let mut failure: Option<anyhow::Error> = None;
     match ready_rx.recv_timeout(Duration::from_secs(30)) {
         Ok(()) => {
             eprintln!("dynpush match: sim up on {endpoint}");
+            if !a.no_referee {
+                match start_referee(&scn, &endpoint, &rt_dir()) {
+                    Ok(procs) => referee_procs = procs,
+                    Err(e) => failure = Some(e),
+                }
+            }
             for r in &scn.robots {
                 let name = format!("{}{}", r.team, r.id);
                 let mut args: Vec<String> = vec![
@@ -235,6 +320,12 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
                     "tcp/127.0.0.1:0".into(),
                 ];
                 args.extend(rt_args.iter().cloned());
+                if !a.no_referee {
+                    args.push("--wait-for-start".into());
+                }
+                if failure.is_some() {
+                    break;
+                }
                 match spawn(&name, &args, None) {
                     Ok(p) => robots.push(p),
                     Err(e) => {
@@ -289,8 +380,17 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
     for r in &mut robots {
         stop(r, Duration::from_secs(5));
     }
+    // Base stations, then the referee (its last line is the score and the command log).
+    for p in referee_procs.iter_mut().rev() {
+        stop(p, Duration::from_secs(5));
+    }
     stop(&mut sim, Duration::from_secs(5));
     let bare = bare.join().unwrap_or_default();
+    let referee = referee_procs
+        .iter()
+        .find(|p| p.name == "refbox")
+        .and_then(last_json)
+        .unwrap_or(Value::Null);
 
     let sim_summary = last_json(&sim).unwrap_or(Value::Null);
     let robot_reports: Vec<Value> = robots
@@ -308,6 +408,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         })
         .collect();
     let children: Vec<Value> = std::iter::once(&mut sim)
+        .chain(referee_procs.iter_mut())
         .chain(robots.iter_mut())
         .map(|p| {
             let exit = p.child.try_wait().ok().flatten().and_then(|s| s.code());
@@ -334,6 +435,12 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         "wall_time_s": started.elapsed().as_secs_f64(),
         "interrupted": interrupted,
         "robots": robot_reports,
+        "score": referee["score"],
+        "referee": {
+            "commands": referee["commands"],
+            "phase": referee["phase"],
+            "rejected": referee["rejected"],
+        },
         "children": children,
         "bare_loop": bare,
         "sim": {

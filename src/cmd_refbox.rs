@@ -56,6 +56,17 @@ pub struct RefboxArgs {
     /// Stop after this many seconds (default: run until SIGINT/SIGTERM).
     #[arg(long)]
     duration: Option<f64>,
+    /// Referee automatically from the sim's ground truth on `dynpush/sim/world`.
+    #[arg(long)]
+    auto: bool,
+    /// Field the automatic referee judges goals and outs on.
+    #[arg(long, default_value = "msl2014")]
+    field: String,
+    /// Length of a half for the automatic referee, s.
+    #[arg(long, default_value_t = 600.0)]
+    half_s: f64,
+    #[command(flatten)]
+    zenoh: crate::shell::ZenohArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -87,6 +98,8 @@ struct Referee {
     started: Instant,
     log: Box<dyn Write + Send>,
     rejected: std::collections::BTreeMap<String, u64>,
+    /// Every command sent, as "KICKOFF A" (team side) or "START" (both).
+    sent: Vec<String>,
 }
 
 impl Referee {
@@ -126,6 +139,8 @@ impl Referee {
             Some(side) => match self.conns.iter().find(|c| c.side == side) {
                 Some(c) => c.target.clone(),
                 None => {
+                    // Nobody to tell, but the game goes on (a drill with one team).
+                    self.sent.push(format!("{} {side}", o.command.wire()));
                     self.log(json!({"dir": "unsent", "command": o.command, "why": format!("no team {side} connected")}));
                     return;
                 }
@@ -136,6 +151,10 @@ impl Referee {
             target_team: target,
             robot_id: if o.command.has_robot() { o.robot } else { None },
         };
+        self.sent.push(match o.target {
+            Some(side) => format!("{} {side}", o.command.wire()),
+            None => o.command.wire(),
+        });
         let frame = msg.to_frame();
         for c in &self.conns {
             let _ = c.tx.send(frame.clone());
@@ -217,7 +236,15 @@ async fn serve(
         started: Instant::now(),
         log,
         rejected: Default::default(),
+        sent: Vec::new(),
     }));
+    let _auto_session = if a.auto {
+        let field = dynpush::field::Field::by_name(&a.field)
+            .ok_or_else(|| UsageError(format!("unknown field `{}`", a.field)))?;
+        Some(auto_referee(&a, field, referee.clone()).await?)
+    } else {
+        None
+    };
     println!(
         "dynpush refbox: ready on {}:{} (control {})",
         a.bind,
@@ -299,9 +326,56 @@ async fn serve(
     let r = referee.lock().expect("referee lock");
     println!(
         "{}",
-        json!({"score": r.game.score, "phase": format!("{:?}", r.game.phase), "rejected": r.rejected})
+        json!({"score": r.game.score, "phase": format!("{:?}", r.game.phase),
+               "rejected": r.rejected, "commands": r.sent})
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The automatic referee on the sim's ground truth. Returns the session (dropping it ends it).
+async fn auto_referee(
+    a: &RefboxArgs,
+    field: dynpush::field::Field,
+    referee: Arc<Mutex<Referee>>,
+) -> anyhow::Result<(zenoh::Session, zenoh::pubsub::Subscriber<()>)> {
+    use dynpush::geom::Vec2;
+    use dynpush::proto::world::WorldSnapshot;
+    let session = a.zenoh.open().await?;
+    let (tx, mut rx) = mpsc::unbounded_channel::<WorldSnapshot>();
+    let sub = session
+        .declare_subscriber(dynpush::proto::keys::sim_world())
+        .callback(move |s| {
+            if let Ok(env) = dynpush::proto::decode::<WorldSnapshot>(
+                &s.payload().to_bytes(),
+                dynpush::proto::Expect::default(),
+            ) {
+                let _ = tx.send(env.body);
+            }
+        })
+        .await
+        .map_err(crate::daemon::zerr)?;
+    let mut auto = dynpush::refbox::AutoRef::new(field, a.half_s);
+    tokio::spawn(async move {
+        let mut t0: Option<u64> = None;
+        while let Some(w) = rx.recv().await {
+            // The game starts once a team is there to play it.
+            if t0.is_none() && referee.lock().expect("referee lock").conns.is_empty() {
+                continue;
+            }
+            let t_s = w.t_us.saturating_sub(*t0.get_or_insert(w.t_us)) as f64 * 1e-6;
+            let robots: Vec<(Team, Vec2)> = w
+                .robots
+                .iter()
+                .map(|r| (r.team, Vec2::new(r.x_m, r.y_m)))
+                .collect();
+            let changes = auto.observe(t_s, Vec2::new(w.ball.x_m, w.ball.y_m), &robots);
+            let mut r = referee.lock().expect("referee lock");
+            for c in changes {
+                let _ = r.change(&c);
+            }
+        }
+    });
+    Ok((session, sub))
 }
 
 /// One base station: identified by address, welcomed, then read for worldstates until it leaves.

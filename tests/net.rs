@@ -164,8 +164,8 @@ impl Probe {
 }
 
 #[test]
-fn a_two_robot_match_scores_and_leaves_no_child_behind() {
-    if !in_private_netns("a_two_robot_match_scores_and_leaves_no_child_behind") {
+fn a_refereed_two_robot_match_scores_restarts_and_leaves_no_child_behind() {
+    if !in_private_netns("a_refereed_two_robot_match_scores_restarts_and_leaves_no_child_behind") {
         return;
     }
     let out = bin()
@@ -178,6 +178,23 @@ fn a_two_robot_match_scores_and_leaves_no_child_behind() {
     let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
     assert!(v["goals"].as_u64().unwrap() >= 1, "{v}");
     assert!(v["push_successes"].as_u64().unwrap() >= 1, "{v}");
+    // Under the automatic referee: the kick-off, the goal counted, the other team's kick-off.
+    assert_eq!(v["score"], serde_json::json!([1, 0]), "{v}");
+    let cmds: Vec<String> = serde_json::from_value(v["referee"]["commands"].clone()).unwrap();
+    let at = |c: &str| {
+        cmds.iter()
+            .position(|x| x == c)
+            .unwrap_or_else(|| panic!("no {c}: {cmds:?}"))
+    };
+    assert!(
+        at("FIRST_HALF") < at("KICKOFF A") && at("KICKOFF A") < at("START"),
+        "{cmds:?}"
+    );
+    assert!(
+        at("START") < at("GOAL A") && at("GOAL A") < at("KICKOFF B"),
+        "{cmds:?}"
+    );
+    assert_eq!(cmds[at("GOAL A") - 1], "STOP", "{cmds:?}");
     let robots = v["robots"].as_array().unwrap();
     assert_eq!(robots.len(), 2);
     for r in robots {
@@ -228,7 +245,11 @@ fn ctrl_c_on_match_stops_every_child() {
         }
     }
     assert_eq!(up, 2, "both robots came up");
-    assert_eq!(pids.len(), 3, "sim and two robots started: {pids:?}");
+    assert_eq!(
+        pids.len(),
+        5,
+        "sim, refbox, base station and two robots started: {pids:?}"
+    );
     send_signal(child.id(), "-INT");
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130));

@@ -252,3 +252,64 @@ fn an_address_outside_the_team_table_is_refused() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_script_drives_the_game_on_its_clock() {
+    let dir = temp("script");
+    let script = dir.join("kickoff.txt");
+    std::fs::write(
+        &script,
+        "# the first kick-off\n0.5 FIRST_HALF\n0.6 KICKOFF A\n0.7 START\n",
+    )
+    .unwrap();
+    let rb = start(
+        &["--script", script.to_str().unwrap()],
+        &dir.join("log.jsonl"),
+    );
+    let mut a = connect(rb.port);
+    read_msg(&mut a);
+    assert_eq!(
+        read_msg(&mut a),
+        b"{\"command\":\"FIRST_HALF\",\"targetTeam\":\"\"}\0"
+    );
+    assert_eq!(
+        read_msg(&mut a),
+        b"{\"command\":\"KICKOFF\",\"targetTeam\":\"224.16.32.127\"}\0"
+    );
+    assert_eq!(
+        read_msg(&mut a),
+        b"{\"command\":\"START\",\"targetTeam\":\"\"}\0"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_refbox_input_files_exit_2() {
+    let dir = temp("badfiles");
+    let script = dir.join("bad.txt");
+    std::fs::write(&script, "1 START\n2 JUMP\n").unwrap();
+    let table = dir.join("teams.json");
+    std::fs::write(&table, "{not json").unwrap();
+    for (args, expect) in [
+        (
+            vec!["refbox", "--script", script.to_str().unwrap()],
+            "line 2",
+        ),
+        (
+            vec!["refbox", "--teams", table.to_str().unwrap()],
+            "team table",
+        ),
+        (vec!["refbox", "--score-client", "nowhere"], "ip:port"),
+        (vec!["basestation", "--team", "C"], "unknown team"),
+        (vec!["refbox", "send", "JUMP"], "unknown command"),
+    ] {
+        let out = bin().args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(expect),
+            "{args:?}: expected `{expect}` in {err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

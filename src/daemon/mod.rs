@@ -68,6 +68,10 @@ pub struct RobotArgs {
     /// CAP_SYS_NICE), as on a real robot. Default: the normal scheduler.
     #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
     rt_priority: Option<i32>,
+    /// Stand still until the referee's first START (a match with a RefBox); without it the
+    /// robot plays at once (drills).
+    #[arg(long)]
+    wait_for_start: bool,
     /// Stop by itself after this many seconds (default: run until SIGINT/SIGTERM).
     #[arg(long)]
     duration: Option<f64>,
@@ -137,7 +141,8 @@ pub fn run(a: RobotArgs) -> anyhow::Result<ExitCode> {
         },
     );
     cfg.play.share_period_us = s_to_micros(1.0 / share_hz);
-    let brain = Brain::new(cfg, setup.role.clone());
+    let mut brain = Brain::new(cfg, setup.role.clone());
+    brain.referee_stopped = a.wait_for_start;
     let mut zenoh_args = a.zenoh.clone();
     if zenoh_args.zenoh.is_none() {
         zenoh_args.zenoh = file_cfg.zenoh.clone();
