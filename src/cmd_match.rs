@@ -64,6 +64,10 @@ pub struct MatchArgs {
     json: bool,
 }
 
+/// Simulated time before the automatic referee's first START (FIRST_HALF 1 s after the first base
+/// station connects, START 2 s later, plus the processes' start-up).
+const REFEREE_LEAD_S: f64 = 6.0;
+
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 extern "C" fn on_signal(_: libc::c_int) {
@@ -267,7 +271,9 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         "--listen".into(),
         endpoint.clone(),
         "--duration".into(),
-        duration_s.to_string(),
+        // Under the referee, play begins at its first START, a few seconds in: the scenario's
+        // time counts from there.
+        (duration_s + if a.no_referee { 0.0 } else { REFEREE_LEAD_S }).to_string(),
         "--json".into(),
     ];
     if !a.full {
@@ -354,7 +360,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             )
         })
     };
-    let deadline = Instant::now() + Duration::from_secs_f64(duration_s + 30.0);
+    let deadline = Instant::now() + Duration::from_secs_f64(duration_s + REFEREE_LEAD_S + 30.0);
     while failure.is_none() && !INTERRUPTED.load(Ordering::SeqCst) {
         if matches!(sim.child.try_wait(), Ok(Some(_))) {
             break;
