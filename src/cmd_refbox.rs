@@ -100,6 +100,8 @@ struct Referee {
     rejected: std::collections::BTreeMap<String, u64>,
     /// Every command sent, as "KICKOFF A" (team side) or "START" (both).
     sent: Vec<String>,
+    /// Score-client `event` messages waiting for the next 50 ms push.
+    events: Vec<String>,
 }
 
 impl Referee {
@@ -155,6 +157,11 @@ impl Referee {
             Some(side) => format!("{} {side}", o.command.wire()),
             None => o.command.wire(),
         });
+        self.events.push(
+            json!({"type": "event", "command": msg.command, "targetTeam": msg.target_team,
+                   "score": self.game.score})
+            .to_string(),
+        );
         let frame = msg.to_frame();
         for c in &self.conns {
             let _ = c.tx.send(frame.clone());
@@ -237,6 +244,7 @@ async fn serve(
         log,
         rejected: Default::default(),
         sent: Vec::new(),
+        events: Vec::new(),
     }));
     let _auto_session = if a.auto {
         let field = dynpush::field::Field::by_name(&a.field)
@@ -291,10 +299,11 @@ async fn serve(
             let mut tick = tokio::time::interval(Duration::from_millis(50));
             loop {
                 tick.tick().await;
-                let payload = {
+                let (payload, events) = {
                     let mut r = referee.lock().expect("referee lock");
                     let _ = r.change(&Change::Tick { dt_ms: 50 });
-                    json!({
+                    let events = std::mem::take(&mut r.events);
+                    let teams = json!({
                         "type": "teams",
                         "phase": format!("{:?}", r.game.phase),
                         "part": r.game.part,
@@ -304,10 +313,14 @@ async fn serve(
                         })).collect::<Vec<_>>(),
                         "score": r.game.score,
                     })
-                    .to_string()
+                    .to_string();
+                    (teams, events)
                 };
                 if let Some(u) = &udp {
                     for c in &score_clients {
+                        for e in &events {
+                            let _ = u.send_to(e.as_bytes(), c).await;
+                        }
                         let _ = u.send_to(payload.as_bytes(), c).await;
                     }
                 }

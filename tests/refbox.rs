@@ -33,6 +33,10 @@ fn free_port() -> u16 {
 }
 
 fn start(extra: &[&str], log: &Path) -> Refbox {
+    start_scored(extra, log, free_port())
+}
+
+fn start_scored(extra: &[&str], log: &Path, score_port: u16) -> Refbox {
     let (port, control) = (free_port(), free_port());
     let mut child = bin()
         .args([
@@ -42,7 +46,7 @@ fn start(extra: &[&str], log: &Path) -> Refbox {
             "--control-port",
             &control.to_string(),
         ])
-        .args(["--score-client", &format!("127.0.0.1:{}", free_port())])
+        .args(["--score-client", &format!("127.0.0.1:{score_port}")])
         .arg("--log")
         .arg(log)
         .args(extra)
@@ -311,5 +315,37 @@ fn bad_refbox_input_files_exit_2() {
             "{args:?}: expected `{expect}` in {err}"
         );
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_score_client_gets_teams_every_50_ms_and_an_event_per_command() {
+    let dir = temp("score");
+    let udp = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    udp.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    let rb = start_scored(
+        &[],
+        &dir.join("log.jsonl"),
+        udp.local_addr().unwrap().port(),
+    );
+    let mut a = connect(rb.port);
+    read_msg(&mut a);
+    assert!(send(&rb, &["FIRST_HALF"]).status.success());
+    let mut buf = [0u8; 4096];
+    let (mut teams, mut event) = (0, None);
+    while event.is_none() || teams < 3 {
+        let n = udp.recv(&mut buf).expect("score-client datagrams");
+        let v: serde_json::Value = serde_json::from_slice(&buf[..n]).unwrap();
+        match v["type"].as_str() {
+            Some("teams") => teams += 1,
+            Some("event") => event = Some(v),
+            other => panic!("unexpected score-client message type {other:?}"),
+        }
+    }
+    let e = event.unwrap();
+    assert!(
+        e["command"] == "WELCOME" || e["command"] == "FIRST_HALF",
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }

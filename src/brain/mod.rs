@@ -2,9 +2,11 @@
 //! lab and the robot daemon drive the very same code (DESIGN §1).
 
 mod kick_skill;
+mod referee_mode;
 mod role;
 
 pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
+pub use referee_mode::RefereeMode;
 pub use role::Role;
 
 use dynpush_proto::robot_to_sim::RobotCommand;
@@ -91,8 +93,10 @@ pub struct Brain {
     next_share_us: Micros,
     /// The last kick taken into the ball filter (sender's stamp).
     kick_seen_us: Option<Micros>,
-    /// The referee stopped play (STOP, PARK): stand still until START.
-    pub referee_stopped: bool,
+    /// What the referee lets this robot do (plays from the start when there is no referee).
+    pub referee: RefereeMode,
+    /// IS_ALIVE for this robot: it signals (status, lights on a real robot) until then.
+    pub signal_until_us: Micros,
 }
 
 impl Brain {
@@ -107,7 +111,8 @@ impl Brain {
             mates: Vec::new(),
             next_share_us: 0,
             kick_seen_us: None,
-            referee_stopped: false,
+            referee: RefereeMode::Play,
+            signal_until_us: 0,
             role,
             cfg,
         }
@@ -183,15 +188,26 @@ impl Brain {
         }
     }
 
-    /// A referee command for this team (or both). Play stops on STOP and PARK and goes on at
-    /// START; without a referee a brain plays from the start (drills and the lab).
-    pub fn referee(&mut self, command: dynpush_proto::refbox::Command) {
-        use dynpush_proto::refbox::Command::*;
-        match command {
-            Stop | Park | HalfTime | EndGame | GameOver => self.referee_stopped = true,
-            Start => self.referee_stopped = false,
-            _ => {}
+    /// A referee command, `for_us` when its `targetTeam` is our team or both (DESIGN §9).
+    pub fn referee(
+        &mut self,
+        now: Micros,
+        command: dynpush_proto::refbox::Command,
+        for_us: bool,
+        robot: Option<RobotId>,
+    ) {
+        if command == dynpush_proto::refbox::Command::IsAlive
+            && for_us
+            && robot == Some(self.cfg.id)
+        {
+            self.signal_until_us = now + 3_000_000;
         }
+        self.referee = self.referee.after(command, for_us, robot, self.cfg.id);
+    }
+
+    /// Play is held by the referee.
+    pub fn referee_stopped(&self) -> bool {
+        self.referee != RefereeMode::Play
     }
 
     /// A teammate left the team (liveliness token gone): forget it and, when it was the push
@@ -233,11 +249,13 @@ impl Brain {
     }
 
     fn decide(&mut self, now: Micros) -> RobotCommand {
-        if !self.fusion.self_pose.is_initialized() || self.referee_stopped {
-            // Not localised yet: do nothing rather than drive blind. Stopped by the referee:
-            // stand (the world brakes at the robot's deceleration limit).
+        if !self.fusion.self_pose.is_initialized() {
+            // Not localised yet: do nothing rather than drive blind.
             self.goto.reset();
             return RobotCommand::HALT;
+        }
+        if self.referee != RefereeMode::Play {
+            return self.obey_referee(now);
         }
         let pose = self.fusion.pose(now);
         let vel = self.fusion.velocity();
@@ -304,6 +322,42 @@ impl Brain {
             omega_radps: r.omega_radps,
             kick_effort: out.kick_effort,
             handler_on: out.handler_on,
+        }
+    }
+
+    /// Standing, keeping clear, parking or leaving, as the referee asks: the goto action around
+    /// the obstacles, the handler off (a ball in the mouth is let go), no kick.
+    fn obey_referee(&mut self, now: Micros) -> RobotCommand {
+        let pose = self.fusion.pose(now);
+        let ball = self.ball(now).map(|b| b.pos);
+        let target = self
+            .referee
+            .target(&self.cfg.field, self.cfg.team, self.cfg.id, pose, ball);
+        let Some(target) = target else {
+            self.goto.reset();
+            return RobotCommand::HALT;
+        };
+        let obstacles: Vec<Circle> = self
+            .obstacles(now)
+            .into_iter()
+            .map(|(centre, radius_m)| Circle { centre, radius_m })
+            .collect();
+        let vel = self.fusion.velocity();
+        let v = self.goto.command(
+            now,
+            pose,
+            vel,
+            target,
+            &obstacles,
+            self.cfg.robot.v_max_mps * 0.6,
+        );
+        let r = v.to_robot(pose.heading_rad);
+        RobotCommand {
+            vx_mps: r.v_mps.x,
+            vy_mps: r.v_mps.y,
+            omega_radps: r.omega_radps,
+            kick_effort: 0.0,
+            handler_on: false,
         }
     }
 

@@ -142,7 +142,9 @@ pub fn run(a: RobotArgs) -> anyhow::Result<ExitCode> {
     );
     cfg.play.share_period_us = s_to_micros(1.0 / share_hz);
     let mut brain = Brain::new(cfg, setup.role.clone());
-    brain.referee_stopped = a.wait_for_start;
+    if a.wait_for_start {
+        brain.referee = dynpush::brain::RefereeMode::Stand;
+    }
     let mut zenoh_args = a.zenoh.clone();
     if zenoh_args.zenoh.is_none() {
         zenoh_args.zenoh = file_cfg.zenoh.clone();
@@ -323,10 +325,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
                     &s.payload().to_bytes(),
                     expect,
                 ) {
-                    Ok(env) if env.body.for_us => {
-                        hand_over(&tx, &bus, MotionInput::Referee(env.body.command))
-                    }
-                    Ok(_) => {}
+                    Ok(env) => hand_over(&tx, &bus, MotionInput::Referee(env.body)),
                     Err(e) => bus.lock().map(|mut b| b.rejects.count(&e)).unwrap_or(()),
                 }
             })
@@ -435,6 +434,8 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
                 "last_abort_us": snap.last_abort_us,
                 "brain": snap.brain,
                 "referee_stopped": snap.referee_stopped,
+                "referee_mode": snap.referee_mode,
+                "signalling": snap.signalling,
                 "last_cmd": [snap.last_cmd.vx_mps, snap.last_cmd.vy_mps, snap.last_cmd.omega_radps],
                 "team_world": world,
                 "motion": snap.loop_stats,

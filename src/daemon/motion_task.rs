@@ -24,7 +24,7 @@ pub enum MotionInput {
     Odometry(OdometryFrame),
     Share(RobotId, TeamShare),
     PeerGone(RobotId),
-    Referee(dynpush::proto::refbox::Command),
+    Referee(dynpush::proto::refbox::RefereeFrame),
 }
 
 /// What the motion task last published about itself, for `status` and the worldmodel task.
@@ -38,6 +38,8 @@ pub struct MotionSnapshot {
     pub loop_stats: LoopStats,
     pub last_cmd: RobotCommand,
     pub referee_stopped: bool,
+    pub referee_mode: Option<dynpush::brain::RefereeMode>,
+    pub signalling: bool,
 }
 
 pub struct MotionTask {
@@ -84,7 +86,9 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                         MotionInput::Odometry(f) => odometry.push(f),
                         MotionInput::Share(id, s) => team.push((id, s)),
                         MotionInput::PeerGone(id) => gone.push(id),
-                        MotionInput::Referee(c) => brain.referee(c),
+                        MotionInput::Referee(f) => {
+                            brain.referee(clock.now_us(), f.command, f.for_us, f.robot_id)
+                        }
                     }
                 }
                 for id in gone.drain(..) {
@@ -130,7 +134,9 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                             push_state: hs.map(|h| h.state.name()),
                             loop_stats,
                             last_cmd: out.cmd,
-                            referee_stopped: brain.referee_stopped,
+                            referee_stopped: brain.referee_stopped(),
+                            referee_mode: Some(brain.referee),
+                            signalling: now < brain.signal_until_us,
                         };
                     }
                 }
