@@ -76,6 +76,18 @@ pub fn worldstate(team_name: &str, view: &TeamWorldView, shares: &[(u8, TeamShar
     }
 }
 
+/// Which robot goes out for a REPAIR: the highest shirt number not in the push play, else the
+/// highest.
+pub fn repair_pick(shares: &std::collections::BTreeMap<u8, TeamShare>) -> Option<u8> {
+    use dynpush::proto::team::RoleTag;
+    shares
+        .iter()
+        .rev()
+        .find(|(_, s)| s.role == RoleTag::Other)
+        .or_else(|| shares.iter().next_back())
+        .map(|(id, _)| *id)
+}
+
 /// What the base station knows of its team.
 struct TeamPicture {
     world: TeamWorld,
@@ -173,7 +185,16 @@ async fn station(a: &BasestationArgs) -> anyhow::Result<ExitCode> {
                             continue;
                         }
                         let for_us = msg.target_team.is_empty() || Some(&msg.target_team) == target.as_ref();
-                        let frame = RefereeFrame { command: msg.command, for_us, robot_id: msg.robot_id };
+                        let robot_id = match (msg.command, msg.robot_id, for_us) {
+                            // REPAIR names no robot on the wire: the team sends out its
+                            // highest shirt number that is not in the push play.
+                            (Command::Repair, None, true) => {
+                                let t = team.lock().map_err(|_| anyhow::anyhow!("team lock poisoned"))?;
+                                repair_pick(&t.shares)
+                            }
+                            (_, id, _) => id,
+                        };
+                        let frame = RefereeFrame { command: msg.command, for_us, robot_id };
                         seq = seq.wrapping_add(1);
                         let _ = referee_pub.put(encode(&wrap(a.team, 0, seq, clock.now_us(), frame))).await;
                         eprintln!("dynpush basestation {}: {} {}", a.team, msg.command.wire(), if for_us { "(ours)" } else { "(theirs)" });

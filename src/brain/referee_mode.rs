@@ -1,6 +1,7 @@
 //! What the referee lets a robot do (DESIGN §9, MSL rules): play; stand (STOP, and our own set
 //! piece until START); keep clear of the ball (the other team's set piece, a dropped ball); park
-//! beside the field (PARK); leave the field (SUBSTITUTION of this robot).
+//! beside the field (PARK); leave the field (SUBSTITUTION of this robot; REPAIR until
+//! REPAIR_END — the official wire names no robot for REPAIR, so the base station picks one).
 
 use dynpush_proto::refbox::Command;
 use dynpush_proto::{RobotId, Team};
@@ -18,9 +19,13 @@ pub const DROP_BALL_CLEARANCE_M: f64 = 1.0;
 pub enum RefereeMode {
     Play,
     Stand,
-    KeepClear { radius_m: f64 },
+    KeepClear {
+        radius_m: f64,
+    },
     Park,
     LeaveField,
+    /// Off the field for repair until REPAIR_END.
+    Repair,
 }
 
 impl RefereeMode {
@@ -36,6 +41,14 @@ impl RefereeMode {
         if self == RefereeMode::LeaveField && !matches!(command, Reset) {
             // Off the field until the match is reset (a substituted robot stays out).
             return self;
+        }
+        if self == RefereeMode::Repair {
+            return match command {
+                // REPAIR_END comes after 20 s of play: the game is on.
+                RepairEnd if for_us => RefereeMode::Play,
+                Reset => RefereeMode::Stand,
+                _ => self,
+            };
         }
         match command {
             Start => RefereeMode::Play,
@@ -55,6 +68,7 @@ impl RefereeMode {
                 }
             }
             Substitution if for_us && robot == Some(me) => RefereeMode::LeaveField,
+            Repair if for_us && robot == Some(me) => RefereeMode::Repair,
             _ => self,
         }
     }
@@ -91,7 +105,9 @@ impl RefereeMode {
                 })
             }
             RefereeMode::Park => Some(Pose2::new(beside, own * (1.0 + f64::from(id)), 0.0)),
-            RefereeMode::LeaveField => Some(Pose2::new(beside, pose.pos.y, 0.0)),
+            RefereeMode::LeaveField | RefereeMode::Repair => {
+                Some(Pose2::new(beside, pose.pos.y, 0.0))
+            }
         }
     }
 }
