@@ -747,3 +747,66 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
     });
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn the_base_station_reconnects_when_the_refbox_comes_back() {
+    if !in_private_netns("the_base_station_reconnects_when_the_refbox_comes_back") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dynpush-reconnect-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let rb_port = free_port();
+    let refbox = |log: &std::path::Path| {
+        let mut child = bin()
+            .args([
+                "refbox",
+                "--port",
+                &rb_port.to_string(),
+                "--control-port",
+                "0",
+            ])
+            .arg("--log")
+            .arg(log)
+            .stdout(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut first = String::new();
+        BufReader::new(child.stdout.take().unwrap())
+            .read_line(&mut first)
+            .unwrap();
+        assert!(first.contains("ready"), "{first}");
+        Kid { child }
+    };
+    let accepted = |log: &std::path::Path| {
+        let until = Instant::now() + Duration::from_secs(15);
+        while Instant::now() < until {
+            let text = std::fs::read_to_string(log).unwrap_or_default();
+            if text.contains("\"dir\":\"accepted\"") && text.contains("\"dir\":\"in\"") {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        panic!("the base station did not connect and send a worldstate: {log:?}");
+    };
+    let (log1, log2) = (dir.join("first.jsonl"), dir.join("second.jsonl"));
+    let first = refbox(&log1);
+    let _bs = Kid {
+        child: bin()
+            .args([
+                "basestation",
+                "--team",
+                "A",
+                "--refbox",
+                &format!("127.0.0.1:{rb_port}"),
+            ])
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap(),
+    };
+    accepted(&log1);
+    drop(first);
+    // The same RefBox restarted on the same port: the base station finds it again.
+    let _second = refbox(&log2);
+    accepted(&log2);
+    std::fs::remove_dir_all(&dir).ok();
+}
