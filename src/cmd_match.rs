@@ -409,6 +409,8 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
                 "motion": j["motion"],
                 "bus": j["bus"],
                 "aborts": j["brain"]["aborts"],
+                "phase": j["brain"]["phase"],
+                "referee_mode": j["referee_mode"],
                 "last_abort": j["last_abort"],
             })
         })
