@@ -12,14 +12,14 @@ use clap::Args;
 use dynpush::clock::Clock;
 use dynpush::proto::refbox::{Command, Framer, Message, RefereeFrame, Worldstate, WsBall, WsRobot};
 use dynpush::proto::team::TeamShare;
-use dynpush::proto::{decode, encode, keys, Expect, Team};
+use dynpush::proto::{decode, encode, keys, Envelope, Expect, Team};
 use dynpush::rt::TeamClock;
 use dynpush::team::{TeamWorld, TeamWorldView};
 use serde_json::json;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
 
-use crate::daemon::{parse_team, wrap, zerr};
+use crate::daemon::{parse_team, zerr};
 use crate::shell::{key_robot_id, shutdown_signal, ZenohArgs};
 
 #[derive(Args, Debug)]
@@ -196,7 +196,7 @@ async fn station(a: &BasestationArgs) -> anyhow::Result<ExitCode> {
                         };
                         let frame = RefereeFrame { command: msg.command, for_us, robot_id };
                         seq = seq.wrapping_add(1);
-                        let _ = referee_pub.put(encode(&wrap(a.team, 0, seq, clock.now_us(), frame))).await;
+                        let _ = referee_pub.put(encode(&Envelope::new(a.team, 0, seq, clock.now_us(), frame))).await;
                         eprintln!("dynpush basestation {}: {} {}", a.team, msg.command.wire(), if for_us { "(ours)" } else { "(theirs)" });
                     }
                 }

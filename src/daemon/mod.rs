@@ -20,7 +20,7 @@ use dynpush::play::Planner;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::sim_to_robot::{OdometryFrame, VisionFrame};
 use dynpush::proto::team::TeamShare;
-use dynpush::proto::{decode, encode, keys, Envelope, Expect, RobotId, Team, PROTOCOL_VERSION};
+use dynpush::proto::{decode, encode, keys, Envelope, Expect, RobotId, Team};
 use dynpush::rt::TeamClock;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::{brain_config, RunOptions};
@@ -177,17 +177,6 @@ struct Daemon {
     duration_s: Option<f64>,
     rt_priority: Option<i32>,
     zenoh: ZenohArgs,
-}
-
-pub fn wrap<T>(team: Team, robot: RobotId, seq: u32, stamp_us: u64, body: T) -> Envelope<T> {
-    Envelope {
-        version: PROTOCOL_VERSION,
-        team,
-        robot,
-        seq,
-        stamp_us,
-        body,
-    }
 }
 
 pub fn zerr(e: zenoh::Error) -> anyhow::Error {
@@ -362,7 +351,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             let mut seq = 0u32;
             while cmd_rx.changed().await.is_ok() {
                 let body = *cmd_rx.borrow_and_update();
-                let bytes = encode(&wrap(team, id, seq, clock.now_us(), body));
+                let bytes = encode(&Envelope::new(team, id, seq, clock.now_us(), body));
                 seq = seq.wrapping_add(1);
                 let _ = cmd_pub.put(bytes).await;
             }
@@ -385,7 +374,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             let mut seq = 0u32;
             while let Some(share) = share_rx.recv().await {
                 let now = clock.now_us();
-                let e = wrap(team, id, seq, now, share);
+                let e = Envelope::new(team, id, seq, now, share);
                 seq = seq.wrapping_add(1);
                 let Some(at) = faults.schedule(now) else {
                     if let Ok(mut b) = bus.lock() {
@@ -476,7 +465,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         .and_then(|r| r.ok())
         .unwrap_or_default();
     cmd_task.abort();
-    let halt = encode(&wrap(
+    let halt = encode(&Envelope::new(
         team,
         id,
         u32::MAX,

@@ -11,7 +11,7 @@ use anyhow::Context;
 use dynpush::bus::Rejects;
 use dynpush::clock::{Clock, Micros};
 use dynpush::proto::robot_to_sim::RobotCommand;
-use dynpush::proto::{decode, encode, keys, Expect, RobotId, Team};
+use dynpush::proto::{decode, encode, keys, Envelope, Expect, RobotId, Team};
 use dynpush::rt::{LoopStats, Pacer, TeamClock};
 use dynpush::scenario::Scenario;
 use dynpush::sensors::{Delivery, SensorFrame, Sensors};
@@ -21,7 +21,7 @@ use serde_json::json;
 use tokio::sync::mpsc;
 use zenoh::qos::CongestionControl;
 
-use crate::daemon::{wrap, zerr};
+use crate::daemon::zerr;
 use crate::shell::{key_robot_id, shutdown_signal, ZenohArgs};
 
 pub struct ServerOptions {
@@ -282,11 +282,11 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
             let msg = match d.frame {
                 SensorFrame::Vision(mut f) => {
                     f.capture_us += epoch;
-                    Out::Vision(d.robot, encode(&wrap(team, id, *s, stamp, f)))
+                    Out::Vision(d.robot, encode(&Envelope::new(team, id, *s, stamp, f)))
                 }
                 SensorFrame::Odometry(mut f) => {
                     f.stamp_us += epoch;
-                    Out::Odometry(d.robot, encode(&wrap(team, id, *s, stamp, f)))
+                    Out::Odometry(d.robot, encode(&Envelope::new(team, id, *s, stamp, f)))
                 }
             };
             let _ = w.out.send(msg);
@@ -296,7 +296,7 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
             let mut snap = world.snapshot();
             snap.t_us += epoch;
             world_seq = world_seq.wrapping_add(1);
-            let _ = w.out.send(Out::World(encode(&wrap(
+            let _ = w.out.send(Out::World(encode(&Envelope::new(
                 Team::A,
                 0,
                 world_seq,
