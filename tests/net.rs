@@ -8,7 +8,7 @@ use std::process::{Child, Command, Stdio};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
-use common::{bin, in_private_netns, pid_alive, scenario};
+use common::{bin, free_port, in_private_netns, pid_alive, scenario};
 use dynpush::bus::{zenoh_config, EndpointOverrides};
 use dynpush::clock::Clock;
 use dynpush::proto::team::TeamShare;
@@ -43,14 +43,6 @@ impl Drop for Kid {
         }
         let _ = self.child.wait();
     }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
 }
 
 /// The sim server, returned once it says it is ready.
@@ -258,24 +250,47 @@ fn ctrl_c_on_match_stops_every_child() {
     }
 }
 
-#[test]
-fn killing_the_pusher_aborts_the_passer_and_the_sim_halts_it() {
-    if !in_private_netns("killing_the_pusher_aborts_the_passer_and_the_sim_halts_it") {
-        return;
-    }
+/// The sim and the push pair of the no-obstacle scenario, returned once the play is engaged:
+/// both robots agreed and drive to their positions.
+struct EngagedPair {
+    _sim: Kid,
+    _passer: Kid,
+    pusher: Kid,
+    probe: Probe,
+}
+
+fn engaged_pair() -> EngagedPair {
     let port = free_port();
     let scn = "push-no-obstacles.toml";
-    let _sim = start_sim(port, scn);
-    let _passer = start_robot(port, scn, 1);
-    let mut pusher = start_robot(port, scn, 2);
+    let sim = start_sim(port, scn);
+    let passer = start_robot(port, scn, 1);
+    let pusher = start_robot(port, scn, 2);
     let probe = Probe::connect(port);
-    // Wait until the play is engaged: both robots agreed and drive to their positions.
     probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(20), |v| {
         matches!(
             v["push_state"].as_str(),
             Some("drive_to_position" | "wait_for_pass")
         )
     });
+    EngagedPair {
+        _sim: sim,
+        _passer: passer,
+        pusher,
+        probe,
+    }
+}
+
+#[test]
+fn killing_the_pusher_aborts_the_passer_and_the_sim_halts_it() {
+    if !in_private_netns("killing_the_pusher_aborts_the_passer_and_the_sim_halts_it") {
+        return;
+    }
+    let EngagedPair {
+        _sim,
+        _passer,
+        mut pusher,
+        probe,
+    } = engaged_pair();
     let killed_us = TeamClock.now_us();
     send_signal(pusher.pid(), "-KILL");
     let _ = pusher.child.wait();
@@ -307,18 +322,12 @@ fn a_frozen_pusher_is_given_up_and_driven_again_when_it_thaws() {
     if !in_private_netns("a_frozen_pusher_is_given_up_and_driven_again_when_it_thaws") {
         return;
     }
-    let port = free_port();
-    let scn = "push-no-obstacles.toml";
-    let _sim = start_sim(port, scn);
-    let _passer = start_robot(port, scn, 1);
-    let pusher = start_robot(port, scn, 2);
-    let probe = Probe::connect(port);
-    probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(20), |v| {
-        matches!(
-            v["push_state"].as_str(),
-            Some("drive_to_position" | "wait_for_pass")
-        )
-    });
+    let EngagedPair {
+        _sim,
+        _passer,
+        pusher,
+        probe,
+    } = engaged_pair();
     // A frozen process keeps its link open: only silence (the handshake's partner timeout) and,
     // later, the link lease can tell.
     let frozen_us = TeamClock.now_us();

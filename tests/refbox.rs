@@ -9,7 +9,7 @@ use std::path::Path;
 use std::process::{Child, Stdio};
 use std::time::Duration;
 
-use common::bin;
+use common::{bin, free_port};
 
 struct Refbox {
     child: Child,
@@ -22,14 +22,6 @@ impl Drop for Refbox {
         let _ = self.child.kill();
         let _ = self.child.wait();
     }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
 }
 
 fn start(extra: &[&str], log: &Path) -> Refbox {
