@@ -59,6 +59,8 @@ pub struct MotionWiring {
 /// Ticks between snapshot updates (20 Hz): enough for a person, cheap for the loop.
 const SNAPSHOT_EVERY: u64 = 50;
 const STATS_EVERY: u64 = 500;
+/// How long a kick command is repeated (far below the kicker's 0.5 s recharge).
+const KICK_HOLD_US: u64 = 20_000;
 
 pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
     let stop = Arc::new(AtomicBool::new(false));
@@ -77,6 +79,7 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
             let mut pacer = Pacer::new(Duration::from_millis(1));
             let (mut vision, mut odometry, mut team) = (Vec::new(), Vec::new(), Vec::new());
             let mut gone = Vec::new();
+            let mut kick_hold: Option<(f64, u64)> = None;
             while !stop_flag.load(Ordering::Relaxed) {
                 pacer.wait();
                 let now = clock.now_us();
@@ -105,7 +108,20 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                 vision.clear();
                 odometry.clear();
                 team.clear();
-                w.cmd.send_replace(out.cmd);
+                // A kick is one tick's command in a latest-value stream: the publisher (and
+                // the sim, which applies the newest command per step) may skip that tick. Hold
+                // the effort for 20 ms; the kicker fires once per charge, so it kicks once.
+                let mut cmd = out.cmd;
+                if cmd.kick_effort > 0.0 {
+                    kick_hold = Some((cmd.kick_effort, now + KICK_HOLD_US));
+                } else if let Some((effort, until)) = kick_hold {
+                    if now < until {
+                        cmd.kick_effort = effort;
+                    } else {
+                        kick_hold = None;
+                    }
+                }
+                w.cmd.send_replace(cmd);
                 if let Some(s) = out.share {
                     // The receiver is gone only during shutdown.
                     let _ = w.share.send(s);
