@@ -209,6 +209,7 @@ fn experiment_obstacles_in_the_pushers_path_meets_95_percent() {
 
 #[test]
 fn experiment_slow_balls_floor() {
-    // Target 99 %; not met (see README): measured 43 of 50 at this seed.
-    experiment("push-slow-balls.toml", 41, &[]);
+    // Target 99 % (50 of 50); measured 49 at this seed (the first trial: an early estimate of
+    // the ball far too slow finds no plan in time), 99.2 % over 500.
+    experiment("push-slow-balls.toml", 49, &[]);
 }

@@ -3,9 +3,11 @@
 
 pub mod bang_bang_1d;
 pub mod goto;
+pub mod run_up;
 pub mod sub_target;
 pub mod trajectory_2d;
 
 pub use bang_bang_1d::BangBang1D;
 pub use goto::{GotoController, MotionLimits};
+pub use run_up::RunUp;
 pub use trajectory_2d::Trajectory2D;

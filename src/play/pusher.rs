@@ -10,7 +10,7 @@ use super::{Motion, Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
 use crate::fusion::BallEstimate;
 use crate::geom::{wrap_angle, FieldVel, Pose2, Vec2};
-use crate::motion::BangBang1D;
+use crate::motion::{BangBang1D, RunUp};
 use crate::push::arrival::{arrival_time, pusher_speed, speed_after};
 use crate::push::bounce_model::{physics_model, report_model};
 use crate::push::push_angle::dynamic_push_normal;
@@ -35,6 +35,14 @@ const FALSE_START_US: Micros = 1_000_000;
 const FINAL_S: f64 = 0.25;
 /// Fastest the run-up may back away to make room.
 const MAX_BACK_MPS: f64 = 1.0;
+/// The run-up reaches the push speed this far before the contact point.
+const SETTLE_M: f64 = 0.05;
+/// A solo pusher steps sideways when the ball would meet the face further than this off its
+/// centre (the flat part is ±0.17 m), at most this fast.
+const SIDESTEP_DEADBAND_M: f64 = 0.05;
+const SIDESTEP_MPS: f64 = 1.0;
+/// A solo intercept lies at least this far inside the lines.
+const FIELD_MARGIN_M: f64 = 0.3;
 /// Freeze the face angle this close to impact: the last frames are too noisy to steer by.
 const FREEZE_S: f64 = 0.08;
 
@@ -138,37 +146,68 @@ impl Pusher {
         Some(self.push(ctx))
     }
 
-    /// A point on the ball's path we can reach in time, where the ball still rolls at a useful
-    /// speed: scored by the time to spare (up to half a second) and the ball's speed there, so
-    /// a small error in the estimated deceleration cannot leave the ball stopping short.
+    /// A point on the ball's path we can reach in time, scored by the time to spare if the ball
+    /// is a standard deviation faster than estimated, and which it still reaches if it is one
+    /// slower: seen end-on, the speed is the uncertain part of the estimate, and a plan chosen
+    /// on its central value chases the estimate's errors.
     fn solo_plan(&self, ctx: &PlayContext, b: &BallEstimate) -> Option<PushPlan> {
         let speed = b.vel.norm();
         let d = b.vel.normalized()?;
         let decel = b.decel_mps2.max(0.05);
         let stop = speed * speed / (2.0 * decel);
-        let robot = &ctx.brain.robot;
+        let (slow, fast) = ((speed - b.vel_sigma_mps).max(0.0), speed + b.vel_sigma_mps);
         (1..=17)
             .filter_map(|k| {
                 let along = stop * k as f64 * 0.05;
                 let intercept = b.pos + d * along;
-                let t_ball = arrival_time(speed, decel, along)?;
+                arrival_time(slow, decel, along)?;
+                let t_ball = arrival_time(fast, decel, along)?;
                 let plan =
                     self.make_plan(ctx, b.pos, intercept, speed_after(speed, decel, along))?;
-                // To the waiting pose (rest to rest), then the run-up from standstill.
-                let dist = ctx.pose.pos.distance(plan.wait_pose.pos);
-                let approach = BangBang1D::plan(0.0, 0.0, dist, robot.v_max_mps, robot.a_max_mps2)
-                    .duration_s();
-                let run_up = if plan.push_speed_mps > 0.0 {
-                    2.0 * plan.run_up_m / plan.push_speed_mps
-                } else {
-                    0.0
-                };
-                let slack = t_ball - approach - run_up - 0.2;
+                // A ball leaving the field is no push; nor is a waiting pose off the floor (an
+                // early, too-fast estimate puts the intercept there).
+                let field = &ctx.brain.field;
+                let inside = intercept.x.abs() < field.half_width() - FIELD_MARGIN_M
+                    && intercept.y.abs() < field.half_length() - FIELD_MARGIN_M
+                    && field.on_floor(plan.wait_pose.pos);
+                let slack = t_ball - Self::time_to_impact(ctx, &plan) - 0.2;
 
-                (slack > 0.0).then_some((plan, slack))
+                (inside && slack > 0.0).then_some((plan, slack))
             })
             .max_by(|a, b| a.1.total_cmp(&b.1))
             .map(|(p, _)| p)
+    }
+
+    /// How soon a solo push could meet the ball at its plan's impact pose from where we stand:
+    /// along the normal, a run-up to the push speed (backing up first if there is not room
+    /// for one); across it, the sideways move, rest to rest; the turn to the face's heading.
+    /// The three run together, so the slowest sets the time. (Going to the waiting pose and
+    /// running up from rest, as a pass does, took too long: 6 of 100 slow balls found no plan.)
+    fn time_to_impact(ctx: &PlayContext, plan: &PushPlan) -> f64 {
+        let robot = &ctx.brain.robot;
+        let (n, s) = (plan.normal, plan.push_speed_mps.max(0.1));
+        let a = SOLO_RUN_UP * robot.a_max_mps2;
+        let impact = plan.wait_pose.pos + n * plan.run_up_m;
+        let rel = impact - ctx.pose.pos;
+        let (along, across) = (rel.dot(n), rel.dot(n.perp()).abs());
+        let need = s * s / (2.0 * a);
+        let rest_to_rest =
+            |d: f64| BangBang1D::plan(0.0, 0.0, d, robot.v_max_mps, robot.a_max_mps2).duration_s();
+        let t_along = if along >= need {
+            s / a + (along - need) / s
+        } else {
+            rest_to_rest(need - along) + s / a
+        };
+        let turn = wrap_angle(plan.wait_pose.heading_rad - ctx.pose.heading_rad);
+        let t_turn = BangBang1D::plan(
+            0.0,
+            0.0,
+            turn,
+            robot.omega_max_radps,
+            robot.alpha_max_radps2,
+        )
+        .duration_s();
+        t_along.max(rest_to_rest(across)).max(t_turn)
     }
 
     fn make_plan(
@@ -326,8 +365,7 @@ impl Pusher {
                 && wrap_angle(ctx.pose.heading_rad - w.heading_rad).abs() < IN_PLACE_RAD * 2.0;
             let t_ball =
                 Self::intercept_on_path(&plan, &ball, ball.decel_mps2).map_or(0.0, |f| f.3);
-            let run_up = 2.0 * plan.run_up_m / plan.push_speed_mps.max(0.1);
-            if in_place || t_ball < run_up + 0.1 {
+            if in_place || t_ball < Self::time_to_impact(ctx, &plan) + 0.1 {
                 self.running = true;
             } else {
                 return PlayOutput::goto(w, ctx.brain.robot.v_max_mps, false);
@@ -384,6 +422,14 @@ impl Pusher {
             _ => ctx.vel,
         };
         let a_max = r.robot.a_max_mps2;
+        let run_up = RunUp {
+            push_speed_mps: s,
+            a_run_mps2: if self.solo { SOLO_RUN_UP } else { PASS_RUN_UP } * a_max,
+            a_max_mps2: a_max,
+            back_max_mps: MAX_BACK_MPS,
+            overspeed_mps: MAX_OVERSPEED_MPS,
+            settle_m: SETTLE_M,
+        };
         let mut n = self.normal_now.unwrap_or(plan.normal);
         let speed = ball.vel.norm();
         let d = ball.vel.normalized();
@@ -399,6 +445,8 @@ impl Pusher {
         });
         let mut t_go = f64::INFINITY;
         let mut x = -plan.run_up_m;
+        // The ball's speed along the face at the crossing.
+        let mut ball_along_face = 0.0;
         let mut passed = self.pushed_seen_us.is_some();
         if let (Some(d), false) = (usable, passed) {
             // Where the path crosses the run-up line pos + n·μ (two lines, solved by crosses).
@@ -416,8 +464,12 @@ impl Pusher {
                     if t_b > FREEZE_S {
                         let v_in = d * v_i;
                         let out_dir = (ctx.push_target - i).normalized().unwrap_or(n);
-                        let model =
-                            |m: Vec2| physics_model(v_in, m, m * s, r.restitution, r.friction_mu);
+                        // The angle for the speed the face will have, which a run-up begun
+                        // late may not bring up to the push speed.
+                        let s_hit = run_up.speed_at_contact(mu - contact, base.v_mps.dot(n));
+                        let model = |m: Vec2| {
+                            physics_model(v_in, m, m * s_hit, r.restitution, r.friction_mu)
+                        };
                         if let Some((m, _, _)) =
                             dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians())
                         {
@@ -429,6 +481,7 @@ impl Pusher {
                     }
                     x = contact - mu;
                     t_go = t_b - r.robot.actuation_delay_ms * 1e-3;
+                    ball_along_face = (d * v_i).dot(n.perp());
                 }
             }
         }
@@ -445,10 +498,15 @@ impl Pusher {
                 vn.max(s.min(vn + a_max * dt))
             }
         } else if t_go.is_finite() && t_go > 0.01 {
-            // Minimum-effort guidance to (x = 0, v = s) at t_go. With time to spare and too
-            // little run-up left it backs up first, as the minimum-effort path does.
-            let a = (6.0 * (-x - vn * t_go) / (t_go * t_go) - 2.0 * (s - vn) / t_go)
-                .clamp(-a_max, a_max);
+            // A pass is met from a standing start at the planned pose: minimum effort. A solo
+            // pusher reaches its pose late and moving: cruise, then accelerate (`RunUp` says
+            // why). Measured: the cruise law for both lost passes (100 → 94.5 % of 200 without
+            // obstacles); the cruise law took slow balls from 82 to 89 of 100.
+            let a = if self.solo {
+                run_up.accel(-x, vn, t_go)
+            } else {
+                run_up.minimum_effort_accel(-x, vn, t_go)
+            };
             // Off time is better than off speed: early or late moves the contact along the flat
             // face, the wrong speed turns the ball. So no sprinting to catch up, and no braking
             // below the push speed in the last moments to avoid being early.
@@ -464,10 +522,19 @@ impl Pusher {
             // No usable estimate yet: hold still, or keep going once running.
             (vn - a_max * dt).max(0.0)
         };
-        // Sideways motion is not wanted: the run-up line is the robot's own.
+        // Sideways motion is not wanted: the run-up line is the robot's own. Except for a solo
+        // pusher that will be early or late by more than the face can absorb: the ball would
+        // meet a corner, so step along the face to where the ball will be.
         let t = n.perp();
         let vt = base.v_mps.dot(t);
-        let vt_cmd = vt - vt.clamp(-a_max * dt, a_max * dt);
+        let mut vt_want = 0.0;
+        if self.solo && !passed && t_go.is_finite() {
+            let offset = ball_along_face * run_up.timing_error_s(-x, vn, t_go);
+            if offset.abs() > SIDESTEP_DEADBAND_M {
+                vt_want = (offset / t_go.max(0.15)).clamp(-SIDESTEP_MPS, SIDESTEP_MPS);
+            }
+        }
+        let vt_cmd = vt + (vt_want - vt).clamp(-a_max * dt, a_max * dt);
         let v = (n * vn_cmd + t * vt_cmd).clamp_norm(r.robot.v_max_mps);
         let heading = plan.face.heading_for_normal(n);
         let dh = wrap_angle(heading - ctx.pose.heading_rad);
