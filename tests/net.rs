@@ -69,6 +69,30 @@ fn start_sim(port: u16, scn: &str) -> Kid {
     kid
 }
 
+/// The RefBox emulator on `port` (control port `control`, 0 for none), logging to `log`; returns
+/// once it says it is ready.
+fn start_refbox(port: u16, control: u16, log: &std::path::Path) -> Kid {
+    let mut child = bin()
+        .args([
+            "refbox",
+            "--port",
+            &port.to_string(),
+            "--control-port",
+            &control.to_string(),
+        ])
+        .arg("--log")
+        .arg(log)
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.contains("ready"), "{first}");
+    Kid { child }
+}
+
 fn start_robot(port: u16, scn: &str, id: u8) -> Kid {
     let child = bin()
         .args([
@@ -648,25 +672,7 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("refbox.jsonl");
     let (rb_port, control) = (free_port(), free_port());
-    let mut refbox = bin()
-        .args([
-            "refbox",
-            "--port",
-            &rb_port.to_string(),
-            "--control-port",
-            &control.to_string(),
-        ])
-        .arg("--log")
-        .arg(&log)
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut first = String::new();
-    BufReader::new(refbox.stdout.take().unwrap())
-        .read_line(&mut first)
-        .unwrap();
-    assert!(first.contains("ready"), "{first}");
-    let _refbox = Kid { child: refbox };
+    let _refbox = start_refbox(rb_port, control, &log);
     let _bs = Kid {
         child: bin()
             .args([
@@ -769,27 +775,7 @@ fn the_base_station_reconnects_when_the_refbox_comes_back() {
     let dir = std::env::temp_dir().join(format!("dynpush-reconnect-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let rb_port = free_port();
-    let refbox = |log: &std::path::Path| {
-        let mut child = bin()
-            .args([
-                "refbox",
-                "--port",
-                &rb_port.to_string(),
-                "--control-port",
-                "0",
-            ])
-            .arg("--log")
-            .arg(log)
-            .stdout(Stdio::piped())
-            .spawn()
-            .unwrap();
-        let mut first = String::new();
-        BufReader::new(child.stdout.take().unwrap())
-            .read_line(&mut first)
-            .unwrap();
-        assert!(first.contains("ready"), "{first}");
-        Kid { child }
-    };
+    let refbox = |log: &std::path::Path| start_refbox(rb_port, 0, log);
     let accepted = |log: &std::path::Path| {
         let until = Instant::now() + Duration::from_secs(15);
         while Instant::now() < until {

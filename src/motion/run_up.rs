@@ -54,12 +54,22 @@ impl RunUp {
         reach.sqrt().min(s)
     }
 
-    /// The acceleration to command now, `dist_m` before the contact point, moving at `v_mps`
-    /// along the normal, the ball due there in `t_go_s`. Always within ±`a_max_mps2`.
-    pub fn accel(&self, dist_m: f64, v_mps: f64, t_go_s: f64) -> f64 {
+    /// The law this tick, `dist_m` before the contact point, moving at `v_mps` along the
+    /// normal, the ball due there in `t_go_s`: the acceleration to command and the timing error
+    /// it will leave, solved once for both.
+    pub fn solve(&self, dist_m: f64, v_mps: f64, t_go_s: f64) -> RunUpSolution {
+        let step = self.step(dist_m, v_mps, t_go_s);
+        RunUpSolution {
+            accel_mps2: self.accel_of(&step, v_mps),
+            timing_error_s: self.timing_error_of(&step, dist_m, v_mps, t_go_s),
+        }
+    }
+
+    /// Always within ±`a_max_mps2`.
+    fn accel_of(&self, step: &Step, v_mps: f64) -> f64 {
         let a_max = self.a_max_mps2;
         let towards = |v: f64| ((v - v_mps) / TAKE_UP_S).clamp(-a_max, a_max);
-        match self.step(dist_m, v_mps, t_go_s) {
+        match *step {
             Step::Hold => towards(v_mps.clamp(0.0, self.push_speed_mps.max(0.0))),
             Step::Settle => towards(self.push_speed_mps),
             Step::Cruise(v_c) => towards(v_c),
@@ -70,8 +80,8 @@ impl RunUp {
 
     /// When the face will reach the contact point under this law, less when the ball gets
     /// there (s): 0 on schedule, > 0 late, < 0 early.
-    pub fn timing_error_s(&self, dist_m: f64, v_mps: f64, t_go_s: f64) -> f64 {
-        match self.step(dist_m, v_mps, t_go_s) {
+    fn timing_error_of(&self, step: &Step, dist_m: f64, v_mps: f64, t_go_s: f64) -> f64 {
+        match *step {
             Step::Hold | Step::Settle | Step::Cruise(_) | Step::Final(_) => 0.0,
             Step::Early { arrival_s, .. } => arrival_s - t_go_s,
             Step::Late => {
@@ -145,6 +155,16 @@ impl RunUp {
     }
 }
 
+/// What the law asks for this tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunUpSolution {
+    /// Acceleration along the normal to command (m/s²).
+    pub accel_mps2: f64,
+    /// When the face will reach the contact point less when the ball gets there (s): 0 on
+    /// schedule, > 0 late, < 0 early.
+    pub timing_error_s: f64,
+}
+
 /// What the run-up law does this tick.
 enum Step {
     /// No usable input: hold the speed (within 0 … s).
@@ -180,7 +200,7 @@ mod tests {
         let dt = 1e-3;
         let (mut x, mut v, mut t) = (0.0, v0, 0.0);
         while x < dist && t < 10.0 {
-            let a = r.accel(dist - x, v, t_ball - t);
+            let a = r.solve(dist - x, v, t_ball - t).accel_mps2;
             assert!(a.abs() <= r.a_max_mps2 + 1e-9, "{a}");
             v += a * dt;
             x += v * dt;
@@ -209,7 +229,7 @@ mod tests {
     fn too_little_room_backs_up_first() {
         let r = run_up();
         // 0.2 m of room cannot hold a 2 m/s² run-up to 1.3 m/s: the law backs away first.
-        assert!(r.accel(0.2, 0.0, 1.5) < 0.0);
+        assert!(r.solve(0.2, 0.0, 1.5).accel_mps2 < 0.0);
         let (t, v) = fly(&r, 0.2, 0.0, 1.5);
         assert!((t - 1.5).abs() < 0.05, "{t}");
         assert!((v - 1.3).abs() < 0.05, "{v}");
@@ -219,7 +239,7 @@ mod tests {
     fn late_means_full_speed_not_a_slow_face() {
         let r = run_up();
         // The ball is due before the robot could get there: it goes for speed at once ...
-        assert_eq!(r.accel(0.6, 0.0, 0.3), r.a_max_mps2);
+        assert_eq!(r.solve(0.6, 0.0, 0.3).accel_mps2, r.a_max_mps2);
         let (t, v) = fly(&r, 0.6, 0.0, 0.3);
         assert!(t > 0.3);
         // ... and meets the ball at the push speed (a little over), never short of it.
@@ -248,7 +268,7 @@ mod tests {
             peak >= r.a_max_mps2 - 1e-9 && v < 1.25,
             "minimum effort: {peak}, {v}"
         );
-        let (_, v) = fly_with(&|d, v, t| r.accel(d, v, t));
+        let (_, v) = fly_with(&|d, v, t| r.solve(d, v, t).accel_mps2);
         assert!((v - 1.3).abs() < 0.03, "cruise law: {v}");
     }
 
@@ -264,16 +284,16 @@ mod tests {
     #[test]
     fn the_timing_error_says_early_or_late_when_the_schedule_cannot_be_kept() {
         let r = run_up();
-        assert_eq!(r.timing_error_s(0.5, 0.0, 1.0), 0.0);
+        assert_eq!(r.solve(0.5, 0.0, 1.0).timing_error_s, 0.0);
         // 0.6 m from rest: at least 0.43 s to 1.3 m/s, then 0.6 − 0.28 m at 1.3: 0.68 s.
-        let late = r.timing_error_s(0.6, 0.0, 0.3);
+        let late = r.solve(0.6, 0.0, 0.3).timing_error_s;
         assert!(
             (late - (1.3 / 3.0 + (0.6 - 1.69 / 6.0) / 1.3 - 0.3)).abs() < 1e-9,
             "{late}"
         );
         // 0.15 m at 0.7 m/s with 0.44 s to go: no cruise fits, it must accelerate now and
         // arrives at 2·0.1/(0.7 + 1.3) + 0.05/1.3 s, 0.3 s early.
-        let early = r.timing_error_s(0.15, 0.7, 0.44);
+        let early = r.solve(0.15, 0.7, 0.44).timing_error_s;
         assert!((early - (0.1 + 0.05 / 1.3 - 0.44)).abs() < 1e-9, "{early}");
     }
 
@@ -281,9 +301,9 @@ mod tests {
     fn nonsense_input_holds_still_or_keeps_the_speed_within_limits() {
         let r = run_up();
         for a in [
-            r.accel(f64::NAN, 0.5, 1.0),
-            r.accel(0.5, 0.5, f64::INFINITY),
-            r.accel(-1.0, 0.0, 1.0),
+            r.solve(f64::NAN, 0.5, 1.0).accel_mps2,
+            r.solve(0.5, 0.5, f64::INFINITY).accel_mps2,
+            r.solve(-1.0, 0.0, 1.0).accel_mps2,
         ] {
             assert!(a.is_finite() && a.abs() <= r.a_max_mps2);
         }

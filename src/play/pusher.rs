@@ -490,6 +490,9 @@ impl Pusher {
             self.pushed_seen_us = Some(now);
         }
         let vn = base.v_mps.dot(n);
+        // A solo pusher's run-up law, solved once for its acceleration and its timing error.
+        let solo_law =
+            (self.solo && !passed && t_go.is_finite()).then(|| run_up.solve(-x, vn, t_go));
         let vn_cmd = if passed {
             // Through the ball, then stop.
             if self.pushed_seen_us.is_some_and(|p| now > p + 200_000) {
@@ -502,10 +505,9 @@ impl Pusher {
             // pusher reaches its pose late and moving: cruise, then accelerate (`RunUp` says
             // why). Measured: the cruise law for both lost passes (100 → 94.5 % of 200 without
             // obstacles); the cruise law took slow balls from 82 to 89 of 100.
-            let a = if self.solo {
-                run_up.accel(-x, vn, t_go)
-            } else {
-                run_up.minimum_effort_accel(-x, vn, t_go)
+            let a = match solo_law {
+                Some(law) => law.accel_mps2,
+                None => run_up.minimum_effort_accel(-x, vn, t_go),
             };
             // Off time is better than off speed: early or late moves the contact along the flat
             // face, the wrong speed turns the ball. So no sprinting to catch up, and no braking
@@ -528,8 +530,8 @@ impl Pusher {
         let t = n.perp();
         let vt = base.v_mps.dot(t);
         let mut vt_want = 0.0;
-        if self.solo && !passed && t_go.is_finite() {
-            let offset = ball_along_face * run_up.timing_error_s(-x, vn, t_go);
+        if let Some(law) = solo_law {
+            let offset = ball_along_face * law.timing_error_s;
             if offset.abs() > SIDESTEP_DEADBAND_M {
                 vt_want = (offset / t_go.max(0.15)).clamp(-SIDESTEP_MPS, SIDESTEP_MPS);
             }
