@@ -4,6 +4,8 @@
 pub mod brain;
 pub mod bus;
 pub mod clock;
+pub mod config;
+pub mod delay_line;
 pub mod field;
 pub mod fusion;
 pub mod geom;

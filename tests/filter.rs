@@ -6,7 +6,7 @@ use dynpush::geom::{Pose2, Vec2};
 use dynpush::params::WorldParams;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::Team;
-use dynpush::sensors::{Delivery, SensorFrame, Sensors};
+use dynpush::sensors::{InFlight, SensorFrame, Sensors};
 use dynpush::world::{RobotSpec, World};
 
 struct Rms(f64, usize);
@@ -54,23 +54,13 @@ fn run(
             ..BallFilterParams::default()
         },
     );
-    let mut in_flight: Vec<Delivery> = vec![];
+    let mut in_flight = InFlight::default();
     let mut truth: Vec<Vec2> = vec![];
     for _ in 0..(seconds * 1000.0) as usize {
         truth.push(w.ball.pos);
         let now = w.now_us();
         let mut raw = vec![];
-        let mut due: Vec<Delivery> = vec![];
-        in_flight.retain(|d| {
-            if d.deliver_at_us <= now {
-                due.push(d.clone());
-                false
-            } else {
-                true
-            }
-        });
-        due.sort_by_key(|d| d.deliver_at_us);
-        for d in due {
+        while let Some((_, d)) = in_flight.pop_due(now) {
             match d.frame {
                 SensorFrame::Odometry(f) => fusion.on_odometry(&f),
                 SensorFrame::Vision(f) => {

@@ -9,7 +9,6 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use common::{bin, free_port, in_private_netns, pid_alive, scenario};
-use dynpush::bus::{zenoh_config, EndpointOverrides};
 use dynpush::clock::Clock;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{encode, Envelope, Team, PROTOCOL_VERSION};
@@ -123,14 +122,13 @@ impl Probe {
             .enable_all()
             .build()
             .unwrap();
-        let cfg = zenoh_config(
-            None,
-            &EndpointOverrides {
-                listen: vec!["tcp/127.0.0.1:0".into()],
-                connect: vec![format!("tcp/127.0.0.1:{port}")],
-            },
-        )
-        .unwrap();
+        // The daemons' own built-in config, with this probe's endpoints.
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/deploy/zenoh/loopback.json5");
+        let mut cfg = zenoh::Config::from_file(path).unwrap();
+        cfg.insert_json5("listen/endpoints", r#"["tcp/127.0.0.1:0"]"#)
+            .unwrap();
+        cfg.insert_json5("connect/endpoints", &format!(r#"["tcp/127.0.0.1:{port}"]"#))
+            .unwrap();
         let session = rt
             .block_on(async { zenoh::open(cfg).await })
             .expect("open zenoh");
@@ -321,12 +319,13 @@ fn killing_the_pusher_aborts_the_passer_and_the_sim_halts_it() {
     let v = probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(3), |v| {
         v["last_abort"] == "partner vanished"
     });
+    // Event order, not wall time: the abort came after the kill, and for the kill's reason
+    // (the presence token gone), not a handshake timeout. How fast is the benchmark's figure.
     let abort_us = v["last_abort_us"].as_u64().unwrap();
-    let after_ms = abort_us.saturating_sub(killed_us) as f64 * 1e-3;
-    println!("passer aborted {after_ms:.1} ms after the pusher was killed");
-    assert!(
-        after_ms <= 300.0,
-        "the passer aborted {after_ms:.0} ms after the kill"
+    assert!(abort_us >= killed_us, "aborted before the kill: {v}");
+    println!(
+        "passer aborted {:.1} ms after the pusher was killed",
+        (abort_us - killed_us) as f64 * 1e-3
     );
     let sim = probe.wait_for("dynpush/sim/status", Duration::from_secs(2), |v| {
         v["robots"][1]["halted"] == true
@@ -373,28 +372,40 @@ fn a_frozen_pusher_is_given_up_and_driven_again_when_it_thaws() {
     });
 }
 
+/// Team time now, as the daemons stamp their frames.
+fn team_now_us() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .as_micros() as u64
+}
+
 fn share_frame(team: Team, robot: u8, version: u16) -> Vec<u8> {
-    let share = TeamShare {
-        t_us: 0,
+    share_frame_with(team, robot, version, team_now_us(), |_| {})
+}
+
+fn share_frame_with(
+    team: Team,
+    robot: u8,
+    version: u16,
+    stamp_us: u64,
+    edit: impl FnOnce(&mut TeamShare),
+) -> Vec<u8> {
+    let mut share = TeamShare {
+        t_us: stamp_us,
         pose: [0.0; 3],
         vel: [0.0; 2],
         ball: None,
         role: dynpush::proto::team::RoleTag::Other,
-        push: dynpush::proto::team::PushShare {
-            state: 0,
-            attempt: 0,
-            intercept: None,
-            arrival_speed_mps: 0.0,
-            push_target: [0.0, 9.0],
-            kick: None,
-        },
+        push: dynpush::proto::team::PushShare::new(0, 0, [0.0, 9.0]),
     };
+    edit(&mut share);
     let mut bytes = encode(&Envelope {
         version: PROTOCOL_VERSION,
         team,
         robot,
         seq: 0,
-        stamp_us: 0,
+        stamp_us,
         body: share,
     });
     bytes[..2].copy_from_slice(&version.to_le_bytes());
@@ -437,6 +448,22 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
             "dynpush/team/A/8/share",
             share_frame(Team::A, 7, PROTOCOL_VERSION),
         ),
+        (
+            "dynpush/team/A/7/share",
+            share_frame_with(Team::A, 7, PROTOCOL_VERSION, team_now_us(), |s| {
+                s.pose[0] = f64::NAN
+            }),
+        ),
+        (
+            "dynpush/team/A/7/share",
+            share_frame_with(Team::A, 7, PROTOCOL_VERSION, team_now_us(), |s| {
+                s.pose[1] = 1e6
+            }),
+        ),
+        (
+            "dynpush/team/A/7/share",
+            share_frame_with(Team::A, 7, PROTOCOL_VERSION, 0, |_| {}),
+        ),
         ("dynpush/sim/A/1/vision", b"\x01\x00not a frame".to_vec()),
         ("dynpush/sim/A/1/cmd", b"junk".to_vec()),
     ];
@@ -444,7 +471,7 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
         probe.put(k, f);
     }
     let v = probe.wait_for(key, Duration::from_secs(5), |v| {
-        v["bus"]["rejected"].as_u64() >= Some(8)
+        v["bus"]["rejected"].as_u64() >= Some(11)
     });
     let kinds = &v["bus"]["rejected_by_kind"];
     for kind in [
@@ -455,6 +482,9 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
         "oversize",
         "trailing_bytes",
         "key_mismatch",
+        "non_finite",
+        "off_field",
+        "bad_time",
     ] {
         assert!(
             kinds[kind].as_u64() >= Some(1),
@@ -499,12 +529,10 @@ fn at_30_percent_loss_the_play_is_decided_and_the_loss_is_seen() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
-    // The handshake completes or aborts cleanly: every attempt begun has its verdict. (A run
-    // where the passer never kicked has no attempt to judge: rare, and reported in the README.)
+    // The handshake completes or aborts cleanly: a pass was made (not a vacuous pass of the
+    // check below) and every attempt begun has its verdict.
     let attempts = v["push_attempts"].as_u64().unwrap();
-    if attempts == 0 {
-        println!("no pass was made in this run: {}", v["robots"]);
-    }
+    assert!(attempts >= 1, "no pass was made: {}", v["robots"]);
     assert_eq!(
         v["outcomes"].as_array().unwrap().len() as u64,
         attempts,

@@ -4,7 +4,7 @@
 
 use dynpush::brain::RefereeMode;
 use dynpush::geom::Vec2;
-use dynpush::proto::refbox::Command;
+use dynpush::proto::refbox::{Command, RefereeFrame};
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::Lockstep;
 
@@ -21,11 +21,14 @@ fn run(ls: &mut Lockstep, seconds: f64) {
     }
 }
 
+/// The command reaches every brain the way the daemon hands it over: queued, taken at the
+/// next tick.
 fn tell_all(ls: &mut Lockstep, command: Command, for_us: bool, robot: Option<u8>) {
-    let now = ls.now_us();
-    for b in &mut ls.brains {
-        b.referee(now, command, for_us, robot);
-    }
+    ls.referee(|_| RefereeFrame {
+        command,
+        for_us,
+        robot_id: robot,
+    });
 }
 
 #[test]
@@ -37,7 +40,7 @@ fn park_puts_every_robot_beside_the_field() {
     let half_width = ls.world.field.half_width();
     for (i, r) in ls.world.robots.iter().enumerate() {
         let target = ls.brains[i]
-            .referee
+            .referee_mode()
             .target(&ls.world.field, r.team, r.id, r.pose, None)
             .unwrap();
         assert!(r.pose.pos.x < -half_width, "robot {i} at {:?}", r.pose.pos);
@@ -69,9 +72,13 @@ fn the_other_teams_set_piece_keeps_every_robot_3_m_from_the_ball() {
             r.pose.pos.distance(ball)
         );
     }
-    // START: back to play.
+    // START: back to play, from the next tick on.
     tell_all(&mut ls, Command::Start, true, None);
-    assert!(ls.brains.iter().all(|b| b.referee == RefereeMode::Play));
+    ls.step();
+    assert!(ls
+        .brains
+        .iter()
+        .all(|b| b.referee_mode() == RefereeMode::Play));
 }
 
 #[test]
@@ -83,6 +90,6 @@ fn a_substituted_robot_leaves_and_its_partner_plays_on() {
     let half_width = ls.world.field.half_width();
     let a2 = &ls.world.robots[1];
     assert!(a2.pose.pos.x < -half_width, "A2 at {:?}", a2.pose.pos);
-    assert_eq!(ls.brains[1].referee, RefereeMode::LeaveField);
-    assert_eq!(ls.brains[0].referee, RefereeMode::Play);
+    assert_eq!(ls.brains[1].referee_mode(), RefereeMode::LeaveField);
+    assert_eq!(ls.brains[0].referee_mode(), RefereeMode::Play);
 }

@@ -1,6 +1,7 @@
 use serde::{de::DeserializeOwned, Serialize};
 
 use crate::envelope::{Envelope, Team, PROTOCOL_VERSION};
+use crate::plausible::{Implausible, Plausible};
 
 /// Largest frame a receiver accepts. A world snapshot of a full match is a few hundred bytes;
 /// anything near this is garbage or an attack and is rejected before decoding.
@@ -28,6 +29,10 @@ pub enum DecodeError {
     TrailingBytes { extra: usize },
     #[error("malformed frame: {0}")]
     Malformed(String),
+    #[error("implausible value: {0}")]
+    Implausible(Implausible),
+    #[error("envelope stamp {stamp_us} µs is {skew_us} µs from the receiver's clock")]
+    BadStamp { stamp_us: u64, skew_us: u64 },
 }
 
 impl DecodeError {
@@ -40,6 +45,8 @@ impl DecodeError {
             DecodeError::WrongTeam { .. } => "wrong_team",
             DecodeError::TrailingBytes { .. } => "trailing_bytes",
             DecodeError::Malformed(_) => "malformed",
+            DecodeError::Implausible(i) => i.kind,
+            DecodeError::BadStamp { .. } => "bad_time",
         }
     }
 }
@@ -48,6 +55,19 @@ impl DecodeError {
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Expect {
     pub team: Option<Team>,
+    /// The receiver's clock (team time): the envelope's stamp must lie within
+    /// `MAX_STAMP_SKEW_US` of it. `None` for receivers without a shared clock.
+    pub now_us: Option<u64>,
+}
+
+impl Expect {
+    /// A frame of `team`, stamped near `now_us`.
+    pub fn team_at(team: Team, now_us: u64) -> Self {
+        Expect {
+            team: Some(team),
+            now_us: Some(now_us),
+        }
+    }
 }
 
 /// Encodes an envelope. Encoding our own types into a growable buffer cannot fail except by
@@ -57,8 +77,9 @@ pub fn encode<T: Serialize>(env: &Envelope<T>) -> Vec<u8> {
         .expect("dynpush message exceeds MAX_FRAME_BYTES: a wire type grew too large")
 }
 
-/// Strict decode: size, version, full consumption and team are all checked; nothing panics.
-pub fn decode<T: DeserializeOwned>(
+/// Strict decode: size, version, full consumption, team, stamp and the body's plausibility are
+/// all checked; nothing panics.
+pub fn decode<T: DeserializeOwned + Plausible>(
     bytes: &[u8],
     expect: Expect,
 ) -> Result<Envelope<T>, DecodeError> {
@@ -91,5 +112,17 @@ pub fn decode<T: DeserializeOwned>(
             });
         }
     }
+    if let Some(now) = expect.now_us {
+        let skew_us = env.stamp_us.abs_diff(now);
+        if skew_us > crate::plausible::MAX_STAMP_SKEW_US {
+            return Err(DecodeError::BadStamp {
+                stamp_us: env.stamp_us,
+                skew_us,
+            });
+        }
+    }
+    env.body
+        .check(env.stamp_us)
+        .map_err(DecodeError::Implausible)?;
     Ok(env)
 }

@@ -35,6 +35,14 @@ impl Team {
     }
 }
 
+impl std::str::FromStr for Team {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Team, String> {
+        Team::parse(s).ok_or_else(|| format!("unknown team `{s}` (expected A or B)"))
+    }
+}
+
 impl std::fmt::Display for Team {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.as_str())

@@ -36,9 +36,66 @@ pub fn robot_status(team: Team, id: RobotId) -> String {
     format!("{PREFIX}/team/{team}/{id}/status")
 }
 
+pub fn sim_status() -> String {
+    format!("{PREFIX}/sim/status")
+}
+
+/// Every robot's commands, for the sim server.
+pub fn sim_cmd_all() -> String {
+    format!("{PREFIX}/sim/*/*/cmd")
+}
+
+/// Every share of `team`'s robots.
+pub fn team_share_all(team: Team) -> String {
+    format!("{PREFIX}/team/{team}/*/share")
+}
+
+/// Every presence token of `team`'s robots.
+pub fn team_alive_all(team: Team) -> String {
+    format!("{PREFIX}/team/{team}/*/alive")
+}
+
+/// The team and robot a per-robot key names (`dynpush/{sim|team}/{team}/{id}/...`), or `None`
+/// for any other key. The only place a key is taken apart.
+pub fn parse_robot(key: &str) -> Option<(Team, RobotId)> {
+    let mut parts = key.split('/');
+    if parts.next()? != PREFIX || !matches!(parts.next()?, "sim" | "team") {
+        return None;
+    }
+    let team = Team::parse(parts.next()?)?;
+    let id = parts.next()?.parse().ok()?;
+    parts.next()?;
+    Some((team, id))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn per_robot_keys_parse_back_and_others_do_not() {
+        for k in [
+            sim_vision(Team::B, 7),
+            sim_cmd(Team::B, 7),
+            team_share(Team::B, 7),
+            team_alive(Team::B, 7),
+            robot_status(Team::B, 7),
+        ] {
+            assert_eq!(parse_robot(&k), Some((Team::B, 7)), "{k}");
+        }
+        for k in [
+            sim_world(),
+            sim_status(),
+            team_referee(Team::A),
+            "dynpush/team/C/1/share".into(),
+            "dynpush/team/A/300/share".into(),
+            "other/team/A/1/share".into(),
+            "dynpush/team/A/1".into(),
+            String::new(),
+        ] {
+            assert_eq!(parse_robot(&k), None, "{k}");
+        }
+    }
 
     #[test]
     fn keys_follow_the_design_table() {
@@ -50,5 +107,9 @@ mod tests {
         assert_eq!(team_referee(Team::B), "dynpush/team/B/referee");
         assert_eq!(team_alive(Team::A, 4), "dynpush/team/A/4/alive");
         assert_eq!(robot_status(Team::A, 4), "dynpush/team/A/4/status");
+        assert_eq!(sim_status(), "dynpush/sim/status");
+        assert_eq!(sim_cmd_all(), "dynpush/sim/*/*/cmd");
+        assert_eq!(team_share_all(Team::A), "dynpush/team/A/*/share");
+        assert_eq!(team_alive_all(Team::B), "dynpush/team/B/*/alive");
     }
 }

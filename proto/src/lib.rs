@@ -8,6 +8,7 @@
 mod codec;
 mod envelope;
 pub mod keys;
+pub mod plausible;
 pub mod refbox;
 pub mod robot_to_sim;
 pub mod sim_to_robot;
@@ -16,3 +17,4 @@ pub mod world;
 
 pub use codec::{decode, encode, DecodeError, Expect, MAX_FRAME_BYTES};
 pub use envelope::{Envelope, RobotId, Team, PROTOCOL_VERSION};
+pub use plausible::{Implausible, Plausible};

@@ -327,3 +327,10 @@ pub struct RefereeFrame {
     pub for_us: bool,
     pub robot_id: Option<u8>,
 }
+
+impl crate::plausible::Plausible for RefereeFrame {
+    /// Every field is an enum, a bool or a small integer: well-formed is plausible.
+    fn check(&self, _stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
+        Ok(())
+    }
+}

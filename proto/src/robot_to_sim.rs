@@ -24,3 +24,17 @@ impl RobotCommand {
         handler_on: false,
     };
 }
+
+impl crate::plausible::Plausible for RobotCommand {
+    fn check(&self, _stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
+        use crate::plausible::{speed, within, MAX_KICK_EFFORT, MAX_OMEGA_RADPS};
+        speed("cmd.v", self.vx_mps, self.vy_mps)?;
+        within(
+            "cmd.omega_radps",
+            self.omega_radps,
+            -MAX_OMEGA_RADPS,
+            MAX_OMEGA_RADPS,
+        )?;
+        within("cmd.kick_effort", self.kick_effort, 0.0, MAX_KICK_EFFORT)
+    }
+}

@@ -42,3 +42,36 @@ pub struct OdometryFrame {
     pub omega_radps: f64,
     pub ball_held: bool,
 }
+
+impl crate::plausible::Plausible for VisionFrame {
+    fn check(&self, stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
+        use crate::plausible::{finite, position, time, within};
+        time("vision.capture_us", self.capture_us, stamp_us)?;
+        if let Some(p) = &self.self_pose {
+            position("vision.self_pose", p.x_m, p.y_m)?;
+            finite("vision.self_pose.heading_rad", p.heading_rad)?;
+        }
+        if let Some(b) = &self.ball {
+            position("vision.ball", b.x_m, b.y_m)?;
+        }
+        for o in &self.obstacles {
+            position("vision.obstacles", o.x_m, o.y_m)?;
+            within("vision.obstacles.radius_m", o.radius_m, 0.0, 2.0)?;
+        }
+        Ok(())
+    }
+}
+
+impl crate::plausible::Plausible for OdometryFrame {
+    fn check(&self, stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
+        use crate::plausible::{speed, time, within, MAX_OMEGA_RADPS};
+        time("odometry.stamp_us", self.stamp_us, stamp_us)?;
+        speed("odometry.v", self.vx_mps, self.vy_mps)?;
+        within(
+            "odometry.omega_radps",
+            self.omega_radps,
+            -MAX_OMEGA_RADPS,
+            MAX_OMEGA_RADPS,
+        )
+    }
+}

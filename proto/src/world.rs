@@ -39,3 +39,23 @@ pub struct ObstacleState {
     pub y_m: f64,
     pub radius_m: f64,
 }
+
+impl crate::plausible::Plausible for WorldSnapshot {
+    fn check(&self, stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
+        use crate::plausible::{finite, position, speed, time};
+        time("world.t_us", self.t_us, stamp_us)?;
+        position("world.ball", self.ball.x_m, self.ball.y_m)?;
+        speed("world.ball.v", self.ball.vx_mps, self.ball.vy_mps)?;
+        for r in &self.robots {
+            position("world.robots", r.x_m, r.y_m)?;
+            finite("world.robots.heading_rad", r.heading_rad)?;
+            speed("world.robots.v", r.vx_mps, r.vy_mps)?;
+            finite("world.robots.omega_radps", r.omega_radps)?;
+        }
+        for o in &self.obstacles {
+            position("world.obstacles", o.x_m, o.y_m)?;
+            finite("world.obstacles.radius_m", o.radius_m)?;
+        }
+        Ok(())
+    }
+}

@@ -149,6 +149,7 @@ fn other_team_is_rejected() {
         &bytes,
         Expect {
             team: Some(Team::B),
+            ..Expect::default()
         },
     )
     .unwrap_err();
@@ -201,7 +202,7 @@ proptest! {
     #[test]
     fn garbage_never_panics(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
         let _ = decode::<VisionFrame>(&bytes, Expect::default());
-        let _ = decode::<RobotCommand>(&bytes, Expect { team: Some(Team::A) });
+        let _ = decode::<RobotCommand>(&bytes, Expect { team: Some(Team::A), ..Expect::default() });
         let _ = decode::<WorldSnapshot>(&bytes, Expect::default());
     }
 
@@ -210,7 +211,7 @@ proptest! {
                           k in 0.0f64..100.0, h: bool, seq: u32, stamp: u64) {
         let env = Envelope::new(Team::B, 9, seq, stamp, RobotCommand {
             vx_mps: vx, vy_mps: vy, omega_radps: w, kick_effort: k, handler_on: h });
-        let back = decode::<RobotCommand>(&encode(&env), Expect { team: Some(Team::B) }).unwrap();
+        let back = decode::<RobotCommand>(&encode(&env), Expect { team: Some(Team::B), ..Expect::default() }).unwrap();
         prop_assert_eq!(back, env);
     }
 }

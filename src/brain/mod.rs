@@ -1,11 +1,14 @@
 //! One robot's brain: `tick(now, inputs) -> outputs`. No I/O, no wall clock, no global RNG: the
 //! lab and the robot daemon drive the very same code (DESIGN §1).
 
-mod kick_skill;
+mod inbox;
+mod kick_hold;
 mod referee_mode;
 mod role;
 
-pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
+pub use crate::config::BrainConfig;
+pub use inbox::{BrainInput, Inbox};
+pub use kick_hold::{KickHold, KICK_HOLD_US};
 pub use referee_mode::RefereeMode;
 pub use role::Role;
 
@@ -16,30 +19,19 @@ use dynpush_proto::{RobotId, Team};
 use serde::Serialize;
 
 use crate::clock::Micros;
-use crate::field::{Field, GoalSide};
-use crate::fusion::{BallEstimate, BallFilterParams, Fusion};
+use crate::field::GoalSide;
+use crate::fusion::{BallEstimate, Fusion};
 use crate::geom::{FieldVel, Pose2, Vec2};
 use crate::motion::sub_target::Circle;
 use crate::motion::{GotoController, MotionLimits};
-use crate::params::{KickerParams, RobotParams, VisionParams};
-use crate::play::{Handshake, Motion, Passer, PlayContext, PlayOutput, PlayParams, Pusher};
+use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
+use crate::team::{TeamWorld, TeamWorldView};
 
-/// What a brain knows about itself: its hardware's limits and calibrations, and the play.
-#[derive(Debug, Clone)]
-pub struct BrainConfig {
-    pub team: Team,
-    pub id: RobotId,
-    pub field: Field,
-    pub robot: RobotParams,
-    pub kicker: KickerParams,
-    pub ball_radius_m: f64,
-    /// The housing's restitution and friction, as calibrated (report §3.2.1: 0.71).
-    pub restitution: f64,
-    pub friction_mu: f64,
-    pub vision_model: VisionParams,
-    pub ball_filter: BallFilterParams,
-    pub play: PlayParams,
-}
+/// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
+const SIGNAL_US: Micros = 3_000_000;
+/// Teammates closer than this to an obstacle track are that track (vision cannot tell them
+/// from opponents; the shares can): a robot's diameter plus the shares' age and noise.
+const MATE_TRACK_GATE_M: f64 = 0.6;
 
 /// Frames that arrived since the previous tick.
 #[derive(Debug, Clone, Copy, Default)]
@@ -69,34 +61,26 @@ pub struct BrainStatus {
     pub aborts: u32,
 }
 
-/// The latest share of a teammate and when it arrived (receiver clock).
-#[derive(Debug, Clone)]
-struct Mate {
-    id: RobotId,
-    share: TeamShare,
-    heard_us: Micros,
-}
-
-/// How long a teammate's share stays good enough to remove it from the obstacles (DESIGN §5).
-const MATE_EXPIRE_US: Micros = 2_000_000;
-
 #[derive(Debug, Clone)]
 pub struct Brain {
-    pub cfg: BrainConfig,
+    cfg: BrainConfig,
     role: Role,
-    pub fusion: Fusion,
+    fusion: Fusion,
     goto: GotoController,
     kick: KickSkill,
-    pub passer: Option<Passer>,
-    pub pusher: Option<Pusher>,
-    mates: Vec<Mate>,
+    passer: Option<Passer>,
+    pusher: Option<Pusher>,
+    /// The team's merged worldmodel (DESIGN §5) as this robot hears it: the very merge the base
+    /// station and `status` show, in the lab and in the daemon alike.
+    team: TeamWorld,
     next_share_us: Micros,
     /// The last kick taken into the ball filter (sender's stamp).
     kick_seen_us: Option<Micros>,
+    kick_hold: KickHold,
     /// What the referee lets this robot do (plays from the start when there is no referee).
-    pub referee: RefereeMode,
+    referee: RefereeMode,
     /// IS_ALIVE for this robot: it signals (status, lights on a real robot) until then.
-    pub signal_until_us: Micros,
+    signal_until_us: Micros,
 }
 
 impl Brain {
@@ -108,9 +92,10 @@ impl Brain {
             kick: KickSkill::default(),
             passer: matches!(role, Role::AttackerMain).then(|| Passer::new(hs.clone())),
             pusher: matches!(role, Role::AttackerAssist).then(|| Pusher::new(hs)),
-            mates: Vec::new(),
+            team: TeamWorld::default(),
             next_share_us: 0,
             kick_seen_us: None,
+            kick_hold: KickHold::default(),
             referee: RefereeMode::Play,
             signal_until_us: 0,
             role,
@@ -120,6 +105,42 @@ impl Brain {
 
     pub fn role(&self) -> &Role {
         &self.role
+    }
+
+    pub fn config(&self) -> &BrainConfig {
+        &self.cfg
+    }
+
+    /// The push handshake of this robot's play, when it plays one.
+    pub fn handshake(&self) -> Option<&Handshake> {
+        self.passer
+            .as_ref()
+            .map(|p| &p.hs)
+            .or(self.pusher.as_ref().map(|p| &p.hs))
+    }
+
+    /// The passer's state, when this robot is the passer (the lab's plot reads its plan).
+    pub fn passer(&self) -> Option<&Passer> {
+        self.passer.as_ref()
+    }
+
+    pub fn referee_mode(&self) -> RefereeMode {
+        self.referee
+    }
+
+    /// Stand until the referee's first START (a match with a RefBox).
+    pub fn wait_for_start(&mut self) {
+        self.referee = RefereeMode::Stand;
+    }
+
+    /// Answering an IS_ALIVE for this robot.
+    pub fn signalling(&self, now: Micros) -> bool {
+        now < self.signal_until_us
+    }
+
+    /// The team's picture as this robot holds it: its own ball fused with the teammates'.
+    pub fn team_view(&self, now: Micros) -> TeamWorldView {
+        self.team.view(self.ball(now), now)
     }
 
     /// Where pushes go: the scenario's `push_target`, else the centre of the attacked goal.
@@ -144,7 +165,8 @@ impl Brain {
         for (id, share) in inputs.team {
             self.hear(now, *id, share);
         }
-        let cmd = self.decide(now);
+        let decided = self.decide(now);
+        let cmd = self.kick_hold.apply(now, decided);
         let share =
             (now >= self.next_share_us && self.fusion.self_pose.is_initialized()).then(|| {
                 self.next_share_us = now + self.cfg.play.share_period_us;
@@ -160,18 +182,10 @@ impl Brain {
         if let Some(k) = share.push.kick {
             self.take_kick(&k);
         }
-        match self.mates.iter_mut().find(|m| m.id == id) {
-            // Late frames can arrive out of order: keep the newest by the sender's stamp.
-            Some(m) if m.share.t_us > share.t_us => return,
-            Some(m) => {
-                m.share = share.clone();
-                m.heard_us = now;
-            }
-            None => self.mates.push(Mate {
-                id,
-                share: share.clone(),
-                heard_us: now,
-            }),
+        // Late frames can arrive out of order: the merge keeps the newest by the sender's stamp,
+        // and the handshake hears only what the merge took.
+        if !self.team.hear(id, share, now) {
+            return;
         }
         let partner_tag = match self.role {
             Role::AttackerMain => RoleTag::AttackerAssist,
@@ -200,7 +214,7 @@ impl Brain {
             && for_us
             && robot == Some(self.cfg.id)
         {
-            self.signal_until_us = now + 3_000_000;
+            self.signal_until_us = now + SIGNAL_US;
         }
         self.referee = self.referee.after(command, for_us, robot, self.cfg.id);
     }
@@ -213,16 +227,15 @@ impl Brain {
     /// A teammate left the team (liveliness token gone): forget it and, when it was the push
     /// partner, abort the play at once (issue 4: within 300 ms of the partner vanishing).
     pub fn peer_vanished(&mut self, now: Micros, id: RobotId) {
-        let Some(i) = self.mates.iter().position(|m| m.id == id) else {
+        let Some(gone) = self.team.forget(id) else {
             return;
         };
-        let gone = self.mates.remove(i);
         let partner_tag = match self.role {
             Role::AttackerMain => RoleTag::AttackerAssist,
             Role::AttackerAssist => RoleTag::AttackerMain,
             _ => return,
         };
-        if gone.share.role != partner_tag {
+        if gone.role != partner_tag {
             return;
         }
         if let Some(p) = &mut self.passer {
@@ -375,14 +388,12 @@ impl Brain {
         } else {
             RoleTag::AttackerMain
         };
+        // The merge iterates by id: the lowest-numbered partner wins when two claim the role.
         let partner = self
-            .mates
-            .iter()
-            .filter(|m| {
-                m.share.role == partner_tag && now.saturating_sub(m.heard_us) <= MATE_EXPIRE_US
-            })
-            .min_by_key(|m| m.id)
-            .map(|m| (&m.share, m.heard_us));
+            .team
+            .fresh_mates(now)
+            .find(|(_, s, _)| s.role == partner_tag)
+            .map(|(_, s, heard)| (s, heard));
         let ctx = PlayContext {
             now,
             brain: &self.cfg,
@@ -410,21 +421,12 @@ impl Brain {
     /// Obstacle tracks with the teammates taken out (DESIGN §5): vision cannot tell a teammate
     /// from an opponent, the team shares can.
     pub fn obstacles(&self, now: Micros) -> Vec<(Vec2, f64)> {
-        let mates: Vec<Vec2> = self
-            .mates
-            .iter()
-            .filter(|m| now.saturating_sub(m.heard_us) <= MATE_EXPIRE_US)
-            .map(|m| {
-                let dt = now.saturating_sub(m.heard_us) as f64 * 1e-6;
-                Vec2::new(m.share.pose[0], m.share.pose[1])
-                    + Vec2::new(m.share.vel[0], m.share.vel[1]) * dt
-            })
-            .collect();
+        let mates: Vec<Vec2> = self.team.mate_positions(now).collect();
         self.fusion
             .obstacles
             .at(now)
             .into_iter()
-            .filter(|t| mates.iter().all(|m| m.distance(t.pos) > 0.6))
+            .filter(|t| mates.iter().all(|m| m.distance(t.pos) > MATE_TRACK_GATE_M))
             .map(|t| (t.pos, t.radius_m))
             .collect()
     }
@@ -435,14 +437,7 @@ impl Brain {
         let push = match (&self.passer, &self.pusher) {
             (Some(p), _) => p.share(target),
             (_, Some(p)) => p.share(target),
-            _ => PushShare {
-                state: 0,
-                attempt: 0,
-                intercept: None,
-                arrival_speed_mps: 0.0,
-                push_target: target.to_array(),
-                kick: None,
-            },
+            _ => PushShare::new(0, 0, target.to_array()),
         };
         TeamShare {
             t_us: now,
@@ -487,11 +482,7 @@ impl Brain {
     }
 
     pub fn status(&self, now: Micros) -> BrainStatus {
-        let hs = self
-            .passer
-            .as_ref()
-            .map(|p| &p.hs)
-            .or(self.pusher.as_ref().map(|p| &p.hs));
+        let hs = self.handshake();
         BrainStatus {
             role: self.role.name(),
             phase: match (&self.role, hs) {

@@ -1,6 +1,8 @@
-//! Seeded fault injection on the sending side of the team bus (issue 4: applied in the daemon
-//! so tests need no root). The receiver sees the effect as sequence gaps and late frames, the
-//! way it would see a lossy WLAN.
+//! The one fault model of the team channel: a fraction of messages lost, a fixed delay and an
+//! optional uniform jitter. The lab's channel applies it to every copy; the daemon, on the
+//! sending side (issue 4: so tests need no root), where the receiver sees it as sequence gaps
+//! and late frames, the way it would see a lossy WLAN. `--loss` and `--delay-ms` set it on every
+//! command that has it.
 
 use crate::clock::Micros;
 use crate::rng::{SimRng, Stream};
@@ -11,6 +13,24 @@ pub struct Faults {
     pub loss: f64,
     /// Extra delay of every frame.
     pub delay_us: Micros,
+    /// Extra uniform random delay on top, 0..jitter (0 for none).
+    pub jitter_us: Micros,
+}
+
+impl Faults {
+    /// When a message sent at `now` arrives, or `None` when it is lost: one loss draw, then one
+    /// jitter draw only when there is jitter (so a jitter-free run draws as it always did).
+    pub fn draw(&self, rng: &mut SimRng, now: Micros) -> Option<Micros> {
+        if rng.chance(self.loss) {
+            return None;
+        }
+        let jitter = if self.jitter_us > 0 {
+            (rng.uniform() * self.jitter_us as f64) as Micros
+        } else {
+            0
+        };
+        Some(now + self.delay_us + jitter)
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -31,11 +51,11 @@ impl FaultInjector {
 
     /// `None`: drop this frame. `Some(t)`: send it at `t`.
     pub fn schedule(&mut self, now: Micros) -> Option<Micros> {
-        if self.rng.chance(self.faults.loss) {
+        let at = self.faults.draw(&mut self.rng, now);
+        if at.is_none() {
             self.dropped += 1;
-            return None;
         }
-        Some(now + self.faults.delay_us)
+        at
     }
 }
 
@@ -48,6 +68,7 @@ mod tests {
         let f = Faults {
             loss: 0.3,
             delay_us: 25_000,
+            jitter_us: 0,
         };
         let run = |seed| {
             let mut inj = FaultInjector::new(f, seed, 0);

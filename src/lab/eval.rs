@@ -34,7 +34,7 @@ pub struct EvalReport {
     pub planner: &'static str,
     pub seed: u64,
     pub loss: f64,
-    pub latency_ms: f64,
+    pub delay_ms: f64,
     pub trials: u64,
     pub successes: u64,
     pub success_rate: f64,
@@ -135,7 +135,7 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
         planner: o.run.planner.name(),
         seed: o.seed,
         loss: o.run.faults.loss,
-        latency_ms: o.run.faults.latency_us as f64 / 1000.0,
+        delay_ms: o.run.faults.delay_us as f64 / 1000.0,
         trials: o.trials,
         successes,
         success_rate: if o.trials > 0 {

@@ -94,7 +94,7 @@ pub fn run_trial(
                 if let Some((grid, _)) = ls
                     .brains
                     .iter()
-                    .find_map(|b| b.passer.as_ref())
+                    .find_map(|b| b.passer())
                     .and_then(|p| p.last_search.as_ref())
                 {
                     r.mu = Some(grid.clone());
@@ -104,7 +104,7 @@ pub fn run_trial(
                 r.intercept = ls
                     .brains
                     .iter()
-                    .find_map(|b| b.passer.as_ref())
+                    .find_map(|b| b.passer())
                     .and_then(|p| p.plan.as_ref())
                     .map(|p| p.intercept);
             }

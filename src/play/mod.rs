@@ -2,19 +2,21 @@
 //! (`attacker_assist`), their handshake over the team channel, and the three planner variants.
 
 mod handshake;
+mod kick_skill;
 mod passer;
 mod push_plan;
 mod pusher;
 mod skill_selector;
 
 pub use handshake::{Handshake, HandshakeParams, PartnerView, PushState};
+pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
 pub use passer::{PassPlan, Passer};
 pub use push_plan::{dynpush_plan, report_plan, PushPlan};
 pub use pusher::Pusher;
 pub use skill_selector::{Skill, SkillSelector};
 
 use dynpush_proto::team::TeamShare;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::clock::Micros;
 use crate::fusion::BallEstimate;
@@ -23,7 +25,7 @@ use crate::push::depth_pass::DepthPassParams;
 use crate::push::kick_effort::KickEffortParams;
 
 /// Which push planner a robot runs (DESIGN §6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "lowercase")]
 pub enum Planner {
     /// The function the report started from: pusher speed from the robot *centre*'s distance
@@ -43,17 +45,16 @@ pub enum Planner {
 }
 
 impl Planner {
-    pub const NAMES: [&'static str; 4] =
-        ["report2013", "report2014", "dynpush", "report2014-fixed"];
-
-    pub fn parse(s: &str) -> Option<Planner> {
-        match s {
-            "report2013" => Some(Planner::Report2013),
-            "report2014" => Some(Planner::Report2014),
-            "report2014-fixed" => Some(Planner::Report2014Fixed),
-            "dynpush" => Some(Planner::Dynpush),
-            _ => None,
-        }
+    /// The planner named `s` (the same names as on the command line), with the list of names
+    /// in the error.
+    pub fn parse(s: &str) -> Result<Planner, String> {
+        <Planner as clap::ValueEnum>::from_str(s, false).map_err(|_| {
+            let names: Vec<&str> = Planner::value_variants().iter().map(|p| p.name()).collect();
+            format!(
+                "unknown planner `{s}` (expected one of: {})",
+                names.join(", ")
+            )
+        })
     }
 
     pub fn name(self) -> &'static str {
@@ -63,6 +64,10 @@ impl Planner {
             Planner::Report2014Fixed => "report2014-fixed",
             Planner::Dynpush => "dynpush",
         }
+    }
+
+    fn value_variants() -> &'static [Planner] {
+        <Planner as clap::ValueEnum>::value_variants()
     }
 }
 
@@ -143,7 +148,7 @@ impl PlayOutput {
 #[derive(Debug, Clone)]
 pub struct PlayContext<'a> {
     pub now: Micros,
-    pub brain: &'a crate::brain::BrainConfig,
+    pub brain: &'a crate::config::BrainConfig,
     pub pose: Pose2,
     pub vel: FieldVel,
     pub ball: Option<BallEstimate>,

@@ -3,11 +3,11 @@
 
 use dynpush_proto::team::{KickShare, PushShare, TeamShare};
 
+use super::fetch_ball;
 use super::handshake::{Handshake, PushState};
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
-use crate::brain::fetch_ball;
 use crate::clock::Micros;
 use crate::geom::{segment_distance, wrap_angle, Pose2, Vec2};
 use crate::mu::{MuGrid, Peak};
@@ -74,12 +74,10 @@ impl Passer {
 
     pub fn share(&self, target: Vec2) -> PushShare {
         PushShare {
-            state: self.hs.state as u8,
-            attempt: self.hs.attempt,
             intercept: self.plan.as_ref().map(|p| p.intercept.to_array()),
             arrival_speed_mps: self.plan.as_ref().map_or(0.0, |p| p.arrival_mps),
-            push_target: target.to_array(),
             kick: self.kick,
+            ..PushShare::new(self.hs.state as u8, self.hs.attempt, target.to_array())
         }
     }
 

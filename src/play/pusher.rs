@@ -91,12 +91,8 @@ impl Pusher {
 
     pub fn share(&self, target: Vec2) -> PushShare {
         PushShare {
-            state: self.hs.state as u8,
-            attempt: self.hs.attempt,
             intercept: self.plan.as_ref().map(|p| p.intercept.to_array()),
-            arrival_speed_mps: 0.0,
-            push_target: target.to_array(),
-            kick: None,
+            ..PushShare::new(self.hs.state as u8, self.hs.attempt, target.to_array())
         }
     }
 

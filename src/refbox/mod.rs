@@ -1,13 +1,18 @@
 //! The referee: the MSL game state machine as a pure `apply(state, change) -> (state, commands)`
-//! (DESIGN §1, like the SSL game controller), the official team table, and timed command scripts.
-//! The TCP server around it is `dynpush refbox` in the binary.
+//! (DESIGN §1, like the SSL game controller), the official team table, timed command scripts, who
+//! is connected and how each is addressed, and a team's base station. The TCP servers and
+//! clients around them are `dynpush refbox` and `dynpush basestation` in the binary.
 
 mod autoref;
+mod base_station;
+mod connections;
 mod game;
 mod script;
 mod teams;
 
 pub use autoref::{AutoRef, SET_PIECE_S};
+pub use base_station::{repair_pick, worldstate, BaseStation};
+pub use connections::{Connection, Connections, Refusal, MAX_CONNECTIONS};
 pub use game::{apply, Change, GameState, Out, Part, Phase, Rejected, REPAIR_PENALTY_MS};
 pub use script::{parse_script, ScriptError, ScriptLine};
 pub use teams::{TeamEntry, TeamTable, TeamTableError, OFFICIAL_TEAMS};

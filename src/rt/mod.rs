@@ -1,11 +1,14 @@
 //! Real-time helpers for the shells (sim server, robot daemon, match runner): a fixed-rate pacer
-//! that never drops a tick, and the statistics a person needs to judge a loop on a VM that wakes
-//! sleeping threads late. No zenoh and no tokio here.
+//! that never drops a tick, the motion loop every robot daemon runs, and the statistics a person
+//! needs to judge a loop on a VM that wakes sleeping threads late. No zenoh and no tokio here:
+//! the loop talks to its shell through a `std::sync::mpsc` queue in and a `MotionSink` out.
 
+mod motion_loop;
 mod pacer;
 mod percentiles;
 
-pub use pacer::{bare_sleep_loop, LoopStats, Pacer};
+pub use motion_loop::{run_motion_loop, MotionSink, MotionSnapshot, SNAPSHOT_EVERY};
+pub use pacer::{bare_sleep_loop, LoopStats, ManualTime, PaceClock, Pacer, RealTime, MAX_CATCH_UP};
 pub use percentiles::Percentiles;
 
 /// Asks the kernel to run the calling thread under SCHED_FIFO at `priority` (1..=99), as real
@@ -49,5 +52,15 @@ impl Clock for TeamClock {
         SystemTime::now()
             .duration_since(UNIX_EPOCH)
             .map_or(0, |d| d.as_micros() as Micros)
+    }
+}
+
+/// Linux lets a thread ask for 1 ns of timer slack instead of the default 50 µs: the kernel then
+/// does not defer our wake-ups to batch them with others'.
+pub fn tighten_timer_slack() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: PR_SET_TIMERSLACK takes an integer and only affects the calling thread.
+    unsafe {
+        libc::prctl(libc::PR_SET_TIMERSLACK, 1 as libc::c_ulong, 0, 0, 0);
     }
 }

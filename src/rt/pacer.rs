@@ -8,6 +8,9 @@
 //! from now and the ticks in between are counted as `skipped`. Without the bound a loop whose
 //! ticks ever cost more than a period never catches up and spins forever; under SCHED_FIFO that
 //! starves every other thread on its core (found in the 4-daemon benchmark).
+//!
+//! Time comes from a `PaceClock`: the real one sleeps; a test's (`ManualTime`) only moves when
+//! told, so the pacer's rules are tested without timing the machine.
 
 use std::time::{Duration, Instant};
 
@@ -15,17 +18,70 @@ use serde::Serialize;
 
 use super::percentiles::Percentiles;
 
+/// Where a pacer reads the time and how it waits.
+pub trait PaceClock {
+    /// Time since some fixed origin of this clock.
+    fn now(&self) -> Duration;
+    fn sleep(&mut self, d: Duration);
+}
+
+/// The machine's monotonic clock and `thread::sleep`.
+#[derive(Debug, Clone, Copy)]
+pub struct RealTime {
+    origin: Instant,
+}
+
+impl Default for RealTime {
+    fn default() -> Self {
+        RealTime {
+            origin: Instant::now(),
+        }
+    }
+}
+
+impl PaceClock for RealTime {
+    fn now(&self) -> Duration {
+        self.origin.elapsed()
+    }
+    fn sleep(&mut self, d: Duration) {
+        std::thread::sleep(d);
+    }
+}
+
+/// Time that moves only by `sleep` and `advance`: a sleep takes exactly what was asked, a stall
+/// is an `advance`.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ManualTime {
+    pub now: Duration,
+}
+
+impl ManualTime {
+    pub fn advance(&mut self, d: Duration) {
+        self.now += d;
+    }
+}
+
+impl PaceClock for ManualTime {
+    fn now(&self) -> Duration {
+        self.now
+    }
+    fn sleep(&mut self, d: Duration) {
+        self.now += d;
+    }
+}
+
 #[derive(Debug, Clone)]
-pub struct Pacer {
+pub struct Pacer<C: PaceClock = RealTime> {
+    clock: C,
     period: Duration,
-    start: Instant,
-    next: Instant,
+    start: Duration,
+    next: Duration,
     ticks: u64,
     overruns: u64,
     skipped: u64,
     late_us: Percentiles,
     work_us: Percentiles,
-    last_woke: Option<Instant>,
+    last_woke: Option<Duration>,
 }
 
 /// Periods a loop may fall behind before it gives up catching up.
@@ -51,8 +107,15 @@ pub struct LoopStats {
 
 impl Pacer {
     pub fn new(period: Duration) -> Self {
-        let now = Instant::now();
+        Pacer::with_clock(period, RealTime::default())
+    }
+}
+
+impl<C: PaceClock> Pacer<C> {
+    pub fn with_clock(period: Duration, clock: C) -> Self {
+        let now = clock.now();
         Pacer {
+            clock,
             period,
             start: now,
             next: now + period,
@@ -67,23 +130,22 @@ impl Pacer {
 
     /// Sleeps until the next deadline (or returns at once when it has passed) and records the
     /// lateness of this tick.
-    pub fn wait(&mut self) -> Instant {
-        let now = Instant::now();
+    pub fn wait(&mut self) -> Duration {
+        let now = self.clock.now();
         if let Some(w) = self.last_woke {
-            self.work_us
-                .add(now.saturating_duration_since(w).as_secs_f64() * 1e6);
+            self.work_us.add(now.saturating_sub(w).as_secs_f64() * 1e6);
         }
-        let behind = now.saturating_duration_since(self.next);
+        let behind = now.saturating_sub(self.next);
         if behind > self.period * MAX_CATCH_UP {
             let lost = (behind.as_nanos() / self.period.as_nanos().max(1)) as u64;
             self.skipped += lost;
             self.next += self.period * lost as u32;
         }
         if self.next > now {
-            std::thread::sleep(self.next - now);
+            self.clock.sleep(self.next - now);
         }
-        let woke = Instant::now();
-        let late = woke.saturating_duration_since(self.next);
+        let woke = self.clock.now();
+        let late = woke.saturating_sub(self.next);
         self.late_us.add(late.as_secs_f64() * 1e6);
         if late >= self.period {
             self.overruns += 1;
@@ -99,10 +161,15 @@ impl Pacer {
         self.ticks
     }
 
+    /// The pacer's clock (a test moves a `ManualTime` through it).
+    pub fn clock_mut(&mut self) -> &mut C {
+        &mut self.clock
+    }
+
     pub fn stats(&self) -> LoopStats {
         let s = self.late_us.summary();
         let w = self.work_us.summary();
-        let elapsed = self.start.elapsed().as_secs_f64();
+        let elapsed = self.clock.now().saturating_sub(self.start).as_secs_f64();
         LoopStats {
             ticks: self.ticks,
             hz: if elapsed > 0.0 {
@@ -141,37 +208,61 @@ pub fn bare_sleep_loop(
 mod tests {
     use super::*;
 
+    const MS: Duration = Duration::from_millis(1);
+
+    fn pacer() -> Pacer<ManualTime> {
+        Pacer::with_clock(MS, ManualTime::default())
+    }
+
+    #[test]
+    fn on_schedule_every_tick_wakes_at_its_deadline() {
+        let mut p = pacer();
+        for k in 1..=5u32 {
+            assert_eq!(p.wait(), MS * k);
+        }
+        let s = p.stats();
+        assert_eq!((s.ticks, s.overruns, s.skipped), (5, 0, 0));
+        assert_eq!(s.late_max_us, 0.0);
+        assert!((s.hz - 1000.0).abs() < 1e-6, "{s:?}");
+    }
+
     #[test]
     fn no_tick_is_lost_when_the_thread_oversleeps() {
-        let mut p = Pacer::new(Duration::from_millis(1));
+        let mut p = pacer();
         p.wait();
-        // A stall of 20 periods: the ticks due meanwhile must all still run.
-        std::thread::sleep(Duration::from_millis(20));
-        for _ in 0..19 {
-            p.wait();
-        }
+        // A stall of 20 periods: the ticks due meanwhile must all still run, back to back,
+        // each told the true time.
+        p.clock_mut().advance(MS * 20);
+        let woke: Vec<Duration> = (0..19).map(|_| p.wait()).collect();
+        assert!(woke.iter().all(|&w| w == MS * 21), "{woke:?}");
         let s = p.stats();
         assert_eq!(s.ticks, 20);
         assert_eq!(s.skipped, 0);
-        assert!(s.overruns >= 10, "{s:?}");
-        assert!(s.late_max_us >= 15_000.0, "{s:?}");
-        assert!(
-            s.work_max_us >= 20_000.0,
+        // Tick 2 was due at 2 ms and ran at 21 ms; tick k at k ms: late ≥ 1 period for k ≤ 20.
+        assert_eq!(s.overruns, 19, "{s:?}");
+        assert_eq!(s.late_max_us, 19_000.0, "{s:?}");
+        assert_eq!(
+            s.work_max_us, 20_000.0,
             "the stall counts as that tick's work: {s:?}"
         );
+        // Caught up: the tick due at 21 ms runs then, the next sleeps to its own deadline.
+        assert_eq!(p.wait(), MS * 21);
+        assert_eq!(p.wait(), MS * 22);
     }
 
     #[test]
     fn a_stall_past_the_catch_up_bound_restarts_the_schedule() {
-        let mut p = Pacer::new(Duration::from_millis(1));
+        let mut p = pacer();
         p.wait();
-        std::thread::sleep(Duration::from_millis(MAX_CATCH_UP as u64 + 30));
+        p.clock_mut().advance(MS * (MAX_CATCH_UP + 30));
         p.wait();
         let s = p.stats();
-        assert!(s.skipped >= 30, "{s:?}");
-        // Back on schedule: the next deadline is in the future, not 80 periods ago.
-        p.wait();
+        // Woken at 81 ms with tick 2 due at 2 ms: the 79 deadlines passed are given up.
+        assert_eq!(s.skipped, MAX_CATCH_UP as u64 + 29, "{s:?}");
+        // Back on schedule: the next deadline is one period on, not 80 periods ago.
+        let t = p.clock_mut().now;
+        assert_eq!(p.wait(), t + MS);
         assert_eq!(p.stats().skipped, s.skipped);
-        assert!(p.stats().ticks == 3);
+        assert_eq!(p.stats().ticks, 3);
     }
 }

@@ -9,7 +9,7 @@ pub use vision::VisionSensor;
 
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
 
-use crate::clock::Micros;
+use crate::delay_line::DelayLine;
 use crate::params::WorldParams;
 use crate::world::World;
 
@@ -19,13 +19,15 @@ pub enum SensorFrame {
     Odometry(OdometryFrame),
 }
 
-/// A frame for one robot, to be handed over at `deliver_at_us`.
+/// A frame for one robot (by index), in flight until its delivery time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Delivery {
     pub robot: usize,
-    pub deliver_at_us: Micros,
     pub frame: SensorFrame,
 }
+
+/// Frames in flight, each due at its capture time plus the sensor's latency.
+pub type InFlight = DelayLine<Delivery>;
 
 /// The sensors of every robot in a world.
 #[derive(Debug, Clone)]
@@ -46,24 +48,28 @@ impl Sensors {
         }
     }
 
-    /// Samples the world as it is now; frames come out with their delivery times.
-    pub fn sample(&mut self, world: &World, out: &mut Vec<Delivery>) {
+    /// Samples the world as it is now into `out`, each frame due at its delivery time.
+    pub fn sample(&mut self, world: &World, out: &mut InFlight) {
         for (i, s) in self.vision.iter_mut().enumerate() {
             if let Some((at, f)) = s.sample(world, i) {
-                out.push(Delivery {
-                    robot: i,
-                    deliver_at_us: at,
-                    frame: SensorFrame::Vision(f),
-                });
+                out.push(
+                    at,
+                    Delivery {
+                        robot: i,
+                        frame: SensorFrame::Vision(f),
+                    },
+                );
             }
         }
         for (i, s) in self.odometry.iter_mut().enumerate() {
             if let Some((at, f)) = s.sample(world, i) {
-                out.push(Delivery {
-                    robot: i,
-                    deliver_at_us: at,
-                    frame: SensorFrame::Odometry(f),
-                });
+                out.push(
+                    at,
+                    Delivery {
+                        robot: i,
+                        frame: SensorFrame::Odometry(f),
+                    },
+                );
             }
         }
     }

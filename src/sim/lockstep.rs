@@ -5,57 +5,31 @@
 
 use std::time::Instant;
 
-use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
-use dynpush_proto::team::TeamShare;
-use dynpush_proto::RobotId;
+use dynpush_proto::robot_to_sim::RobotCommand;
 
 use super::report::{FinalBall, FinalRobot, FinalState, Report};
-use super::team_channel::{ChannelFaults, TeamChannel};
-use crate::brain::{Brain, BrainConfig, BrainInputs};
+use super::team_channel::TeamChannel;
+use crate::brain::{Brain, BrainInput, BrainOutput, Inbox};
+use crate::bus::Faults;
 use crate::clock::Micros;
-use crate::fusion::BallFilterParams;
-use crate::play::{Planner, PlayParams};
-use crate::scenario::{RobotSetup, Scenario};
-use crate::sensors::{Delivery, SensorFrame, Sensors};
+use crate::play::Planner;
+use crate::scenario::Scenario;
+use crate::sensors::{InFlight, SensorFrame, Sensors};
 use crate::world::{Event, Obstacle, RobotSpec, World, DT_US};
 
 /// How a run is played beyond what the scenario file says.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunOptions {
     pub planner: Planner,
-    pub faults: ChannelFaults,
+    pub faults: Faults,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
             planner: Planner::Dynpush,
-            faults: ChannelFaults::default(),
+            faults: Faults::default(),
         }
-    }
-}
-
-pub fn brain_config(scn: &Scenario, r: &RobotSetup, opts: &RunOptions) -> BrainConfig {
-    let p = &scn.params;
-    BrainConfig {
-        team: r.team,
-        id: r.id,
-        field: scn.field,
-        robot: p.robot.clone(),
-        kicker: p.kicker.clone(),
-        ball_radius_m: p.ball.radius_m,
-        restitution: p.contact.restitution,
-        friction_mu: p.contact.friction_mu,
-        vision_model: p.vision.clone(),
-        ball_filter: BallFilterParams {
-            a_prior_mps2: p.ball.a_roll_mps2,
-            ..BallFilterParams::default()
-        },
-        play: PlayParams {
-            planner: opts.planner,
-            push_target: scn.push_target,
-            ..PlayParams::default()
-        },
     }
 }
 
@@ -89,16 +63,31 @@ pub fn build_world(scn: &Scenario) -> World {
     )
 }
 
+/// What one brain took and gave in one tick, for the drivers' equivalence check and replays.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TickRecord {
+    pub now_us: Micros,
+    pub inputs: Vec<BrainInput>,
+    pub cmd: RobotCommand,
+}
+
 pub struct Lockstep {
     pub world: World,
     pub brains: Vec<Brain>,
     sensors: Sensors,
-    in_flight: Vec<Delivery>,
-    vision_buf: Vec<Vec<VisionFrame>>,
-    odom_buf: Vec<Vec<OdometryFrame>>,
-    team_buf: Vec<Vec<(RobotId, TeamShare)>>,
+    in_flight: InFlight,
+    inboxes: Vec<Inbox>,
     pub channel: TeamChannel,
     pub events: Vec<Event>,
+    /// Every brain's inputs and commands, when asked for (`record_ticks`).
+    pub recording: Option<TickRecording>,
+}
+
+/// Per robot, every tick's inputs and command.
+#[derive(Debug, Clone, Default)]
+pub struct TickRecording {
+    pending: Vec<Vec<BrainInput>>,
+    pub ticks: Vec<Vec<TickRecord>>,
 }
 
 impl Lockstep {
@@ -111,7 +100,7 @@ impl Lockstep {
         let brains = scn
             .robots
             .iter()
-            .map(|r| Brain::new(brain_config(scn, r, opts), r.role.clone()))
+            .map(|r| Brain::new(scn.brain_config(r, opts.planner), r.role.clone()))
             .collect();
         let n = scn.robots.len();
         let members = scn.robots.iter().map(|r| (r.team, r.id)).collect();
@@ -119,12 +108,11 @@ impl Lockstep {
             sensors: Sensors::new(&scn.params, n, scn.seed),
             world,
             brains,
-            in_flight: Vec::new(),
-            vision_buf: vec![Vec::new(); n],
-            odom_buf: vec![Vec::new(); n],
-            team_buf: vec![Vec::new(); n],
+            in_flight: InFlight::default(),
+            inboxes: vec![Inbox::default(); n],
             channel: TeamChannel::new(opts.faults, members, scn.seed),
             events: Vec::new(),
+            recording: None,
         };
         ls.sensors.sample(&ls.world, &mut ls.in_flight);
         ls
@@ -134,47 +122,71 @@ impl Lockstep {
         self.world.now_us()
     }
 
+    /// Keep every brain's inputs and command of every tick from now on (in `ticks`).
+    pub fn record_ticks(&mut self) {
+        let n = self.brains.len();
+        self.recording = Some(TickRecording {
+            pending: vec![Vec::new(); n],
+            ticks: vec![Vec::new(); n],
+        });
+    }
+
+    fn hand_over(&mut self, robot: usize, m: BrainInput) {
+        if let Some(r) = &mut self.recording {
+            r.pending[robot].push(m.clone());
+        }
+        self.inboxes[robot].push(m);
+    }
+
     /// One millisecond: deliver due frames and shares, tick every brain, step the world, sample
     /// the sensors. Returns the events of this step.
     pub fn step(&mut self) -> &[Event] {
         let now = self.world.now_us();
         // Frames due now, in delivery order (ties keep sampling order).
-        let mut due: Vec<Delivery> = Vec::new();
-        self.in_flight.retain(|d| {
-            if d.deliver_at_us <= now {
-                due.push(d.clone());
-                false
-            } else {
-                true
-            }
-        });
-        due.sort_by_key(|d| d.deliver_at_us);
-        for d in due {
-            match d.frame {
-                SensorFrame::Vision(f) => self.vision_buf[d.robot].push(f),
-                SensorFrame::Odometry(f) => self.odom_buf[d.robot].push(f),
-            }
-        }
-        self.channel.deliver(now, &mut self.team_buf);
-        for (i, brain) in self.brains.iter_mut().enumerate() {
-            let inputs = BrainInputs {
-                vision: &self.vision_buf[i],
-                odometry: &self.odom_buf[i],
-                team: &self.team_buf[i],
+        while let Some((_, d)) = self.in_flight.pop_due(now) {
+            let m = match d.frame {
+                SensorFrame::Vision(f) => BrainInput::Vision(f),
+                SensorFrame::Odometry(f) => BrainInput::Odometry(f),
             };
-            let out = brain.tick(now, &inputs);
+            self.hand_over(d.robot, m);
+        }
+        let mut shares = Vec::new();
+        self.channel.deliver(now, |to, m| shares.push((to, m)));
+        for (to, m) in shares {
+            self.hand_over(to, m);
+        }
+        for i in 0..self.brains.len() {
+            let out = self.tick_brain(i, now);
             self.world.set_command(i, out.cmd);
             if let Some(share) = out.share {
                 self.channel.send(now, i, &share);
             }
-            self.vision_buf[i].clear();
-            self.odom_buf[i].clear();
-            self.team_buf[i].clear();
         }
         let first_new = self.events.len();
         self.events.extend(self.world.step());
         self.sensors.sample(&self.world, &mut self.in_flight);
         &self.events[first_new..]
+    }
+
+    /// A referee command to every brain, taken at their next tick (as the daemon's motion task
+    /// takes one off its queue).
+    pub fn referee(&mut self, frame_for: impl Fn(&Brain) -> dynpush_proto::refbox::RefereeFrame) {
+        for i in 0..self.brains.len() {
+            let f = frame_for(&self.brains[i]);
+            self.hand_over(i, BrainInput::Referee(f));
+        }
+    }
+
+    fn tick_brain(&mut self, i: usize, now: Micros) -> BrainOutput {
+        let out = self.inboxes[i].tick(&mut self.brains[i], now);
+        if let Some(r) = &mut self.recording {
+            r.ticks[i].push(TickRecord {
+                now_us: now,
+                inputs: std::mem::take(&mut r.pending[i]),
+                cmd: out.cmd,
+            });
+        }
+        out
     }
 
     /// Runs a whole scenario and reports it.

@@ -7,8 +7,8 @@ mod report;
 mod team_channel;
 mod watchdog;
 
-pub use lockstep::{brain_config, build_world, Lockstep, RunOptions};
+pub use lockstep::{build_world, Lockstep, RunOptions, TickRecord, TickRecording};
 pub use match_tally::{push_roles, MatchTally, TallyReport};
 pub use report::{FinalBall, FinalRobot, FinalState, Report};
-pub use team_channel::{ChannelFaults, TeamChannel};
+pub use team_channel::TeamChannel;
 pub use watchdog::{Watchdog, COMMAND_TIMEOUT_US};

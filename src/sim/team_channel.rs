@@ -1,47 +1,33 @@
-//! The team channel in the lab: every share goes to every teammate, each copy lost with
-//! probability `loss` and delivered `latency` later (seeded), as the multicast team bus would.
+//! The team channel in the lab: every share goes to every teammate, each copy lost and delayed
+//! by the one fault model of the bus (`bus::Faults`, seeded), as the multicast team bus would.
 
 use dynpush_proto::team::TeamShare;
 use dynpush_proto::{RobotId, Team};
 
+use crate::brain::BrainInput;
+use crate::bus::Faults;
 use crate::clock::Micros;
+use crate::delay_line::DelayLine;
 use crate::rng::{SimRng, Stream};
-
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ChannelFaults {
-    /// Fraction of copies dropped, 0..=1.
-    pub loss: f64,
-    /// Fixed delay of every copy.
-    pub latency_us: Micros,
-    /// Extra uniform random delay on top (0 for none).
-    pub jitter_us: Micros,
-}
-
-#[derive(Debug, Clone)]
-struct InFlight {
-    deliver_at_us: Micros,
-    to: usize,
-    from_id: RobotId,
-    share: TeamShare,
-}
 
 #[derive(Debug, Clone)]
 pub struct TeamChannel {
-    faults: ChannelFaults,
+    faults: Faults,
     rng: SimRng,
     members: Vec<(Team, RobotId)>,
-    in_flight: Vec<InFlight>,
+    /// (receiver index, sender id, share).
+    in_flight: DelayLine<(usize, RobotId, TeamShare)>,
     pub sent: u64,
     pub dropped: u64,
 }
 
 impl TeamChannel {
-    pub fn new(faults: ChannelFaults, members: Vec<(Team, RobotId)>, seed: u64) -> Self {
+    pub fn new(faults: Faults, members: Vec<(Team, RobotId)>, seed: u64) -> Self {
         TeamChannel {
             faults,
             rng: SimRng::new(seed, Stream::Team, 0),
             members,
-            in_flight: Vec::new(),
+            in_flight: DelayLine::default(),
             sent: 0,
             dropped: 0,
         }
@@ -54,34 +40,17 @@ impl TeamChannel {
                 continue;
             }
             self.sent += 1;
-            if self.rng.chance(self.faults.loss) {
-                self.dropped += 1;
-                continue;
+            match self.faults.draw(&mut self.rng, now) {
+                Some(at) => self.in_flight.push(at, (to, id, share.clone())),
+                None => self.dropped += 1,
             }
-            let jitter = (self.rng.uniform() * self.faults.jitter_us as f64) as Micros;
-            self.in_flight.push(InFlight {
-                deliver_at_us: now + self.faults.latency_us + jitter,
-                to,
-                from_id: id,
-                share: share.clone(),
-            });
         }
     }
 
-    /// Copies due by `now` for each member, in delivery order.
-    pub fn deliver(&mut self, now: Micros, out: &mut [Vec<(RobotId, TeamShare)>]) {
-        let mut due: Vec<InFlight> = Vec::new();
-        self.in_flight.retain(|m| {
-            if m.deliver_at_us <= now {
-                due.push(m.clone());
-                false
-            } else {
-                true
-            }
+    /// Copies due by `now`, in delivery order, handed to `f(receiver index, input)`.
+    pub fn deliver(&mut self, now: Micros, mut f: impl FnMut(usize, BrainInput)) {
+        self.in_flight.deliver(now, |(to, from, share)| {
+            f(to, BrainInput::Share(from, share))
         });
-        due.sort_by_key(|m| m.deliver_at_us);
-        for m in due {
-            out[m.to].push((m.from_id, m.share));
-        }
     }
 }

@@ -94,18 +94,38 @@ pub struct TeamWorld {
 }
 
 impl TeamWorld {
-    /// Keeps the newest share by the sender's stamp (late frames can overtake).
-    pub fn hear(&mut self, id: RobotId, share: &TeamShare, now: Micros) {
+    /// Keeps the newest share by the sender's stamp (late frames can overtake); false when
+    /// `share` is older than the one held and was not taken.
+    pub fn hear(&mut self, id: RobotId, share: &TeamShare, now: Micros) -> bool {
         match self.mates.get(&id) {
-            Some((old, _)) if old.t_us > share.t_us => {}
+            Some((old, _)) if old.t_us > share.t_us => false,
             _ => {
                 self.mates.insert(id, (share.clone(), now));
+                true
             }
         }
     }
 
-    pub fn forget(&mut self, id: RobotId) {
-        self.mates.remove(&id);
+    /// A teammate left (its presence token went, or it fell silent): its last share, if any.
+    pub fn forget(&mut self, id: RobotId) -> Option<TeamShare> {
+        self.mates.remove(&id).map(|(s, _)| s)
+    }
+
+    /// Teammates heard within `MATE_EXPIRE_US`: id, latest share, when it arrived (receiver clock).
+    pub fn fresh_mates(&self, now: Micros) -> impl Iterator<Item = (RobotId, &TeamShare, Micros)> {
+        self.mates
+            .iter()
+            .filter(move |(_, (_, heard))| now.saturating_sub(*heard) <= MATE_EXPIRE_US)
+            .map(|(id, (s, heard))| (*id, s, *heard))
+    }
+
+    /// Where each fresh teammate is now: its shared position moved on by its shared velocity
+    /// since it was valid (sender's stamp, team clock).
+    pub fn mate_positions(&self, now: Micros) -> impl Iterator<Item = Vec2> + '_ {
+        self.fresh_mates(now).map(move |(_, s, _)| {
+            let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
+            Vec2::new(s.pose[0] + s.vel[0] * dt, s.pose[1] + s.vel[1] * dt)
+        })
     }
 
     pub fn view(&self, own_ball: Option<BallEstimate>, now: Micros) -> TeamWorldView {
@@ -115,10 +135,7 @@ impl TeamWorld {
             .filter(|b| fresh(b.t_us, BALL_EXPIRE_US))
             .collect();
         let mut mates = Vec::new();
-        for (id, (s, heard)) in &self.mates {
-            if !fresh(*heard, MATE_EXPIRE_US) {
-                continue;
-            }
+        for (id, s, heard) in self.fresh_mates(now) {
             if let Some(b) = &s.ball {
                 // A held ball is known to its holder far better than its σ says to others.
                 if fresh(s.t_us, BALL_EXPIRE_US) {
@@ -134,7 +151,7 @@ impl TeamWorld {
             }
             let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
             mates.push(MateView {
-                id: *id,
+                id,
                 role: format!("{:?}", s.role),
                 pose: [
                     s.pose[0] + s.vel[0] * dt,
@@ -143,7 +160,7 @@ impl TeamWorld {
                 ],
                 vel: s.vel,
                 push_state: s.push.state,
-                age_ms: now.saturating_sub(*heard) as f64 * 1e-3,
+                age_ms: now.saturating_sub(heard) as f64 * 1e-3,
             });
         }
         TeamWorldView {
@@ -198,14 +215,7 @@ mod tests {
             vel: [0.0, 0.0],
             ball: None,
             role: dynpush_proto::team::RoleTag::Other,
-            push: dynpush_proto::team::PushShare {
-                state: 0,
-                attempt: 0,
-                intercept: None,
-                arrival_speed_mps: 0.0,
-                push_target: [0.0, 9.0],
-                kick: None,
-            },
+            push: dynpush_proto::team::PushShare::new(0, 0, [0.0, 9.0]),
         };
         let mut w = TeamWorld::default();
         w.hear(3, &share, 0);

@@ -4,7 +4,7 @@ use crate::clock::Micros;
 use crate::fusion::BallEstimate;
 use crate::geom::{wrap_angle, Pose2, Vec2};
 
-use super::BrainConfig;
+use crate::config::BrainConfig;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum KickPhase {

@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use dynpush::bus::Faults;
+use dynpush::play::Planner;
 use serde::Deserialize;
 
 /// `--config FILE`. Every key is optional; unknown keys are an error (a typo must not be
@@ -13,13 +15,13 @@ pub struct RobotConfigFile {
     /// Scenario file the robot takes its field, parameters and role from (relative to the config).
     pub scenario: Option<PathBuf>,
     pub seed: Option<u64>,
-    pub planner: Option<String>,
+    pub planner: Option<Planner>,
     /// Team-bus share rate, Hz (DESIGN §3: 10, up to 50).
     pub share_hz: Option<f64>,
     /// Injected loss on the team bus, 0..=1.
     pub loss: Option<f64>,
-    /// Injected delay on the team bus, ms.
-    pub delay_ms: Option<u64>,
+    /// Injected delay on the team bus, ms (0..=10000).
+    pub delay_ms: Option<f64>,
     /// Zenoh config file (relative to the config).
     pub zenoh: Option<PathBuf>,
 }
@@ -30,6 +32,8 @@ impl RobotConfigFile {
             .map_err(|e| format!("robot config {}: {e}", path.display()))?;
         let mut cfg: RobotConfigFile =
             toml::from_str(&text).map_err(|e| format!("robot config {}: {e}", path.display()))?;
+        cfg.check()
+            .map_err(|e| format!("robot config {}: {e}", path.display()))?;
         let base = path.parent().unwrap_or(Path::new("."));
         for p in [&mut cfg.scenario, &mut cfg.zenoh].into_iter().flatten() {
             if p.is_relative() {
@@ -37,5 +41,32 @@ impl RobotConfigFile {
             }
         }
         Ok(cfg)
+    }
+
+    /// Every number in range, named by its key.
+    fn check(&self) -> Result<(), String> {
+        let bad = |key: &str, v: f64, lo: f64, hi: f64| {
+            (!(v.is_finite() && (lo..=hi).contains(&v)))
+                .then(|| format!("{key} = {v}: must be within {lo}..={hi}"))
+        };
+        let problems = [
+            self.share_hz.and_then(|v| bad("share_hz", v, 1.0, 50.0)),
+            self.loss.and_then(|v| bad("loss", v, 0.0, 1.0)),
+            self.delay_ms
+                .and_then(|v| bad("delay_ms", v, 0.0, 10_000.0)),
+        ];
+        match problems.into_iter().flatten().next() {
+            Some(p) => Err(p),
+            None => Ok(()),
+        }
+    }
+
+    /// The faults this file asks for (none by default).
+    pub fn faults(&self) -> Faults {
+        Faults {
+            loss: self.loss.unwrap_or(0.0),
+            delay_us: self.delay_ms.map_or(0, |ms| (ms * 1000.0).round() as u64),
+            jitter_us: 0,
+        }
     }
 }

@@ -5,12 +5,13 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
+use dynpush::bus::Faults;
 use dynpush::lab::{evaluate, write_svg, EvalOptions};
 use dynpush::play::Planner;
 use dynpush::scenario::ScenarioFile;
-use dynpush::sim::{ChannelFaults, RunOptions};
+use dynpush::sim::RunOptions;
 
-use crate::cmd_sim::parse_planner;
+use crate::shell::args::FaultArgs;
 use crate::UsageError;
 
 #[derive(Args)]
@@ -19,23 +20,19 @@ pub struct EvalArgs {
     #[arg(long)]
     scenario: PathBuf,
     /// Number of randomized trials.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     trials: u64,
     /// Push planner: report2013, report2014 or dynpush.
-    #[arg(long, default_value = "dynpush", value_parser = parse_planner)]
+    #[arg(long, default_value = "dynpush", value_enum)]
     planner: Planner,
     /// Seed of the run (default: the scenario's).
     #[arg(long)]
     seed: Option<u64>,
-    /// Fraction of team messages dropped, 0 to 1.
-    #[arg(long, default_value_t = 0.0)]
-    loss: f64,
-    /// Delay of every team message, milliseconds.
-    #[arg(long, default_value_t = 0.0)]
-    latency_ms: f64,
+    #[command(flatten)]
+    faults: FaultArgs,
     /// Worker threads (default: every core). Results do not depend on it.
-    #[arg(long)]
-    threads: Option<usize>,
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=1024))]
+    threads: Option<u64>,
     /// Print the report as JSON.
     #[arg(long)]
     json: bool,
@@ -45,26 +42,6 @@ pub struct EvalArgs {
 }
 
 pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
-    if !(0.0..=1.0).contains(&a.loss) {
-        return Err(UsageError(format!("--loss must lie in [0, 1], got {}", a.loss)).into());
-    }
-    if !(0.0..=10_000.0).contains(&a.latency_ms) {
-        return Err(UsageError(format!(
-            "--latency-ms must lie in [0, 10000], got {}",
-            a.latency_ms
-        ))
-        .into());
-    }
-    if a.trials == 0 || a.trials > 1_000_000 {
-        return Err(UsageError(format!(
-            "--trials must lie in [1, 1000000], got {}",
-            a.trials
-        ))
-        .into());
-    }
-    if a.threads == Some(0) {
-        return Err(UsageError("--threads must be at least 1".into()).into());
-    }
     let file = ScenarioFile::load(&a.scenario)?;
     if !file
         .robots
@@ -82,15 +59,12 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
         seed: a.seed.unwrap_or(file.seed),
         run: RunOptions {
             planner: a.planner,
-            faults: ChannelFaults {
-                loss: a.loss,
-                latency_us: (a.latency_ms * 1000.0).round() as u64,
-                jitter_us: 0,
-            },
+            faults: a.faults.faults(Faults::default()),
         },
-        threads: a
-            .threads
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        threads: a.threads.map_or_else(
+            || std::thread::available_parallelism().map_or(1, |n| n.get()),
+            |t| t as usize,
+        ),
         record: if a.plot.is_some() { 20 } else { 0 },
         progress: true,
     };

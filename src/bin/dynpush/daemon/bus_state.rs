@@ -1,9 +1,9 @@
-//! The team-bus side of a robot: counters of what was sent, received, lost and refused, and the
-//! merged team worldmodel. Written by zenoh callbacks and the bus tasks, read by `status`.
+//! The team-bus side of a robot: counters of what was sent, received, lost and refused. Written
+//! by zenoh callbacks and the bus tasks, read by `status`. (The merged team worldmodel is the
+//! brain's own, shown through the motion loop's snapshot.)
 
 use dynpush::bus::{PeerStats, Rejects, SeqTracker};
 use dynpush::rt::Percentiles;
-use dynpush::team::TeamWorld;
 use serde::Serialize;
 
 #[derive(Debug)]
@@ -17,7 +17,6 @@ pub struct BusState {
     /// Inputs the motion task's queue could not take (it fell behind).
     pub input_overflow: u64,
     pub peers_vanished: u64,
-    pub world: TeamWorld,
     pub started: std::time::Instant,
 }
 
@@ -51,7 +50,6 @@ impl BusState {
             injected_drops: 0,
             input_overflow: 0,
             peers_vanished: 0,
-            world: TeamWorld::default(),
             started: std::time::Instant::now(),
         }
     }

@@ -3,6 +3,7 @@
 use std::process::ExitCode;
 use std::time::Instant;
 
+use crate::shell::args;
 use clap::Args;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::Lockstep;
@@ -12,7 +13,7 @@ use serde::Serialize;
 #[derive(Args)]
 pub struct BenchArgs {
     /// Simulated seconds per measurement.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = 20.0, value_parser = args::duration_s)]
     seconds: f64,
     #[arg(long)]
     json: bool,

@@ -15,14 +15,14 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use dynpush::proto::refbox::{Command, Framer, Message, DEFAULT_PORT};
 use dynpush::proto::Team;
-use dynpush::refbox::{apply, parse_script, Change, GameState, Out, TeamTable};
+use dynpush::refbox::{apply, parse_script, Change, Connections, GameState, Out, TeamTable};
 use serde_json::json;
 use tokio::io::{AsyncBufReadExt, AsyncReadExt, AsyncWriteExt, BufReader};
 use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::mpsc;
 
-use crate::daemon::parse_team;
-use crate::shell::shutdown_signal;
+use crate::shell::args;
+use crate::shell::{lock, shutdown_signal};
 use crate::UsageError;
 
 pub const DEFAULT_CONTROL_PORT: u16 = 28098;
@@ -54,7 +54,7 @@ pub struct RefboxArgs {
     #[arg(long)]
     log: Option<PathBuf>,
     /// Stop after this many seconds (default: run until SIGINT/SIGTERM).
-    #[arg(long)]
+    #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
     /// Referee automatically from the sim's ground truth on `dynpush/sim/world`.
     #[arg(long)]
@@ -63,7 +63,7 @@ pub struct RefboxArgs {
     #[arg(long, default_value = "msl2014")]
     field: String,
     /// Length of a half for the automatic referee, s.
-    #[arg(long, default_value_t = 600.0)]
+    #[arg(long, default_value_t = 600.0, value_parser = args::duration_s)]
     half_s: f64,
     #[command(flatten)]
     zenoh: crate::shell::ZenohArgs,
@@ -74,7 +74,7 @@ enum RefboxAction {
     /// Send one command by hand to a running `dynpush refbox`, e.g. `send KICKOFF A`.
     Send {
         command: String,
-        #[arg(value_parser = parse_team)]
+        #[arg()]
         team: Option<Team>,
         robot: Option<u8>,
         /// The emulator's control port.
@@ -83,18 +83,17 @@ enum RefboxAction {
     },
 }
 
-struct Conn {
-    id: u64,
-    team: String,
-    target: String,
-    side: Team,
-    tx: mpsc::UnboundedSender<Vec<u8>>,
-}
+/// Frames queued for one base station before it counts as too slow and is dropped: the RefBox
+/// sends a few commands a second, so a full queue means the peer stopped reading.
+const SEND_QUEUE: usize = 256;
+/// The accept loop's pause after an error (EMFILE: out of descriptors), instead of spinning.
+const ACCEPT_BACKOFF: Duration = Duration::from_millis(100);
 
 struct Referee {
     game: GameState,
-    conns: Vec<Conn>,
-    next_id: u64,
+    conns: Connections,
+    /// Each connection's outgoing queue, by connection id.
+    queues: std::collections::BTreeMap<u64, mpsc::Sender<Vec<u8>>>,
     started: Instant,
     log: Box<dyn Write + Send>,
     rejected: std::collections::BTreeMap<String, u64>,
@@ -136,17 +135,14 @@ impl Referee {
     }
 
     fn send(&mut self, o: &Out) {
-        let target = match o.target {
-            None => String::new(),
-            Some(side) => match self.conns.iter().find(|c| c.side == side) {
-                Some(c) => c.target.clone(),
-                None => {
-                    // Nobody to tell, but the game goes on (a drill with one team).
-                    self.sent.push(format!("{} {side}", o.command.wire()));
-                    self.log(json!({"dir": "unsent", "command": o.command, "why": format!("no team {side} connected")}));
-                    return;
-                }
-            },
+        let target = match self.conns.target_for(o.target) {
+            Ok(t) => t,
+            Err(side) => {
+                // Nobody to tell, but the game goes on (a drill with one team).
+                self.sent.push(format!("{} {side}", o.command.wire()));
+                self.log(json!({"dir": "unsent", "command": o.command, "why": format!("no team {side} connected")}));
+                return;
+            }
         };
         let msg = Message {
             command: o.command,
@@ -163,8 +159,17 @@ impl Referee {
             .to_string(),
         );
         let frame = msg.to_frame();
-        for c in &self.conns {
-            let _ = c.tx.send(frame.clone());
+        let mut slow = Vec::new();
+        for (id, tx) in &self.queues {
+            if let Err(mpsc::error::TrySendError::Full(_)) = tx.try_send(frame.clone()) {
+                slow.push(*id);
+            }
+        }
+        for id in slow {
+            // Dropping its queue ends its writer, and with it the connection.
+            self.queues.remove(&id);
+            self.count("slow_reader");
+            self.log(json!({"dir": "dropped", "id": id, "why": "not reading"}));
         }
         self.log(json!({"dir": "out", "msg": msg}));
     }
@@ -238,8 +243,8 @@ async fn serve(
     };
     let referee = Arc::new(Mutex::new(Referee {
         game: GameState::default(),
-        conns: Vec::new(),
-        next_id: 0,
+        conns: Connections::default(),
+        queues: Default::default(),
         started: Instant::now(),
         log,
         rejected: Default::default(),
@@ -264,18 +269,32 @@ async fn serve(
         let referee = referee.clone();
         tokio::spawn(async move {
             loop {
-                let Ok((stream, peer)) = listener.accept().await else {
-                    continue;
-                };
-                tokio::spawn(base_station(stream, peer, table.clone(), referee.clone()));
+                match listener.accept().await {
+                    Ok((stream, peer)) => {
+                        tokio::spawn(base_station(stream, peer, table.clone(), referee.clone()));
+                    }
+                    Err(e) => {
+                        tracing::warn!("refbox accept: {e}; pausing");
+                        lock(&referee).count("accept_error");
+                        tokio::time::sleep(ACCEPT_BACKOFF).await;
+                    }
+                }
             }
         });
     }
     if let Some(control) = control {
         let referee = referee.clone();
         tokio::spawn(async move {
-            while let Ok((stream, _)) = control.accept().await {
-                tokio::spawn(control_client(stream, referee.clone()));
+            loop {
+                match control.accept().await {
+                    Ok((stream, _)) => {
+                        tokio::spawn(control_client(stream, referee.clone()));
+                    }
+                    Err(e) => {
+                        tracing::warn!("refbox control accept: {e}; pausing");
+                        tokio::time::sleep(ACCEPT_BACKOFF).await;
+                    }
+                }
             }
         });
     }
@@ -287,7 +306,7 @@ async fn serve(
             for line in script {
                 let at = t0 + Duration::from_secs_f64(line.at_s);
                 tokio::time::sleep_until(at.into()).await;
-                let _ = referee.lock().expect("referee lock").change(&line.change);
+                let _ = lock(&referee).change(&line.change);
             }
         });
     }
@@ -300,7 +319,7 @@ async fn serve(
             loop {
                 tick.tick().await;
                 let (payload, events) = {
-                    let mut r = referee.lock().expect("referee lock");
+                    let mut r = lock(&referee);
                     let _ = r.change(&Change::Tick { dt_ms: 50 });
                     let events = std::mem::take(&mut r.events);
                     let teams = json!({
@@ -336,7 +355,7 @@ async fn serve(
         }
         None => shutdown_signal().await,
     }
-    let r = referee.lock().expect("referee lock");
+    let r = lock(&referee);
     println!(
         "{}",
         json!({"score": r.game.score, "phase": format!("{:?}", r.game.phase),
@@ -366,13 +385,13 @@ async fn auto_referee(
             }
         })
         .await
-        .map_err(crate::daemon::zerr)?;
+        .map_err(crate::shell::zerr)?;
     let mut auto = dynpush::refbox::AutoRef::new(field, a.half_s);
     tokio::spawn(async move {
         let mut t0: Option<u64> = None;
         while let Some(w) = rx.recv().await {
             // The game starts once a team is there to play it.
-            if t0.is_none() && referee.lock().expect("referee lock").conns.is_empty() {
+            if t0.is_none() && lock(&referee).conns.is_empty() {
                 continue;
             }
             let t_s = w.t_us.saturating_sub(*t0.get_or_insert(w.t_us)) as f64 * 1e-6;
@@ -382,7 +401,7 @@ async fn auto_referee(
                 .map(|r| (r.team, Vec2::new(r.x_m, r.y_m)))
                 .collect();
             let changes = auto.observe(t_s, Vec2::new(w.ball.x_m, w.ball.y_m), &robots);
-            let mut r = referee.lock().expect("referee lock");
+            let mut r = lock(&referee);
             for c in changes {
                 let _ = r.change(&c);
             }
@@ -399,43 +418,34 @@ async fn base_station(
     referee: Arc<Mutex<Referee>>,
 ) {
     let Some(entry) = table.lookup(peer.ip()).cloned() else {
-        let mut r = referee.lock().expect("referee lock");
+        let mut r = lock(&referee);
         r.count("unknown_address");
         r.log(json!({"dir": "refused", "peer": peer.to_string(), "why": "address not in the team table"}));
         return;
     };
-    let (tx, mut rx) = mpsc::unbounded_channel::<Vec<u8>>();
+    let (tx, mut rx) = mpsc::channel::<Vec<u8>>(SEND_QUEUE);
     let (id, target) = {
-        let mut r = referee.lock().expect("referee lock");
-        let same = r.conns.iter().filter(|c| c.team == entry.team).count();
-        let target = if same == 0 {
-            entry.multicast.clone()
-        } else {
-            format!("{}:{same}", entry.multicast)
+        let mut r = lock(&referee);
+        let c = match r.conns.admit(&entry.team, &entry.multicast) {
+            Ok(c) => c,
+            Err(refusal) => {
+                r.count(refusal.kind());
+                r.log(
+                    json!({"dir": "refused", "peer": peer.to_string(), "why": refusal.to_string()}),
+                );
+                return;
+            }
         };
-        let side = if r.conns.iter().any(|c| c.side == Team::A) {
-            Team::B
-        } else {
-            Team::A
-        };
-        let id = r.next_id;
-        r.next_id += 1;
         let welcome = Message {
             command: Command::Welcome,
-            target_team: target.clone(),
+            target_team: c.target.clone(),
             robot_id: None,
         };
-        let _ = tx.send(welcome.to_frame());
-        r.log(json!({"dir": "accepted", "peer": peer.to_string(), "team": entry.team, "targetTeam": target, "side": side.as_str()}));
-        r.log(json!({"dir": "out", "to": target, "msg": welcome}));
-        r.conns.push(Conn {
-            id,
-            team: entry.team.clone(),
-            target: target.clone(),
-            side,
-            tx,
-        });
-        (id, target)
+        let _ = tx.try_send(welcome.to_frame());
+        r.log(json!({"dir": "accepted", "peer": peer.to_string(), "team": entry.team, "targetTeam": c.target, "side": c.side.as_str()}));
+        r.log(json!({"dir": "out", "to": c.target, "msg": welcome}));
+        r.queues.insert(c.id, tx);
+        (c.id, c.target)
     };
     let (mut rd, mut wr) = stream.split();
     let writer = async {
@@ -454,7 +464,7 @@ async fn base_station(
                 Ok(n) => n,
             };
             for m in framer.push(&buf[..n]) {
-                let mut r = referee.lock().expect("referee lock");
+                let mut r = lock(&referee);
                 match m {
                     Ok(v) if v["type"] == "worldstate" => {
                         r.log(json!({"dir": "in", "from": target, "worldstate": v}))
@@ -475,8 +485,9 @@ async fn base_station(
         _ = writer => {}
         _ = reader => {}
     }
-    let mut r = referee.lock().expect("referee lock");
-    r.conns.retain(|c| c.id != id);
+    let mut r = lock(&referee);
+    r.conns.leave(id);
+    r.queues.remove(&id);
     r.log(json!({"dir": "left", "team": entry.team, "targetTeam": target}));
 }
 
@@ -495,7 +506,7 @@ async fn control_client(stream: TcpStream, referee: Arc<Mutex<Referee>>) {
                         team,
                         robot,
                     };
-                    match referee.lock().expect("referee lock").change(&change) {
+                    match lock(&referee).change(&change) {
                         Ok(()) => "ok".to_string(),
                         Err(e) => format!("error: {e}"),
                     }

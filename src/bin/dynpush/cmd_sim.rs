@@ -8,6 +8,7 @@ use dynpush::scenario::ScenarioFile;
 use dynpush::sim::{Lockstep, Report, RunOptions};
 
 use crate::server::{serve, ServerOptions};
+use crate::shell::args;
 use crate::shell::ZenohArgs;
 use crate::UsageError;
 
@@ -64,37 +65,28 @@ pub struct SimArgs {
     json: bool,
     /// Also print, every N ms of simulated time, each robot's true pose, the ball and the brains'
     /// phases (to stderr).
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=60_000))]
     trace_ms: Option<u64>,
     /// Push planner: report2013, report2014 or dynpush.
-    #[arg(long, default_value = "dynpush", value_parser = parse_planner)]
+    #[arg(long, default_value = "dynpush", value_enum)]
     planner: Planner,
     /// Real time: stop after this many simulated seconds (default: the scenario's duration_s).
-    #[arg(long)]
+    #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
     /// Real time: run until SIGINT/SIGTERM instead of for a duration.
     #[arg(long, conflicts_with = "duration")]
     forever: bool,
     /// Real time: stop this many seconds after the push play's outcome is decided.
-    #[arg(long, value_name = "S")]
+    #[arg(long, value_name = "S", value_parser = args::seconds)]
     end_when_decided: Option<f64>,
     /// Real time: ground-truth rate on dynpush/sim/world, Hz.
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, value_parser = args::rate_hz)]
     world_hz: f64,
     /// Real time: run the world thread under SCHED_FIFO at this priority (1..=99).
     #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
     rt_priority: Option<i32>,
     #[command(flatten)]
     zenoh: ZenohArgs,
-}
-
-pub fn parse_planner(s: &str) -> Result<Planner, String> {
-    Planner::parse(s).ok_or_else(|| {
-        format!(
-            "unknown planner `{s}` (expected one of: {})",
-            Planner::NAMES.join(", ")
-        )
-    })
 }
 
 pub fn run(a: SimArgs) -> anyhow::Result<ExitCode> {

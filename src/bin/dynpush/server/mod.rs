@@ -14,15 +14,15 @@ use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::{decode, encode, keys, Envelope, Expect, RobotId, Team};
 use dynpush::rt::{LoopStats, Pacer, TeamClock};
 use dynpush::scenario::Scenario;
-use dynpush::sensors::{Delivery, SensorFrame, Sensors};
+use dynpush::sensors::{InFlight, SensorFrame, Sensors};
 use dynpush::sim::{build_world, MatchTally, TallyReport, Watchdog};
 use serde::Serialize;
 use serde_json::json;
 use tokio::sync::mpsc;
 use zenoh::qos::CongestionControl;
 
-use crate::daemon::zerr;
-use crate::shell::{key_robot_id, shutdown_signal, ZenohArgs};
+use crate::shell::zerr;
+use crate::shell::{shutdown_signal, ZenohArgs};
 
 pub struct ServerOptions {
     pub scenario: Scenario,
@@ -80,13 +80,20 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
     let cmd_sub = {
         let (inbox, members) = (inbox.clone(), members.clone());
         session
-            .declare_subscriber(format!("{}/sim/*/*/cmd", keys::PREFIX))
+            .declare_subscriber(keys::sim_cmd_all())
             .callback(move |s| {
                 let key = s.key_expr().as_str();
-                let key_team = key.split('/').nth(2).and_then(Team::parse);
-                let key_id = key_robot_id(key);
+                let from_key = keys::parse_robot(key);
+                let key_team = from_key.map(|(t, _)| t);
+                let key_id = from_key.map(|(_, id)| id);
                 let Ok(mut ib) = inbox.lock() else { return };
-                match decode::<RobotCommand>(&s.payload().to_bytes(), Expect { team: key_team }) {
+                match decode::<RobotCommand>(
+                    &s.payload().to_bytes(),
+                    Expect {
+                        team: key_team,
+                        now_us: Some(clock.now_us()),
+                    },
+                ) {
                     Ok(env) if key_id != Some(env.robot) => ib.rejects.count_kind("key_mismatch"),
                     Ok(env) => match members.iter().position(|&m| m == (env.team, env.robot)) {
                         Some(i) => {
@@ -139,7 +146,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         ..SimStatus::default()
     }));
     let queryable = session
-        .declare_queryable(format!("{}/sim/status", keys::PREFIX))
+        .declare_queryable(keys::sim_status())
         .await
         .map_err(zerr)?;
     let status_task = {
@@ -152,9 +159,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
                     v["rejected"] = json!(ib.rejects.total());
                     v["rejected_by_kind"] = json!(ib.rejects.by_kind());
                 }
-                let _ = q
-                    .reply(format!("{}/sim/status", keys::PREFIX), v.to_string())
-                    .await;
+                let _ = q.reply(keys::sim_status(), v.to_string()).await;
             }
         })
     };
@@ -173,7 +178,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         std::thread::Builder::new()
             .name("world".into())
             .spawn(move || {
-                crate::daemon::motion_task::tighten_timer_slack();
+                dynpush::rt::tighten_timer_slack();
                 if let Some(p) = rt_priority {
                     if let Err(e) = dynpush::rt::set_realtime_priority(p) {
                         tracing::warn!(priority = p, "world thread stays SCHED_OTHER: {e}");
@@ -248,7 +253,7 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
     let clock = TeamClock;
     let mut world = build_world(&w.scn);
     let mut sensors = Sensors::new(&w.scn.params, w.members.len(), w.scn.seed);
-    let mut in_flight: Vec<Delivery> = Vec::new();
+    let mut in_flight = InFlight::default();
     let mut tally = MatchTally::new(&w.scn);
     let mut seq = vec![0u32; w.members.len()];
     let mut world_seq = 0u32;
@@ -270,9 +275,7 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
         tally.observe(&events);
         sensors.sample(&world, &mut in_flight);
         // Frames due now go out in delivery order, stamped in team time.
-        in_flight.sort_by_key(|d| d.deliver_at_us);
-        let due = in_flight.partition_point(|d| d.deliver_at_us <= t);
-        for d in in_flight.drain(..due) {
+        while let Some((_, d)) = in_flight.pop_due(t) {
             let (team, id) = w.members[d.robot];
             // The envelope says when the frame left (for the bus latency); the frame itself
             // when it was captured, in world time.

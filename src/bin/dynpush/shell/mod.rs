@@ -5,7 +5,10 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
-use dynpush::bus::{zenoh_config, EndpointOverrides};
+pub mod args;
+pub mod zenoh_config;
+
+pub use zenoh_config::{zenoh_config, EndpointOverrides};
 
 #[derive(Args, Debug, Clone, Default)]
 pub struct ZenohArgs {
@@ -38,6 +41,18 @@ impl ZenohArgs {
     }
 }
 
+/// Zenoh's errors as `anyhow`'s, for the `?` of every shell.
+pub fn zerr(e: zenoh::Error) -> anyhow::Error {
+    anyhow::anyhow!("zenoh: {e}")
+}
+
+/// A shell's shared state, even after a thread panicked while holding it: the state itself is
+/// counters and latest values, still good to serve, and one panic must not take every
+/// connection down with a poisoned lock.
+pub fn lock<T>(m: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// Resolves on SIGINT or SIGTERM.
 pub async fn shutdown_signal() {
     use tokio::signal::unix::{signal, SignalKind};
@@ -53,11 +68,6 @@ pub async fn shutdown_signal() {
         _ = int.recv() => {}
         _ = term.recv() => {}
     }
-}
-
-/// The robot id in a key `dynpush/team/{team}/{id}/...` or `dynpush/sim/{team}/{id}/...`.
-pub fn key_robot_id(key: &str) -> Option<u8> {
-    key.split('/').nth(3)?.parse().ok()
 }
 
 /// Milliseconds between a sender's team-clock stamp and now (never negative).

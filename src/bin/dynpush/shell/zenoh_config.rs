@@ -6,7 +6,10 @@ use std::path::Path;
 
 use thiserror::Error;
 
-pub const LOOPBACK_CONFIG: &str = include_str!("../../deploy/zenoh/loopback.json5");
+pub const LOOPBACK_CONFIG: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/deploy/zenoh/loopback.json5"
+));
 
 #[derive(Debug, Clone, Default)]
 pub struct EndpointOverrides {

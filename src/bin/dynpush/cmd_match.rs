@@ -20,8 +20,7 @@ use dynpush::rt::bare_sleep_loop;
 use dynpush::scenario::ScenarioFile;
 use serde_json::{json, Value};
 
-use crate::cmd_sim::parse_planner;
-use crate::UsageError;
+use crate::shell::args::{self, FaultArgs};
 
 #[derive(Args, Debug)]
 pub struct MatchArgs {
@@ -29,23 +28,20 @@ pub struct MatchArgs {
     #[arg(long, default_value = "deploy/scenarios/push-no-obstacles.toml")]
     scenario: PathBuf,
     /// Simulated seconds to play (default: the scenario's duration_s).
-    #[arg(long)]
+    #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
     /// Play the whole duration even after the push play's outcome is decided.
     #[arg(long)]
     full: bool,
     #[arg(long)]
     seed: Option<u64>,
-    #[arg(long, default_value = "dynpush", value_parser = parse_planner)]
+    #[arg(long, default_value = "dynpush", value_enum)]
     planner: Planner,
-    /// Drop this fraction of each robot's team messages (seeded, in the daemons).
-    #[arg(long, default_value_t = 0.0)]
-    loss: f64,
-    /// Delay each team message by this many ms.
-    #[arg(long, default_value_t = 0)]
-    delay_ms: u64,
+    /// Faults injected into each robot's team messages (seeded, in the daemons).
+    #[command(flatten)]
+    faults: FaultArgs,
     /// Team-bus share rate, Hz.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = args::share_hz)]
     share_hz: f64,
     /// The sim server's zenoh port on 127.0.0.1 (0: any free port). Point zenoh-cli at it:
     /// `zenoh --connect tcp/127.0.0.1:PORT ...`.
@@ -248,110 +244,36 @@ fn free_port() -> anyhow::Result<u16> {
         .port())
 }
 
+/// The processes of one match and what they are for.
+struct Match {
+    sim: Proc,
+    referee: Vec<Proc>,
+    robots: Vec<Proc>,
+    /// The first thing that went wrong, if any: the match still stops every child and reports.
+    failure: Option<anyhow::Error>,
+}
+
+/// What `run` works from, resolved once from the flags and the scenario.
+struct Plan {
+    scn: dynpush::scenario::Scenario,
+    scenario: String,
+    seed: u64,
+    duration_s: f64,
+    endpoint: String,
+    rt_args: Vec<String>,
+    loss: f64,
+    delay_ms: f64,
+}
+
 pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
-    if !(0.0..=1.0).contains(&a.loss) {
-        return Err(UsageError(format!("--loss {}: must be within 0..=1", a.loss)).into());
-    }
-    let file = ScenarioFile::load(&a.scenario)?;
-    let seed = a.seed.unwrap_or(file.seed);
-    let scn = file.resolve(seed);
-    let duration_s = a.duration.unwrap_or(scn.duration_s);
-    let port = if a.port == 0 { free_port()? } else { a.port };
-    let endpoint = format!("tcp/127.0.0.1:{port}");
-    let scenario = a.scenario.display().to_string();
+    let plan = plan(&a)?;
     catch_signals();
     let started = Instant::now();
-
-    let mut sim_args: Vec<String> = vec![
-        "sim".into(),
-        "--scenario".into(),
-        scenario.clone(),
-        "--seed".into(),
-        seed.to_string(),
-        "--listen".into(),
-        endpoint.clone(),
-        "--duration".into(),
-        // Under the referee, play begins at its first START, a few seconds in: the scenario's
-        // time counts from there.
-        (duration_s + if a.no_referee { 0.0 } else { REFEREE_LEAD_S }).to_string(),
-        "--json".into(),
-    ];
-    if !a.full {
-        // Long enough after the goal for the referee's restart (KICKOFF, then START).
-        let after = if a.no_referee { 1.0 } else { 2.5 };
-        sim_args.extend(["--end-when-decided".into(), after.to_string()]);
-    }
-    let rt_args: Vec<String> = a
-        .rt_priority
-        .map(|p| vec!["--rt-priority".to_string(), p.to_string()])
-        .unwrap_or_default();
-    sim_args.extend(rt_args.iter().cloned());
-    let (ready_tx, ready_rx) = mpsc::channel();
-    let mut sim = spawn("sim", &sim_args, Some(ready_tx))?;
-    let mut robots: Vec<Proc> = Vec::new();
-    let mut referee_procs: Vec<Proc> = Vec::new();
-    let mut failure: Option<anyhow::Error> = None;
-    match ready_rx.recv_timeout(Duration::from_secs(30)) {
-        Ok(()) => {
-            eprintln!("dynpush match: sim up on {endpoint}");
-            if !a.no_referee {
-                match start_referee(&scn, &endpoint, &rt_dir()) {
-                    Ok(procs) => referee_procs = procs,
-                    Err(e) => failure = Some(e),
-                }
-            }
-            for r in &scn.robots {
-                let name = format!("{}{}", r.team, r.id);
-                let mut args: Vec<String> = vec![
-                    "robot".into(),
-                    "--team".into(),
-                    r.team.to_string(),
-                    "--id".into(),
-                    r.id.to_string(),
-                    "--scenario".into(),
-                    scenario.clone(),
-                    "--seed".into(),
-                    seed.to_string(),
-                    "--planner".into(),
-                    a.planner.name().into(),
-                    "--loss".into(),
-                    a.loss.to_string(),
-                    "--delay-ms".into(),
-                    a.delay_ms.to_string(),
-                    "--share-hz".into(),
-                    a.share_hz.to_string(),
-                    "--connect".into(),
-                    endpoint.clone(),
-                    "--listen".into(),
-                    "tcp/127.0.0.1:0".into(),
-                ];
-                args.extend(rt_args.iter().cloned());
-                if !a.no_referee {
-                    args.push("--wait-for-start".into());
-                }
-                if failure.is_some() {
-                    break;
-                }
-                match spawn(&name, &args, None) {
-                    Ok(p) => robots.push(p),
-                    Err(e) => {
-                        failure = Some(e);
-                        break;
-                    }
-                }
-            }
-        }
-        Err(_) => {
-            failure = Some(anyhow::anyhow!(
-                "the sim server did not come up within 30 s"
-            ))
-        }
-    }
-
-    // The machine's reference loop, for as long as the match runs.
+    let mut m = start(&a, &plan)?;
     let bare_stop = Arc::new(AtomicBool::new(false));
     let bare = {
         let stop = bare_stop.clone();
+        // The machine's reference loop, for as long as the match runs.
         std::thread::spawn(move || {
             bare_sleep_loop(
                 Duration::from_millis(1),
@@ -360,46 +282,197 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             )
         })
     };
+    watch(&mut m, plan.duration_s);
+    bare_stop.store(true, Ordering::Relaxed);
+    let interrupted = INTERRUPTED.load(Ordering::SeqCst);
+    stop_all(&mut m);
+    let bare = bare.join().unwrap_or_default();
+    let summary = summarize(&a, &plan, &mut m, started, interrupted, bare);
+    if a.json {
+        println!("{summary}");
+    } else {
+        print_text(&summary);
+    }
+    if let Some(e) = m.failure {
+        return Err(e);
+    }
+    Ok(if interrupted {
+        ExitCode::from(130)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
+    let faults = a.faults.faults(dynpush::bus::Faults::default());
+    let file = ScenarioFile::load(&a.scenario)?;
+    let seed = a.seed.unwrap_or(file.seed);
+    let scn = file.resolve(seed);
+    let duration_s = a.duration.unwrap_or(scn.duration_s);
+    let port = if a.port == 0 { free_port()? } else { a.port };
+    Ok(Plan {
+        scn,
+        scenario: a.scenario.display().to_string(),
+        seed,
+        duration_s,
+        endpoint: format!("tcp/127.0.0.1:{port}"),
+        rt_args: a
+            .rt_priority
+            .map(|p| vec!["--rt-priority".to_string(), p.to_string()])
+            .unwrap_or_default(),
+        loss: faults.loss,
+        delay_ms: faults.delay_us as f64 / 1000.0,
+    })
+}
+
+fn sim_args(a: &MatchArgs, p: &Plan) -> Vec<String> {
+    let mut args: Vec<String> = vec![
+        "sim".into(),
+        "--scenario".into(),
+        p.scenario.clone(),
+        "--seed".into(),
+        p.seed.to_string(),
+        "--listen".into(),
+        p.endpoint.clone(),
+        "--duration".into(),
+        // Under the referee, play begins at its first START, a few seconds in: the scenario's
+        // time counts from there.
+        (p.duration_s + if a.no_referee { 0.0 } else { REFEREE_LEAD_S }).to_string(),
+        "--json".into(),
+    ];
+    if !a.full {
+        // Long enough after the goal for the referee's restart (KICKOFF, then START).
+        let after = if a.no_referee { 1.0 } else { 2.5 };
+        args.extend(["--end-when-decided".into(), after.to_string()]);
+    }
+    args.extend(p.rt_args.iter().cloned());
+    args
+}
+
+fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec<String> {
+    let mut args: Vec<String> = vec![
+        "robot".into(),
+        "--team".into(),
+        r.team.to_string(),
+        "--id".into(),
+        r.id.to_string(),
+        "--scenario".into(),
+        p.scenario.clone(),
+        "--seed".into(),
+        p.seed.to_string(),
+        "--planner".into(),
+        a.planner.name().into(),
+        "--loss".into(),
+        p.loss.to_string(),
+        "--delay-ms".into(),
+        p.delay_ms.to_string(),
+        "--share-hz".into(),
+        a.share_hz.to_string(),
+        "--connect".into(),
+        p.endpoint.clone(),
+        "--listen".into(),
+        "tcp/127.0.0.1:0".into(),
+    ];
+    args.extend(p.rt_args.iter().cloned());
+    if !a.no_referee {
+        args.push("--wait-for-start".into());
+    }
+    args
+}
+
+/// The sim, then (once it is up) the referee and the robots. A failure after the sim started
+/// is kept in `failure`, so whatever did start is still stopped and reported.
+fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
+    let (ready_tx, ready_rx) = mpsc::channel();
+    let sim = spawn("sim", &sim_args(a, p), Some(ready_tx))?;
+    let mut m = Match {
+        sim,
+        referee: Vec::new(),
+        robots: Vec::new(),
+        failure: None,
+    };
+    if ready_rx.recv_timeout(Duration::from_secs(30)).is_err() {
+        m.failure = Some(anyhow::anyhow!(
+            "the sim server did not come up within 30 s"
+        ));
+        return Ok(m);
+    }
+    eprintln!("dynpush match: sim up on {}", p.endpoint);
+    if !a.no_referee {
+        match start_referee(&p.scn, &p.endpoint, &rt_dir()) {
+            Ok(procs) => m.referee = procs,
+            Err(e) => {
+                m.failure = Some(e);
+                return Ok(m);
+            }
+        }
+    }
+    for r in &p.scn.robots {
+        match spawn(&format!("{}{}", r.team, r.id), &robot_args(a, p, r), None) {
+            Ok(proc) => m.robots.push(proc),
+            Err(e) => {
+                m.failure = Some(e);
+                break;
+            }
+        }
+    }
+    Ok(m)
+}
+
+/// Until the sim ends the match, a robot dies, the deadline passes or the user interrupts.
+fn watch(m: &mut Match, duration_s: f64) {
     let deadline = Instant::now() + Duration::from_secs_f64(duration_s + REFEREE_LEAD_S + 30.0);
-    while failure.is_none() && !INTERRUPTED.load(Ordering::SeqCst) {
-        if matches!(sim.child.try_wait(), Ok(Some(_))) {
+    while m.failure.is_none() && !INTERRUPTED.load(Ordering::SeqCst) {
+        if matches!(m.sim.child.try_wait(), Ok(Some(_))) {
             break;
         }
-        if let Some(r) = robots
+        if let Some(r) = m
+            .robots
             .iter_mut()
             .find_map(|r| matches!(r.child.try_wait(), Ok(Some(_))).then(|| r.name.clone()))
         {
-            failure = Some(anyhow::anyhow!("robot {r} exited early"));
+            m.failure = Some(anyhow::anyhow!("robot {r} exited early"));
             break;
         }
         if Instant::now() > deadline {
-            failure = Some(anyhow::anyhow!(
+            m.failure = Some(anyhow::anyhow!(
                 "the sim did not finish within its duration + 30 s"
             ));
             break;
         }
         std::thread::sleep(Duration::from_millis(20));
     }
-    bare_stop.store(true, Ordering::Relaxed);
-    let interrupted = INTERRUPTED.load(Ordering::SeqCst);
+}
+
+fn stop_all(m: &mut Match) {
     // Robots first (each halts itself on the way out), then the sim.
-    for r in &mut robots {
+    for r in &mut m.robots {
         stop(r, Duration::from_secs(5));
     }
     // Base stations, then the referee (its last line is the score and the command log).
-    for p in referee_procs.iter_mut().rev() {
+    for p in m.referee.iter_mut().rev() {
         stop(p, Duration::from_secs(5));
     }
-    stop(&mut sim, Duration::from_secs(5));
-    let bare = bare.join().unwrap_or_default();
-    let referee = referee_procs
+    stop(&mut m.sim, Duration::from_secs(5));
+}
+
+fn summarize(
+    a: &MatchArgs,
+    p: &Plan,
+    m: &mut Match,
+    started: Instant,
+    interrupted: bool,
+    bare: dynpush::rt::LoopStats,
+) -> Value {
+    let referee = m
+        .referee
         .iter()
         .find(|p| p.name == "refbox")
         .and_then(last_json)
         .unwrap_or(Value::Null);
-
-    let sim_summary = last_json(&sim).unwrap_or(Value::Null);
-    let robot_reports: Vec<Value> = robots
+    let sim_summary = last_json(&m.sim).unwrap_or(Value::Null);
+    let robot_reports: Vec<Value> = m
+        .robots
         .iter()
         .map(|r| {
             let j = last_json(r).unwrap_or(Value::Null);
@@ -415,9 +488,9 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             })
         })
         .collect();
-    let children: Vec<Value> = std::iter::once(&mut sim)
-        .chain(referee_procs.iter_mut())
-        .chain(robots.iter_mut())
+    let children: Vec<Value> = std::iter::once(&mut m.sim)
+        .chain(m.referee.iter_mut())
+        .chain(m.robots.iter_mut())
         .map(|p| {
             let exit = p.child.try_wait().ok().flatten().and_then(|s| s.code());
             json!({"name": p.name, "pid": p.child.id(), "exit": exit})
@@ -427,14 +500,14 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         let (cpu, cores, os) = crate::cmd_bench::machine();
         json!({"cpu": cpu, "cores": cores, "os": os})
     };
-    let summary = json!({
-        "scenario": scn.name,
-        "seed": seed,
+    json!({
+        "scenario": p.scn.name,
+        "seed": p.seed,
         "planner": a.planner.name(),
-        "loss": a.loss,
-        "delay_ms": a.delay_ms,
+        "loss": p.loss,
+        "delay_ms": p.delay_ms,
         "rt_priority": a.rt_priority,
-        "zenoh": endpoint,
+        "zenoh": p.endpoint,
         "goals": sim_summary["goals"],
         "push_attempts": sim_summary["push_attempts"],
         "push_successes": sim_summary["push_successes"],
@@ -457,19 +530,6 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             "halts": sim_summary["halts"],
         },
         "machine": machine,
-    });
-    if a.json {
-        println!("{summary}");
-    } else {
-        print_text(&summary);
-    }
-    if let Some(e) = failure {
-        return Err(e);
-    }
-    Ok(if interrupted {
-        ExitCode::from(130)
-    } else {
-        ExitCode::SUCCESS
     })
 }
 

@@ -1,0 +1,147 @@
+//! `dynpush basestation --team A --refbox HOST:PORT`: connects to a RefBox (ours or the official
+//! one) like a real team's base station, forwards its commands to the robots on
+//! `dynpush/team/{team}/referee`, and sends the team's worldstate (MSLWMD schema) at 10 Hz, built
+//! from the robots' shares merged into the team worldmodel. Reconnects when the link drops.
+
+use std::process::ExitCode;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+
+use anyhow::Context;
+use clap::Args;
+use dynpush::clock::Clock;
+use dynpush::proto::refbox::{Framer, Message};
+use dynpush::proto::team::TeamShare;
+use dynpush::proto::{decode, encode, keys, Envelope, Expect, Team};
+use dynpush::refbox::BaseStation;
+use dynpush::rt::TeamClock;
+use serde_json::json;
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::TcpStream;
+
+use crate::shell::args;
+use crate::shell::{lock, shutdown_signal, zerr, ZenohArgs};
+
+#[derive(Args, Debug)]
+pub struct BasestationArgs {
+    #[arg(long)]
+    team: Team,
+    /// The RefBox, host:port.
+    #[arg(long, default_value = "127.0.0.1:28097")]
+    refbox: String,
+    /// Team name in the worldstate.
+    #[arg(long, default_value = "dynpush")]
+    name: String,
+    /// Worldstate rate, Hz (the RefBox asks for at least 10).
+    #[arg(long, default_value_t = 10.0, value_parser = args::rate_hz)]
+    worldstate_hz: f64,
+    /// Stop by itself after this many seconds.
+    #[arg(long, value_parser = args::duration_s)]
+    duration: Option<f64>,
+    #[command(flatten)]
+    zenoh: ZenohArgs,
+}
+
+pub fn run(a: BasestationArgs) -> anyhow::Result<ExitCode> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()?;
+    rt.block_on(async move {
+        let duration = async {
+            match a.duration {
+                Some(s) => tokio::time::sleep(Duration::from_secs_f64(s)).await,
+                None => std::future::pending().await,
+            }
+        };
+        tokio::select! {
+            r = station(&a) => r,
+            _ = shutdown_signal() => Ok(ExitCode::SUCCESS),
+            _ = duration => Ok(ExitCode::SUCCESS),
+        }
+    })
+}
+
+async fn station(a: &BasestationArgs) -> anyhow::Result<ExitCode> {
+    let session = a.zenoh.open().await?;
+    let clock = TeamClock;
+    let station = Arc::new(Mutex::new(BaseStation::default()));
+    let _shares = {
+        let (station, team) = (station.clone(), a.team);
+        session
+            .declare_subscriber(keys::team_share_all(a.team))
+            .callback(move |s| {
+                let id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
+                if let Ok(env) = decode::<TeamShare>(
+                    &s.payload().to_bytes(),
+                    Expect::team_at(team, clock.now_us()),
+                ) {
+                    if id == Some(env.robot) {
+                        lock(&station)
+                            .team
+                            .hear(env.robot, &env.body, clock.now_us());
+                    }
+                }
+            })
+            .await
+            .map_err(zerr)?
+    };
+    let referee_pub = session
+        .declare_publisher(keys::team_referee(a.team))
+        .await
+        .map_err(zerr)?;
+    let mut seq = 0u32;
+    loop {
+        let stream = match TcpStream::connect(&a.refbox).await {
+            Ok(s) => s,
+            Err(e) => {
+                tracing::warn!("refbox {}: {e}; retrying in 1 s", a.refbox);
+                tokio::time::sleep(Duration::from_secs(1)).await;
+                continue;
+            }
+        };
+        eprintln!("dynpush basestation {}: connected to {}", a.team, a.refbox);
+        lock(&station).reconnected();
+        let (mut rd, mut wr) = stream.into_split();
+        let mut framer = Framer::default();
+        let mut buf = vec![0u8; 8192];
+        let mut tick = tokio::time::interval(Duration::from_secs_f64(1.0 / a.worldstate_hz));
+        loop {
+            tokio::select! {
+                r = rd.read(&mut buf) => {
+                    let n = match r { Ok(0) | Err(_) => break, Ok(n) => n };
+                    for m in framer.push(&buf[..n]) {
+                        let Ok(v) = m else {
+                            tracing::warn!("refbox sent a bad frame: {m:?}");
+                            continue;
+                        };
+                        let Ok(msg) = serde_json::from_value::<Message>(v.clone()) else {
+                            tracing::warn!("refbox sent an unknown message: {v}");
+                            continue;
+                        };
+                        let Some(frame) = lock(&station).on_message(&msg, clock.now_us()) else {
+                            continue;
+                        };
+                        seq = seq.wrapping_add(1);
+                        let for_us = frame.for_us;
+                        let _ = referee_pub.put(encode(&Envelope::new(a.team, 0, seq, clock.now_us(), frame))).await;
+                        eprintln!("dynpush basestation {}: {} {}", a.team, msg.command.wire(), if for_us { "(ours)" } else { "(theirs)" });
+                    }
+                }
+                _ = tick.tick() => {
+                    let ws = lock(&station).worldstate(&a.name, clock.now_us());
+                    let mut bytes = serde_json::to_vec(&ws).context("worldstate JSON")?;
+                    bytes.push(0);
+                    if wr.write_all(&bytes).await.is_err() {
+                        break;
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "{}",
+            json!({"basestation": a.team.as_str(), "event": "refbox link lost; reconnecting"})
+        );
+        tokio::time::sleep(Duration::from_millis(500)).await;
+    }
+}

@@ -1,0 +1,490 @@
+//! `dynpush robot`: one process per robot (DESIGN §1). The brain runs at 1 kHz on the motion
+//! thread (`dynpush::rt::run_motion_loop`); tokio tasks around it move sensor frames in, commands
+//! and shares out, answer `status` and watch the teammates' presence tokens. Everything a brain
+//! decides with (the team merge, the kick hold, the referee's mode) lives in the brain itself,
+//! so this shell only decodes, hands over and encodes.
+
+mod bus_state;
+mod config;
+pub mod motion_task;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::mpsc::{sync_channel, SyncSender, TrySendError};
+use std::sync::{Arc, Mutex};
+
+use anyhow::Context;
+use clap::Args;
+use dynpush::brain::{Brain, BrainInput};
+use dynpush::bus::{FaultInjector, Faults};
+use dynpush::clock::{s_to_micros, Clock};
+use dynpush::play::Planner;
+use dynpush::proto::refbox::RefereeFrame;
+use dynpush::proto::robot_to_sim::RobotCommand;
+use dynpush::proto::sim_to_robot::{OdometryFrame, VisionFrame};
+use dynpush::proto::team::TeamShare;
+use dynpush::proto::{decode, encode, keys, Envelope, Expect, Plausible, RobotId, Team};
+use dynpush::rt::{MotionSnapshot, TeamClock};
+use dynpush::scenario::ScenarioFile;
+use serde::de::DeserializeOwned;
+use serde_json::json;
+use tokio::sync::{mpsc, watch};
+use zenoh::qos::CongestionControl;
+use zenoh::sample::SampleKind;
+
+use self::bus_state::BusState;
+use self::config::RobotConfigFile;
+use self::motion_task::{MotionTask, MotionWiring};
+use crate::shell::args::{self, FaultArgs};
+use crate::shell::{age_ms, shutdown_signal, zerr, ZenohArgs};
+use crate::UsageError;
+
+#[derive(Args, Debug)]
+pub struct RobotArgs {
+    /// Team: A or B.
+    #[arg(long)]
+    team: Team,
+    /// Shirt number.
+    #[arg(long)]
+    id: RobotId,
+    /// Scenario the robot takes its field, parameters and role from.
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Robot config file (TOML); flags override it.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// Scenario seed (must match the sim's to agree on ranged values).
+    #[arg(long)]
+    seed: Option<u64>,
+    #[arg(long, value_enum)]
+    planner: Option<Planner>,
+    /// Team-bus share rate, Hz.
+    #[arg(long, value_parser = args::share_hz)]
+    share_hz: Option<f64>,
+    /// Faults injected into this robot's outgoing team messages (seeded).
+    #[command(flatten)]
+    faults: FaultArgs,
+    /// Run the motion thread under SCHED_FIFO at this priority (1..=99; needs root or
+    /// CAP_SYS_NICE), as on a real robot. Default: the normal scheduler.
+    #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
+    rt_priority: Option<i32>,
+    /// Stand still until the referee's first START (a match with a RefBox); without it the
+    /// robot plays at once (drills).
+    #[arg(long)]
+    wait_for_start: bool,
+    /// Stop by itself after this many seconds (default: run until SIGINT/SIGTERM).
+    #[arg(long, value_parser = args::duration_s)]
+    duration: Option<f64>,
+    #[command(flatten)]
+    zenoh: ZenohArgs,
+}
+
+/// Bound of the queue into the motion task: 2 s of sensor frames; a full queue means the motion
+/// task stalled, and frames are dropped (counted) rather than blocking zenoh's threads.
+const INPUT_QUEUE: usize = 1024;
+
+/// One robot's daemon, resolved from its flags, config file and scenario.
+struct Daemon {
+    team: Team,
+    id: RobotId,
+    index: usize,
+    seed: u64,
+    brain: Brain,
+    faults: Faults,
+    duration_s: Option<f64>,
+    rt_priority: Option<i32>,
+    zenoh: ZenohArgs,
+}
+
+pub fn run(a: RobotArgs) -> anyhow::Result<ExitCode> {
+    let d = resolve(a)?;
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .context("starting the tokio runtime")?;
+    rt.block_on(daemon(d))
+}
+
+/// Flags over the config file over the defaults; the brain from the scenario.
+fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
+    let file_cfg = match &a.config {
+        Some(p) => RobotConfigFile::load(p).map_err(UsageError)?,
+        None => RobotConfigFile::default(),
+    };
+    let scenario_path = a
+        .scenario
+        .clone()
+        .or(file_cfg.scenario.clone())
+        .ok_or_else(|| {
+            UsageError("no scenario: give --scenario FILE or `scenario` in --config".into())
+        })?;
+    let planner = a.planner.or(file_cfg.planner).unwrap_or(Planner::Dynpush);
+    let share_hz = a.share_hz.or(file_cfg.share_hz).unwrap_or(10.0);
+    let faults = a.faults.faults(file_cfg.faults());
+    let file = ScenarioFile::load(&scenario_path)?;
+    let seed = a.seed.or(file_cfg.seed).unwrap_or(file.seed);
+    let scn = file.resolve(seed);
+    let (index, setup) = scn.robot(a.team, a.id).ok_or_else(|| {
+        UsageError(format!(
+            "scenario {} has no robot {}{}",
+            scenario_path.display(),
+            a.team,
+            a.id
+        ))
+    })?;
+    let mut cfg = scn.brain_config(setup, planner);
+    cfg.play.share_period_us = s_to_micros(1.0 / share_hz);
+    let mut brain = Brain::new(cfg, setup.role.clone());
+    if a.wait_for_start {
+        brain.wait_for_start();
+    }
+    let mut zenoh = a.zenoh.clone();
+    if zenoh.zenoh.is_none() {
+        zenoh.zenoh = file_cfg.zenoh.clone();
+    }
+    Ok(Daemon {
+        team: a.team,
+        id: a.id,
+        index,
+        seed,
+        brain,
+        faults,
+        duration_s: a.duration,
+        rt_priority: a.rt_priority,
+        zenoh,
+    })
+}
+
+/// Hands an input to the motion task without ever blocking the caller.
+fn hand_over(tx: &SyncSender<BrainInput>, bus: &Mutex<BusState>, m: BrainInput) {
+    if let Err(TrySendError::Full(_)) = tx.try_send(m) {
+        if let Ok(mut b) = bus.lock() {
+            b.input_overflow += 1;
+        }
+    }
+}
+
+/// What every subscription callback needs: where inputs go and where counters live.
+#[derive(Clone)]
+struct Wires {
+    team: Team,
+    id: RobotId,
+    tx: SyncSender<BrainInput>,
+    bus: Arc<Mutex<BusState>>,
+}
+
+impl Wires {
+    fn expect(&self) -> Expect {
+        Expect::team_at(self.team, TeamClock.now_us())
+    }
+
+    /// A sim frame decoded, its bus latency counted, handed to the motion task.
+    fn sensor<T: DeserializeOwned + Plausible + 'static>(
+        &self,
+        wrap: fn(T) -> BrainInput,
+    ) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
+        let w = self.clone();
+        move |s| match decode::<T>(&s.payload().to_bytes(), w.expect()) {
+            Ok(env) => {
+                if let Ok(mut b) = w.bus.lock() {
+                    b.sensor_latency_ms
+                        .add(age_ms(env.stamp_us, TeamClock.now_us()));
+                }
+                hand_over(&w.tx, &w.bus, wrap(env.body));
+            }
+            Err(e) => w.bus.lock().map(|mut b| b.rejects.count(&e)).unwrap_or(()),
+        }
+    }
+
+    /// A teammate's share: its sender must be the robot its key names; counted per peer by
+    /// sequence number; handed to the brain, whose merge keeps the newest.
+    fn share(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
+        let w = self.clone();
+        move |s| {
+            let key_id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
+            let Ok(mut b) = w.bus.lock() else { return };
+            match decode::<TeamShare>(&s.payload().to_bytes(), w.expect()) {
+                Ok(env) if key_id != Some(env.robot) => b.rejects.count_kind("key_mismatch"),
+                Ok(env) if env.robot == w.id => {}
+                Ok(env) => {
+                    let now = TeamClock.now_us();
+                    let peer = format!("{}{}", env.team, env.robot);
+                    if b.tracker.observe(&peer, env.seq, age_ms(env.stamp_us, now)) {
+                        drop(b);
+                        hand_over(&w.tx, &w.bus, BrainInput::Share(env.robot, env.body));
+                    }
+                }
+                Err(e) => b.rejects.count(&e),
+            }
+        }
+    }
+
+    /// Teammates' presence tokens coming and going.
+    fn presence(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
+        let w = self.clone();
+        move |s| {
+            let Some((_, id)) = keys::parse_robot(s.key_expr().as_str()) else {
+                return;
+            };
+            if id == w.id {
+                return;
+            }
+            match s.kind() {
+                SampleKind::Delete => {
+                    tracing::warn!(peer = id, "teammate vanished");
+                    if let Ok(mut b) = w.bus.lock() {
+                        b.peers_vanished += 1;
+                    }
+                    hand_over(&w.tx, &w.bus, BrainInput::PeerGone(id));
+                }
+                SampleKind::Put => tracing::info!(peer = id, "teammate present"),
+            }
+        }
+    }
+
+    fn referee(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
+        self.sensor::<RefereeFrame>(BrainInput::Referee)
+    }
+}
+
+async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
+    let (team, id) = (d.team, d.id);
+    let name = format!("{team}{id}");
+    let session = d.zenoh.open().await?;
+    let bus = Arc::new(Mutex::new(BusState::new()));
+    let snapshot = Arc::new(Mutex::new(MotionSnapshot::default()));
+    let (in_tx, in_rx) = sync_channel::<BrainInput>(INPUT_QUEUE);
+    let (cmd_tx, cmd_rx) = watch::channel(RobotCommand::HALT);
+    let (share_tx, share_rx) = mpsc::unbounded_channel::<TeamShare>();
+    let role_name = d.brain.role().name();
+    let w = Wires {
+        team,
+        id,
+        tx: in_tx,
+        bus: bus.clone(),
+    };
+
+    let subscribers = vec![
+        session
+            .declare_subscriber(keys::sim_vision(team, id))
+            .callback(w.sensor::<VisionFrame>(BrainInput::Vision))
+            .await
+            .map_err(zerr)?,
+        session
+            .declare_subscriber(keys::sim_odom(team, id))
+            .callback(w.sensor::<OdometryFrame>(BrainInput::Odometry))
+            .await
+            .map_err(zerr)?,
+        session
+            .declare_subscriber(keys::team_share_all(team))
+            .callback(w.share())
+            .await
+            .map_err(zerr)?,
+        session
+            .declare_subscriber(keys::team_referee(team))
+            .callback(w.referee())
+            .await
+            .map_err(zerr)?,
+    ];
+    let token = session
+        .liveliness()
+        .declare_token(keys::team_alive(team, id))
+        .await
+        .map_err(zerr)?;
+    let alive_sub = session
+        .liveliness()
+        .declare_subscriber(keys::team_alive_all(team))
+        .history(true)
+        .callback(w.presence())
+        .await
+        .map_err(zerr)?;
+    drop(w);
+
+    let motion = motion_task::spawn(
+        d.brain,
+        MotionWiring {
+            inputs: in_rx,
+            cmd: cmd_tx,
+            share: share_tx,
+            snapshot: snapshot.clone(),
+            rt_priority: d.rt_priority,
+        },
+    )
+    .context("starting the motion thread")?;
+
+    // Commands to the sim, latest value only; express: no batching delay on a 1 kHz stream.
+    let cmd_pub = Arc::new(
+        session
+            .declare_publisher(keys::sim_cmd(team, id))
+            .congestion_control(CongestionControl::Drop)
+            .express(true)
+            .await
+            .map_err(zerr)?,
+    );
+    let cmd_task = tokio::spawn(send_commands(team, id, cmd_pub.clone(), cmd_rx));
+    let share_pub = session
+        .declare_publisher(keys::team_share(team, id))
+        .congestion_control(CongestionControl::Drop)
+        .express(true)
+        .await
+        .map_err(zerr)?;
+    let faults = FaultInjector::new(d.faults, d.seed, d.index);
+    let share_task = tokio::spawn(send_shares(
+        team,
+        id,
+        Arc::new(share_pub),
+        share_rx,
+        faults,
+        bus.clone(),
+    ));
+
+    // `status`: what a person needs to see, as JSON.
+    let status = {
+        let (bus, snapshot, name) = (bus.clone(), snapshot.clone(), name.clone());
+        let rt_priority = d.rt_priority;
+        move || status_json(&name, team, id, role_name, rt_priority, &bus, &snapshot)
+    };
+    let status_key = keys::robot_status(team, id);
+    let queryable = session.declare_queryable(&status_key).await.map_err(zerr)?;
+    let status_task = {
+        let status = status.clone();
+        tokio::spawn(async move {
+            while let Ok(q) = queryable.recv_async().await {
+                let _ = q.reply(&status_key, status().to_string()).await;
+            }
+        })
+    };
+
+    eprintln!("dynpush robot {name}: up ({role_name})");
+    wait_for_the_end(d.duration_s).await;
+
+    // Shutdown: stop the motion thread, halt the robot, then undeclare and leave.
+    let loop_stats = stop_motion(motion).await;
+    cmd_task.abort();
+    let halt = encode(&Envelope::new(
+        team,
+        id,
+        u32::MAX,
+        TeamClock.now_us(),
+        RobotCommand::HALT,
+    ));
+    let _ = cmd_pub.put(halt).await;
+    share_task.abort();
+    status_task.abort();
+    let mut final_status = status();
+    final_status["motion"] = serde_json::to_value(loop_stats)?;
+    drop(token);
+    drop((subscribers, alive_sub));
+    let _ = session.close().await;
+    println!("{final_status}");
+    Ok(ExitCode::SUCCESS)
+}
+
+async fn wait_for_the_end(duration_s: Option<f64>) {
+    match duration_s {
+        Some(s) => {
+            tokio::select! {
+                _ = shutdown_signal() => {}
+                _ = tokio::time::sleep(std::time::Duration::from_secs_f64(s)) => {}
+            }
+        }
+        None => shutdown_signal().await,
+    }
+}
+
+async fn stop_motion(motion: MotionTask) -> dynpush::rt::LoopStats {
+    motion
+        .stop
+        .store(true, std::sync::atomic::Ordering::Relaxed);
+    tokio::task::spawn_blocking(move || motion.join.join())
+        .await
+        .ok()
+        .and_then(|r| r.ok())
+        .unwrap_or_default()
+}
+
+/// The motion task's latest command to the sim, each once, sequence-numbered.
+async fn send_commands(
+    team: Team,
+    id: RobotId,
+    publisher: Arc<zenoh::pubsub::Publisher<'static>>,
+    mut rx: watch::Receiver<RobotCommand>,
+) {
+    let mut seq = 0u32;
+    while rx.changed().await.is_ok() {
+        let body = *rx.borrow_and_update();
+        let bytes = encode(&Envelope::new(team, id, seq, TeamClock.now_us(), body));
+        seq = seq.wrapping_add(1);
+        let _ = publisher.put(bytes).await;
+    }
+}
+
+/// The brain's shares to the team, through the fault injector.
+async fn send_shares(
+    team: Team,
+    id: RobotId,
+    publisher: Arc<zenoh::pubsub::Publisher<'static>>,
+    mut rx: mpsc::UnboundedReceiver<TeamShare>,
+    mut faults: FaultInjector,
+    bus: Arc<Mutex<BusState>>,
+) {
+    let mut seq = 0u32;
+    while let Some(share) = rx.recv().await {
+        let now = TeamClock.now_us();
+        let e = Envelope::new(team, id, seq, now, share);
+        seq = seq.wrapping_add(1);
+        let Some(at) = faults.schedule(now) else {
+            if let Ok(mut b) = bus.lock() {
+                b.injected_drops += 1;
+            }
+            continue;
+        };
+        let bytes = encode(&e);
+        if let Ok(mut b) = bus.lock() {
+            b.sent += 1;
+            b.bytes_sent += bytes.len() as u64;
+        }
+        if at > now {
+            let p = publisher.clone();
+            tokio::spawn(async move {
+                tokio::time::sleep(std::time::Duration::from_micros(at - now)).await;
+                let _ = p.put(bytes).await;
+            });
+        } else {
+            let _ = publisher.put(bytes).await;
+        }
+    }
+}
+
+fn status_json(
+    name: &str,
+    team: Team,
+    id: RobotId,
+    role: &str,
+    rt_priority: Option<i32>,
+    bus: &Mutex<BusState>,
+    snapshot: &Mutex<MotionSnapshot>,
+) -> serde_json::Value {
+    let snap = snapshot.lock().map(|s| s.clone()).unwrap_or_default();
+    let report = bus.lock().ok().map(|b| b.report());
+    json!({
+        "name": name,
+        "team": team.as_str(),
+        "id": id,
+        "role": role,
+        "rt_priority": rt_priority,
+        "push_state": snap.push_state,
+        "last_abort": snap.last_abort,
+        "last_abort_us": snap.last_abort_us,
+        "brain": snap.brain,
+        "referee_stopped": snap.referee_mode.is_some_and(|m| m != dynpush::brain::RefereeMode::Play),
+        "referee_mode": snap.referee_mode,
+        "signalling": snap.signalling,
+        "last_cmd": [snap.last_cmd.vx_mps, snap.last_cmd.vy_mps, snap.last_cmd.omega_radps],
+        "team_world": snap.team_world,
+        "motion": snap.loop_stats,
+        "bus": report,
+        "t_us": TeamClock.now_us(),
+    })
+}

@@ -1,0 +1,79 @@
+//! The motion thread: `dynpush::rt::run_motion_loop` (the brain at 1 kHz, DESIGN §3) on its own
+//! OS thread with the wall clock. It never waits on the network: its inputs arrive on a bounded
+//! queue that it drains each tick; its command goes out through a latest-value `watch`, its share
+//! through an unbounded queue and its snapshot through `try_lock`, none of which can block it.
+
+use std::sync::atomic::AtomicBool;
+use std::sync::mpsc::Receiver;
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use dynpush::brain::{Brain, BrainInput};
+use dynpush::proto::robot_to_sim::RobotCommand;
+use dynpush::proto::team::TeamShare;
+use dynpush::rt::{
+    run_motion_loop, set_realtime_priority, LoopStats, MotionSink, MotionSnapshot, Pacer, TeamClock,
+};
+use tokio::sync::{mpsc, watch};
+
+pub struct MotionTask {
+    pub stop: Arc<AtomicBool>,
+    pub join: JoinHandle<LoopStats>,
+}
+
+pub struct MotionWiring {
+    pub inputs: Receiver<BrainInput>,
+    pub cmd: watch::Sender<RobotCommand>,
+    pub share: mpsc::UnboundedSender<TeamShare>,
+    pub snapshot: Arc<Mutex<MotionSnapshot>>,
+    /// SCHED_FIFO priority for the motion thread (`None`: the default scheduler).
+    pub rt_priority: Option<i32>,
+}
+
+struct DaemonSink {
+    cmd: watch::Sender<RobotCommand>,
+    share: mpsc::UnboundedSender<TeamShare>,
+    snapshot: Arc<Mutex<MotionSnapshot>>,
+}
+
+impl MotionSink for DaemonSink {
+    fn command(&mut self, cmd: RobotCommand) {
+        self.cmd.send_replace(cmd);
+    }
+    fn share(&mut self, share: TeamShare) {
+        // The receiver is gone only during shutdown.
+        let _ = self.share.send(share);
+    }
+    fn snapshot(&mut self, snap: MotionSnapshot) {
+        if let Ok(mut s) = self.snapshot.try_lock() {
+            *s = snap;
+        }
+    }
+}
+
+pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let stop_flag = stop.clone();
+    let join = std::thread::Builder::new()
+        .name("motion".into())
+        .spawn(move || {
+            dynpush::rt::tighten_timer_slack();
+            if let Some(p) = w.rt_priority {
+                match set_realtime_priority(p) {
+                    Ok(()) => tracing::info!(priority = p, "motion thread runs SCHED_FIFO"),
+                    Err(e) => tracing::warn!(priority = p, "motion thread stays SCHED_OTHER: {e}"),
+                }
+            }
+            let mut sink = DaemonSink {
+                cmd: w.cmd,
+                share: w.share,
+                snapshot: w.snapshot,
+            };
+            let mut pacer = Pacer::new(Duration::from_millis(1));
+            run_motion_loop(
+                &mut brain, &TeamClock, &mut pacer, &w.inputs, &stop_flag, &mut sink,
+            )
+        })?;
+    Ok(MotionTask { stop, join })
+}

@@ -1,0 +1,216 @@
+//! A team's base station as a pure core: what it makes of each RefBox message (ours or theirs by
+//! `targetTeam`, the robot a REPAIR sends out) and the worldstate it sends back from the team's
+//! merged worldmodel. `dynpush basestation` is the TCP and zenoh shell around it.
+
+use dynpush_proto::refbox::{Command, Message, RefereeFrame, Worldstate, WsBall, WsRobot};
+use dynpush_proto::team::{RoleTag, TeamShare};
+use dynpush_proto::RobotId;
+
+use crate::clock::Micros;
+use crate::team::{TeamWorld, TeamWorldView};
+
+#[derive(Debug, Clone, Default)]
+pub struct BaseStation {
+    /// Our `targetTeam`, from the RefBox's WELCOME (`None` before it).
+    target: Option<String>,
+    /// The team's shares, merged (DESIGN §5).
+    pub team: TeamWorld,
+}
+
+impl BaseStation {
+    /// A new RefBox link: the next WELCOME names us again.
+    pub fn reconnected(&mut self) {
+        self.target = None;
+    }
+
+    pub fn target(&self) -> Option<&str> {
+        self.target.as_deref()
+    }
+
+    /// What the robots are told of a RefBox message (`None`: nothing, e.g. WELCOME).
+    pub fn on_message(&mut self, msg: &Message, now: Micros) -> Option<RefereeFrame> {
+        if msg.command == Command::Welcome {
+            self.target = Some(msg.target_team.clone());
+            return None;
+        }
+        let for_us = msg.target_team.is_empty() || Some(&msg.target_team) == self.target.as_ref();
+        let robot_id = match (msg.command, msg.robot_id, for_us) {
+            // REPAIR names no robot on the wire: the team sends out one of its own.
+            (Command::Repair, None, true) => repair_pick(&self.team, now),
+            (_, id, _) => id,
+        };
+        Some(RefereeFrame {
+            command: msg.command,
+            for_us,
+            robot_id,
+        })
+    }
+
+    /// The MSL worldstate of the team now.
+    pub fn worldstate(&self, team_name: &str, now: Micros) -> Worldstate {
+        let shares: Vec<(RobotId, &TeamShare)> = self
+            .team
+            .fresh_mates(now)
+            .map(|(id, s, _)| (id, s))
+            .collect();
+        worldstate(team_name, &self.team.view(None, now), &shares)
+    }
+}
+
+/// Which robot goes out for a REPAIR: the highest shirt number not in the push play, else the
+/// highest; only robots heard lately count.
+pub fn repair_pick(team: &TeamWorld, now: Micros) -> Option<RobotId> {
+    let mates: Vec<(RobotId, RoleTag)> = team
+        .fresh_mates(now)
+        .map(|(id, s, _)| (id, s.role))
+        .collect();
+    mates
+        .iter()
+        .rev()
+        .find(|(_, role)| *role == RoleTag::Other)
+        .or_else(|| mates.last())
+        .map(|(id, _)| *id)
+}
+
+/// The MSL worldstate (`MSLWMD-schema.json`) of a team from its merged worldmodel.
+pub fn worldstate(
+    team_name: &str,
+    view: &TeamWorldView,
+    shares: &[(RobotId, &TeamShare)],
+) -> Worldstate {
+    let robots = shares
+        .iter()
+        .map(|(id, s)| WsRobot {
+            id: *id,
+            pose: s.pose,
+            target_pose: s.push.intercept.map_or(s.pose, |p| [p[0], p[1], s.pose[2]]),
+            velocity: [s.vel[0], s.vel[1], 0.0],
+            intention: format!("{:?}", s.role),
+            battery_level: 100.0,
+            ball_engaged: u8::from(s.ball.as_ref().is_some_and(|b| b.held)),
+        })
+        .collect();
+    let balls = view
+        .ball
+        .iter()
+        .map(|b| WsBall {
+            position: [b.pos.x, b.pos.y, 0.0],
+            velocity: [b.vel.x, b.vel.y, 0.0],
+            confidence: (1.0 / (1.0 + 10.0 * b.pos_sigma_m)).clamp(0.0, 1.0),
+        })
+        .collect();
+    Worldstate {
+        kind: "worldstate".into(),
+        team_name: team_name.to_string(),
+        intention: "dynamic push".into(),
+        robots,
+        balls,
+        obstacles: Vec::new(),
+        age_ms: view.mates.iter().map(|m| m.age_ms).fold(0.0, f64::max),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dynpush_proto::team::PushShare;
+
+    fn share(role: RoleTag) -> TeamShare {
+        TeamShare {
+            t_us: 0,
+            pose: [0.0; 3],
+            vel: [0.0; 2],
+            ball: None,
+            role,
+            push: PushShare::new(0, 0, [0.0, 9.0]),
+        }
+    }
+
+    fn msg(command: Command, target: &str, robot_id: Option<u8>) -> Message {
+        Message {
+            command,
+            target_team: target.into(),
+            robot_id,
+        }
+    }
+
+    #[test]
+    fn welcome_names_us_and_target_team_tells_ours_from_theirs() {
+        let mut b = BaseStation::default();
+        assert_eq!(
+            b.on_message(&msg(Command::Welcome, "224.16.32.127", None), 0),
+            None
+        );
+        assert_eq!(b.target(), Some("224.16.32.127"));
+        let ours = b
+            .on_message(&msg(Command::Kickoff, "224.16.32.127", None), 0)
+            .unwrap();
+        assert!(ours.for_us);
+        let theirs = b
+            .on_message(&msg(Command::Kickoff, "224.16.32.127:1", None), 0)
+            .unwrap();
+        assert!(!theirs.for_us);
+        let both = b.on_message(&msg(Command::Start, "", None), 0).unwrap();
+        assert!(both.for_us);
+        b.reconnected();
+        assert_eq!(b.target(), None);
+        assert!(
+            !b.on_message(&msg(Command::Kickoff, "224.16.32.127", None), 0)
+                .unwrap()
+                .for_us
+        );
+    }
+
+    #[test]
+    fn repair_sends_out_the_highest_robot_outside_the_push_play() {
+        let mut b = BaseStation::default();
+        b.on_message(&msg(Command::Welcome, "T", None), 0);
+        assert_eq!(
+            b.on_message(&msg(Command::Repair, "T", None), 0)
+                .unwrap()
+                .robot_id,
+            None
+        );
+        b.team.hear(2, &share(RoleTag::AttackerMain), 0);
+        b.team.hear(3, &share(RoleTag::AttackerAssist), 0);
+        assert_eq!(
+            b.on_message(&msg(Command::Repair, "T", None), 0)
+                .unwrap()
+                .robot_id,
+            Some(3)
+        );
+        b.team.hear(1, &share(RoleTag::Other), 0);
+        b.team.hear(4, &share(RoleTag::Other), 0);
+        assert_eq!(
+            b.on_message(&msg(Command::Repair, "T", None), 0)
+                .unwrap()
+                .robot_id,
+            Some(4)
+        );
+        // Theirs: no pick of ours; a robot named on the wire is kept.
+        assert_eq!(
+            b.on_message(&msg(Command::Repair, "U", None), 0)
+                .unwrap()
+                .robot_id,
+            None
+        );
+        assert_eq!(
+            b.on_message(&msg(Command::Substitution, "T", Some(5)), 0)
+                .unwrap()
+                .robot_id,
+            Some(5)
+        );
+        // Robots not heard for long do not count.
+        assert_eq!(repair_pick(&b.team, 10_000_000), None);
+    }
+
+    #[test]
+    fn the_worldstate_lists_the_fresh_robots() {
+        let mut b = BaseStation::default();
+        b.team.hear(2, &share(RoleTag::AttackerMain), 0);
+        let ws = b.worldstate("dynpush", 1_000);
+        assert_eq!(ws.robots.len(), 1);
+        assert_eq!(ws.robots[0].id, 2);
+        assert!(b.worldstate("dynpush", 10_000_000).robots.is_empty());
+    }
+}

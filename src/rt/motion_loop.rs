@@ -1,0 +1,102 @@
+//! The motion loop of a robot daemon (DESIGN §3): the brain at 1 kHz, fed from a queue that
+//! never blocks its senders, handing its command, its share and a snapshot for `status` to a
+//! sink. It is the daemon's loop itself, not a copy: the daemon runs it on its motion thread with
+//! the wall clock, and `tests/drivers.rs` runs it with a manual clock against the lockstep
+//! driver to show both give the brain the same inputs and get the same commands.
+
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::Receiver;
+
+use dynpush_proto::robot_to_sim::RobotCommand;
+use dynpush_proto::team::TeamShare;
+use serde::Serialize;
+
+use super::pacer::{LoopStats, PaceClock, Pacer};
+use crate::brain::{Brain, BrainInput, BrainStatus, Inbox, RefereeMode};
+use crate::clock::{Clock, Micros};
+use crate::team::TeamWorldView;
+
+/// Ticks between snapshots (20 Hz): enough for a person, cheap for the loop.
+pub const SNAPSHOT_EVERY: u64 = 50;
+/// Ticks between refreshes of the loop's percentiles, which sort their samples.
+const STATS_EVERY: u64 = 500;
+
+/// What the motion loop last published about itself, for `status`.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct MotionSnapshot {
+    pub t_us: Micros,
+    pub brain: Option<BrainStatus>,
+    pub last_abort: Option<&'static str>,
+    pub last_abort_us: Option<u64>,
+    pub push_state: Option<&'static str>,
+    pub loop_stats: LoopStats,
+    pub last_cmd: RobotCommand,
+    pub referee_mode: Option<RefereeMode>,
+    pub signalling: bool,
+    /// The team's merged worldmodel as this robot's brain holds it.
+    pub team_world: Option<TeamWorldView>,
+}
+
+/// Where the loop's outputs go. Implementations must not block: the daemon's uses a
+/// latest-value channel, an unbounded queue and `try_lock`.
+pub trait MotionSink {
+    fn command(&mut self, cmd: RobotCommand);
+    fn share(&mut self, share: TeamShare);
+    fn snapshot(&mut self, snap: MotionSnapshot);
+}
+
+/// Runs until `stop` is set; returns the loop's statistics.
+pub fn run_motion_loop<P: PaceClock>(
+    brain: &mut Brain,
+    clock: &impl Clock,
+    pacer: &mut Pacer<P>,
+    inputs: &Receiver<BrainInput>,
+    stop: &AtomicBool,
+    sink: &mut impl MotionSink,
+) -> LoopStats {
+    let mut inbox = Inbox::default();
+    let mut stats = LoopStats::default();
+    while !stop.load(Ordering::Relaxed) {
+        pacer.wait();
+        let now = clock.now_us();
+        while let Ok(m) = inputs.try_recv() {
+            inbox.push(m);
+        }
+        let out = inbox.tick(brain, now);
+        sink.command(out.cmd);
+        if let Some(s) = out.share {
+            sink.share(s);
+        }
+        let ticks = pacer.ticks();
+        if ticks % SNAPSHOT_EVERY == 0 {
+            stats = if ticks % STATS_EVERY == 0 {
+                pacer.stats()
+            } else {
+                LoopStats { ticks, ..stats }
+            };
+            sink.snapshot(snapshot(brain, now, out.cmd, stats));
+        }
+    }
+    pacer.stats()
+}
+
+fn snapshot(
+    brain: &Brain,
+    now: Micros,
+    cmd: RobotCommand,
+    loop_stats: LoopStats,
+) -> MotionSnapshot {
+    let hs = brain.handshake();
+    MotionSnapshot {
+        t_us: now,
+        brain: Some(brain.status(now)),
+        last_abort: hs.and_then(|h| h.last_abort),
+        last_abort_us: hs.and_then(|h| h.last_abort_us),
+        push_state: hs.map(|h| h.state.name()),
+        loop_stats,
+        last_cmd: cmd,
+        referee_mode: Some(brain.referee_mode()),
+        signalling: brain.signalling(now),
+        team_world: Some(brain.team_view(now)),
+    }
+}
