@@ -409,6 +409,41 @@ impl WorldParams {
         pos("params.odometry.rate_hz", self.odometry.rate_hz)?;
         non_neg("params.odometry.latency_ms", self.odometry.latency_ms)?;
         pos("params.obstacle.radius_m", self.obstacle.radius_m)?;
+        // Absurdly large values are errors too: each would make a run meaningless (a robot
+        // faster than any ball), endless (a sensor at a MHz) or its frames huge.
+        let (b, k, o) = (&self.ball, &self.kicker, &self.odometry);
+        for (key, value, max) in [
+            ("params.ball.radius_m", b.radius_m, 1.0),
+            ("params.ball.mass_kg", b.mass_kg, 10.0),
+            ("params.ball.a_roll_mps2", b.a_roll_mps2, 10.0),
+            ("params.ball.a_roll_factor", b.a_roll_factor[1], 10.0),
+            ("params.robot.v_max_mps", r.v_max_mps, 10.0),
+            ("params.robot.a_max_mps2", r.a_max_mps2, 50.0),
+            ("params.robot.omega_max_radps", r.omega_max_radps, 50.0),
+            ("params.robot.alpha_max_radps2", r.alpha_max_radps2, 500.0),
+            ("params.robot.actuation_delay_ms", r.actuation_delay_ms, 1000.0),
+            ("params.contact.friction_mu", self.contact.friction_mu, 10.0),
+            ("params.kicker.speed_per_effort_mps", k.speed_per_effort_mps, 1.0),
+            ("params.kicker.max_speed_mps", k.max_speed_mps, 15.0),
+            ("params.kicker.direction_sigma_deg", k.direction_sigma_deg, 90.0),
+            ("params.kicker.speed_sigma_rel", k.speed_sigma_rel, 1.0),
+            ("params.kicker.recharge_s", k.recharge_s, 60.0),
+            ("params.handler.capture_speed_mps", self.handler.capture_speed_mps, 20.0),
+            ("params.handler.capture_reach_m", self.handler.capture_reach_m, 1.0),
+            ("params.vision.rate_hz", v.rate_hz, 1000.0),
+            ("params.vision.latency_max_ms", v.latency_max_ms, 1000.0),
+            ("params.vision.range_m", v.range_m, 50.0),
+            ("params.odometry.rate_hz", o.rate_hz, 1000.0),
+            ("params.odometry.latency_ms", o.latency_ms, 1000.0),
+            ("params.obstacle.radius_m", self.obstacle.radius_m, 2.0),
+        ] {
+            if value > max {
+                return Err(ParamError {
+                    key,
+                    reason: format!("must be at most {max}, got {value}"),
+                });
+            }
+        }
         Ok(())
     }
 }
@@ -433,6 +468,19 @@ mod tests {
             assert!((k.speed_for_effort(k.effort_for_speed(s)) - s).abs() < 1e-9);
         }
         assert_eq!(k.speed_for_effort(1000.0), k.max_speed_mps);
+    }
+
+    #[test]
+    fn absurd_values_are_rejected_by_key() {
+        let mut p = WorldParams::default();
+        p.vision.rate_hz = 1e9;
+        assert_eq!(p.validate().unwrap_err().key, "params.vision.rate_hz");
+        let mut p = WorldParams::default();
+        p.robot.v_max_mps = f64::INFINITY;
+        assert_eq!(p.validate().unwrap_err().key, "params.robot.v_max_mps");
+        let mut p = WorldParams::default();
+        p.ball.a_roll_factor = [1.0, 1e6];
+        assert_eq!(p.validate().unwrap_err().key, "params.ball.a_roll_factor");
     }
 
     #[test]

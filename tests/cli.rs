@@ -283,6 +283,38 @@ fn bad_scenarios_get_one_clear_line_and_exit_2() {
             "params.contact.model",
             "unknown variant",
         ),
+        (
+            format!("{GOOD}[ball]\nvel = [0.0, 1e9]\n"),
+            "ball.vel",
+            "must lie within",
+        ),
+        (
+            format!("{GOOD}[params.vision]\nrate_hz = 1e9\n"),
+            "params.vision.rate_hz",
+            "at most",
+        ),
+        (
+            format!("{GOOD}[params.robot]\nv_max_mps = inf\n"),
+            "params.robot.v_max_mps",
+            "positive",
+        ),
+        (
+            format!("{GOOD}{}", "[[obstacle]]\npos = [1.0, 1.0]\n".repeat(25)),
+            "obstacle",
+            "more than 24 obstacles",
+        ),
+        (
+            (2..=26).fold(GOOD.to_string(), |t, i| {
+                format!("{t}[[robot]]\nteam = \"B\"\nid = {i}\npose = [1.0, 1.0, 0.0]\n")
+            }),
+            "robot",
+            "more than 24 robots",
+        ),
+        (
+            GOOD.replace("\"idle\"", "\"drive\"\nvel = [0.0, 0.0, nan]"),
+            "robot[0].vel",
+            "finite",
+        ),
     ];
     for (text, key, what) in cases {
         let (out, err, path) = bad(&text);
@@ -320,6 +352,56 @@ fn missing_file_and_bad_flags_exit_2() {
     assert_eq!(out.status.code(), Some(2));
     let out = bin().args(["warp"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// Every numeric flag of every command: not a number, not finite, negative where it must not
+/// be, absurdly large → exit 2 naming the flag, before anything starts.
+#[test]
+fn every_numeric_flag_rejects_bad_numbers_by_name() {
+    let scn = scenario("push-no-obstacles.toml").display().to_string();
+    let robot = ["robot", "--team", "A", "--id", "1", "--scenario", &scn];
+    let sim = ["sim", "--scenario", &scn];
+    let eval = ["eval", "--scenario", &scn];
+    let cases: Vec<(&[&str], &str, &[&str])> = vec![
+        (&sim, "--duration", &["NaN", "inf", "-1", "0", "1e300"]),
+        (&sim, "--end-when-decided", &["NaN", "-1", "1e300"]),
+        (&sim, "--world-hz", &["NaN", "0", "1e9"]),
+        (&sim, "--trace-ms", &["0", "-5", "1e300"]),
+        (&["match"], "--duration", &["NaN", "-1", "1e300"]),
+        (&["match"], "--loss", &["NaN", "-0.1", "1.1"]),
+        (&["match"], "--delay-ms", &["NaN", "-1", "1e9"]),
+        (&["match"], "--share-hz", &["NaN", "0", "1000"]),
+        (&robot, "--loss", &["inf", "2"]),
+        (&robot, "--delay-ms", &["-3", "1e12"]),
+        (&robot, "--share-hz", &["0.1", "inf"]),
+        (&robot, "--duration", &["-1", "NaN"]),
+        (&eval, "--trials", &["0", "-1", "1e12", "99999999"]),
+        (&eval, "--loss", &["NaN", "1.5"]),
+        (&eval, "--delay-ms", &["-3", "inf"]),
+        (&eval, "--latency-ms", &["-3"]),
+        (&eval, "--threads", &["0", "100000"]),
+        (&["refbox"], "--half-s", &["NaN", "0", "1e300"]),
+        (&["refbox"], "--duration", &["-1"]),
+        (&["basestation", "--team", "A"], "--worldstate-hz", &["0", "NaN", "1e9"]),
+        (&["basestation", "--team", "A"], "--duration", &["inf"]),
+        (&["bench"], "--seconds", &["NaN", "0", "1e300"]),
+    ];
+    for (prefix, flag, values) in cases {
+        for v in values {
+            // `--flag=-1`: a bare `-1` would be read as a flag of its own.
+            let out = bin()
+                .args(prefix)
+                .arg(format!("{flag}={v}"))
+                .output()
+                .unwrap();
+            let err = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(out.status.code(), Some(2), "{prefix:?} {flag} {v}: {err}");
+            assert!(
+                err.contains(flag) || err.contains(&flag.replace("latency-ms", "delay-ms")),
+                "{prefix:?} {flag} {v}: the error names no flag: {err}"
+            );
+        }
+    }
 }
 
 #[test]

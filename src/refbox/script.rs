@@ -26,9 +26,20 @@ pub struct ScriptError {
     pub msg: String,
 }
 
+/// The latest a script may send a command: a day, far beyond any match.
+pub const MAX_SCRIPT_S: f64 = 86_400.0;
+/// More commands than any game has.
+pub const MAX_SCRIPT_LINES: usize = 100_000;
+
 pub fn parse_script(text: &str) -> Result<Vec<ScriptLine>, ScriptError> {
     let mut out: Vec<ScriptLine> = Vec::new();
     for (i, raw) in text.lines().enumerate() {
+        if out.len() >= MAX_SCRIPT_LINES {
+            return Err(ScriptError {
+                line: i + 1,
+                msg: format!("more than {MAX_SCRIPT_LINES} commands"),
+            });
+        }
         let err = |msg: String| ScriptError { line: i + 1, msg };
         let line = raw.split('#').next().unwrap_or("").trim();
         if line.is_empty() {
@@ -38,8 +49,12 @@ pub fn parse_script(text: &str) -> Result<Vec<ScriptLine>, ScriptError> {
         let at_s: f64 = words
             .next()
             .and_then(|w| w.parse().ok())
-            .filter(|t: &f64| t.is_finite() && *t >= 0.0)
-            .ok_or_else(|| err("expected a time in seconds first".into()))?;
+            .filter(|t: &f64| t.is_finite() && (0.0..=MAX_SCRIPT_S).contains(t))
+            .ok_or_else(|| {
+                err(format!(
+                    "expected a time in seconds first (0 to {MAX_SCRIPT_S})"
+                ))
+            })?;
         if out.last().is_some_and(|l| l.at_s > at_s) {
             return Err(err(format!("time {at_s} goes backwards")));
         }
@@ -98,6 +113,10 @@ mod tests {
             ("\n\n1 KICKOFF C", 3),
             ("1 IS_ALIVE A x", 1),
             ("1 STOP A 1 2", 1),
+            ("NaN START", 1),
+            ("inf START", 1),
+            ("-1 START", 1),
+            ("1 START\n1e300 STOP", 2),
         ] {
             assert_eq!(parse_script(text).unwrap_err().line, line, "{text}");
         }

@@ -24,12 +24,34 @@ const BALL_KEYS: [&str; 2] = ["pos", "vel"];
 const ROBOT_KEYS: [&str; 7] = ["team", "id", "role", "pose", "target", "vel", "speed"];
 const OBSTACLE_KEYS: [&str; 2] = ["pos", "vel"];
 const MAX_DURATION_S: f64 = 3600.0;
+/// Two full teams and their spares: every robot's frames and the world snapshot stay far below
+/// the codec's frame limit (`MAX_FRAME_BYTES`), whatever a file asks for.
+pub const MAX_ROBOTS: usize = 24;
+/// Fixed or moving opponents standing in for robots; the same bound for the same reason.
+pub const MAX_OBSTACLES: usize = 24;
+/// Fastest a scenario may set anything moving (ball, obstacle, driven robot): a kicked ball is
+/// 8 m/s at most, a robot 2.5 m/s. Matches `proto::plausible::MAX_SPEED_MPS`, so a scenario can
+/// never produce a frame its receivers would reject.
+const MAX_SPEED_MPS: f64 = dynpush_proto::plausible::MAX_SPEED_MPS;
 
 struct Ctx<'a> {
     file: &'a str,
 }
 
 impl Ctx<'_> {
+    /// Every value of a `[vx, vy]` (or `[vx, vy, ω]`) within ±`MAX_SPEED_MPS`.
+    fn speeds<const N: usize>(&self, spec: &Spec<N>, key: &str) -> Result<(), ScenarioError> {
+        for c in spec.extremes() {
+            if c.iter().any(|v| v.abs() > MAX_SPEED_MPS) {
+                return Err(self.err(
+                    key,
+                    format!("{c:?}: every component must lie within ±{MAX_SPEED_MPS}"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn err(&self, key: impl Into<String>, msg: impl Into<String>) -> ScenarioError {
         ScenarioError::new(self.file, key, msg)
     }
@@ -261,6 +283,7 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
                 .map(|v| cx.spec::<2>(v, "ball.vel"))
                 .transpose()?
                 .unwrap_or(Spec::Fixed([0.0; 2]));
+            cx.speeds(&vel, "ball.vel")?;
             (pos, vel)
         }
         Some(other) => {
@@ -285,6 +308,9 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
         .into_iter()
         .enumerate()
     {
+        if i >= MAX_ROBOTS {
+            return Err(cx.err("robot", format!("more than {MAX_ROBOTS} robots")));
+        }
         robots.push(robot(&cx, t, &format!("robot[{i}]"), &field)?);
     }
     for (i, a) in robots.iter().enumerate() {
@@ -305,6 +331,9 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
         .into_iter()
         .enumerate()
     {
+        if i >= MAX_OBSTACLES {
+            return Err(cx.err("obstacle", format!("more than {MAX_OBSTACLES} obstacles")));
+        }
         let path = format!("obstacle[{i}]");
         cx.only_keys(t, &OBSTACLE_KEYS, &path)?;
         let pos = match t.get("pos") {
@@ -324,6 +353,7 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
             .map(|v| cx.spec::<2>(v, &format!("{path}.vel")))
             .transpose()?
             .unwrap_or(Spec::Fixed([0.0; 2]));
+        cx.speeds(&vel, &format!("{path}.vel"))?;
         obstacles.push(ObstacleEntry { pos, vel });
     }
 
@@ -419,12 +449,11 @@ fn robot(cx: &Ctx, t: &Table, path: &str, field: &Field) -> Result<RobotEntry, S
             },
             &["target"],
         ),
-        "drive" => (
-            RoleSpec::Drive {
-                vel: cx.spec::<3>(need("vel")?, &key("vel"))?,
-            },
-            &["vel"],
-        ),
+        "drive" => {
+            let vel = cx.spec::<3>(need("vel")?, &key("vel"))?;
+            cx.speeds(&vel, &key("vel"))?;
+            (RoleSpec::Drive { vel }, &["vel"])
+        }
         "kick" => {
             let target = cx.spec::<2>(need("target")?, &key("target"))?;
             let speed = cx.scalar_spec(need("speed")?, &key("speed"))?;
