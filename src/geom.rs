@@ -202,6 +202,13 @@ impl RobotVel {
     }
 }
 
+/// A disc in the field frame: an obstacle as the robots see it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    pub centre: Vec2,
+    pub radius_m: f64,
+}
+
 /// Closest point to `p` on the segment `a`–`b`, and where along it (0 at `a`, 1 at `b`).
 pub fn closest_on_segment(p: Vec2, a: Vec2, b: Vec2) -> (Vec2, f64) {
     let ab = b - a;

@@ -5,6 +5,7 @@ pub mod brain;
 pub mod bus;
 pub mod clock;
 pub mod config;
+pub mod decoders;
 pub mod delay_line;
 pub mod field;
 pub mod fusion;

@@ -382,7 +382,11 @@ fn every_numeric_flag_rejects_bad_numbers_by_name() {
         (&eval, "--threads", &["0", "100000"]),
         (&["refbox"], "--half-s", &["NaN", "0", "1e300"]),
         (&["refbox"], "--duration", &["-1"]),
-        (&["basestation", "--team", "A"], "--worldstate-hz", &["0", "NaN", "1e9"]),
+        (
+            &["basestation", "--team", "A"],
+            "--worldstate-hz",
+            &["0", "NaN", "1e9"],
+        ),
         (&["basestation", "--team", "A"], "--duration", &["inf"]),
         (&["bench"], "--seconds", &["NaN", "0", "1e300"]),
     ];

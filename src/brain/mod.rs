@@ -21,8 +21,7 @@ use serde::Serialize;
 use crate::clock::Micros;
 use crate::field::GoalSide;
 use crate::fusion::{BallEstimate, Fusion};
-use crate::geom::{FieldVel, Pose2, Vec2};
-use crate::motion::sub_target::Circle;
+use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
 use crate::team::{TeamWorld, TeamWorldView};
@@ -315,14 +314,9 @@ impl Brain {
                 self.goto.reset();
                 FieldVel::default()
             }
-            Motion::Goto { target, v_max_mps } => {
-                let obstacles: Vec<Circle> = obstacles
-                    .iter()
-                    .map(|&(centre, radius_m)| Circle { centre, radius_m })
-                    .collect();
-                self.goto
-                    .command(now, pose, vel, target, &obstacles, v_max_mps)
-            }
+            Motion::Goto { target, v_max_mps } => self
+                .goto
+                .command(now, pose, vel, target, &obstacles, v_max_mps),
             Motion::Velocity(v) => {
                 self.goto.note(now, v);
                 v
@@ -350,11 +344,7 @@ impl Brain {
             self.goto.reset();
             return RobotCommand::HALT;
         };
-        let obstacles: Vec<Circle> = self
-            .obstacles(now)
-            .into_iter()
-            .map(|(centre, radius_m)| Circle { centre, radius_m })
-            .collect();
+        let obstacles = self.obstacles(now);
         let vel = self.fusion.velocity();
         let v = self.goto.command(
             now,
@@ -379,7 +369,7 @@ impl Brain {
         now: Micros,
         pose: Pose2,
         vel: FieldVel,
-        obstacles: &[(Vec2, f64)],
+        obstacles: &[Circle],
     ) -> PlayOutput {
         let ball = self.ball(now);
         let push_target = self.push_target();
@@ -420,14 +410,17 @@ impl Brain {
 
     /// Obstacle tracks with the teammates taken out (DESIGN §5): vision cannot tell a teammate
     /// from an opponent, the team shares can.
-    pub fn obstacles(&self, now: Micros) -> Vec<(Vec2, f64)> {
+    pub fn obstacles(&self, now: Micros) -> Vec<Circle> {
         let mates: Vec<Vec2> = self.team.mate_positions(now).collect();
         self.fusion
             .obstacles
             .at(now)
             .into_iter()
             .filter(|t| mates.iter().all(|m| m.distance(t.pos) > MATE_TRACK_GATE_M))
-            .map(|t| (t.pos, t.radius_m))
+            .map(|t| Circle {
+                centre: t.pos,
+                radius_m: t.radius_m,
+            })
             .collect()
     }
 

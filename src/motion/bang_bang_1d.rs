@@ -185,7 +185,8 @@ mod tests {
         let t = BangBang1D::plan(0.0, 4.0, 10.0, VM, AM);
         let (x, v) = end(&t);
         assert!((x - 10.0).abs() < 1e-9 && v.abs() < 1e-9);
-        assert!(t.sample(0.6).1 <= 4.0);
+        let (_, v_06, _) = t.sample(0.6);
+        assert!(v_06 <= 4.0);
         let d1 = (16.0 - VM * VM) / (2.0 * AM);
         let d3 = VM * VM / (2.0 * AM);
         let expect = (4.0 - VM) / AM + (10.0 - d1 - d3) / VM + VM / AM;

@@ -113,23 +113,23 @@ impl GotoController {
         let v = if p0.distance(target.pos) < POS_DEADBAND_M && start.v_mps.norm() < 0.05 {
             Vec2::ZERO
         } else {
-            Trajectory2D::plan(p0, start.v_mps, aim, v_max, l.a_max_mps2)
-                .sample(dt)
-                .1
+            let (_, v, _) =
+                Trajectory2D::plan(p0, start.v_mps, aim, v_max, l.a_max_mps2).sample(dt);
+            v
         };
         let dh = wrap_angle(target.heading_rad - h0);
         let omega = if dh.abs() < HEADING_DEADBAND_RAD && start.omega_radps.abs() < 0.1 {
             0.0
         } else {
-            BangBang1D::plan(
+            let (_, omega, _) = BangBang1D::plan(
                 0.0,
                 start.omega_radps,
                 dh,
                 l.omega_max_radps,
                 l.alpha_max_radps2,
             )
-            .sample(dt)
-            .1
+            .sample(dt);
+            omega
         };
         let cmd = FieldVel {
             v_mps: v,

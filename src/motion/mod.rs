@@ -9,5 +9,5 @@ pub mod trajectory_2d;
 
 pub use bang_bang_1d::BangBang1D;
 pub use goto::{GotoController, MotionLimits};
-pub use run_up::RunUp;
+pub use run_up::{RunUp, RunUpSolution};
 pub use trajectory_2d::Trajectory2D;

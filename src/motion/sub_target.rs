@@ -2,13 +2,8 @@
 //! for a point beside the first obstacle in the way, on the side that makes the shorter path,
 //! then go on from there. Re-run every tick, so the sub-target slides round the obstacle.
 
-use crate::geom::{closest_on_segment, Vec2};
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Circle {
-    pub centre: Vec2,
-    pub radius_m: f64,
-}
+pub use crate::geom::Circle;
+use crate::geom::{segment_distance, Vec2};
 
 /// How much room to leave beyond touching.
 const MARGIN_M: f64 = 0.1;
@@ -21,8 +16,7 @@ fn first_blocking(from: Vec2, to: Vec2, obstacles: &[Circle], body_m: f64) -> Op
         .filter(|o| {
             let clear = o.radius_m + body_m;
             // An obstacle we are already inside (overlapping start) does not block leaving it.
-            from.distance(o.centre) > clear
-                && closest_on_segment(o.centre, from, to).0.distance(o.centre) < clear
+            from.distance(o.centre) > clear && segment_distance(o.centre, from, to) < clear
         })
         .min_by(|a, b| from.distance(a.centre).total_cmp(&from.distance(b.centre)))
         .copied()

@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::clock::Micros;
 use crate::fusion::BallEstimate;
-use crate::geom::{FieldVel, Pose2, Vec2};
+use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::push::depth_pass::DepthPassParams;
 use crate::push::kick_effort::KickEffortParams;
 
@@ -154,7 +154,7 @@ pub struct PlayContext<'a> {
     pub ball: Option<BallEstimate>,
     pub ball_held: bool,
     /// Opponents and other obstacles (teammates removed): centre and radius.
-    pub obstacles: &'a [(Vec2, f64)],
+    pub obstacles: &'a [Circle],
     /// The partner's latest share and when it arrived.
     pub partner: Option<(&'a TeamShare, Micros)>,
     pub push_target: Vec2,

@@ -285,16 +285,15 @@ impl Passer {
         };
         let body = ctx.brain.robot.body_radius_m();
         let impact = plan.intercept - pp.normal * (ctx.brain.robot.face_distance_m + r);
-        let spot_free = ctx
-            .obstacles
-            .iter()
-            .all(|&(c, rad)| segment_distance(c, pp.wait_pose.pos, impact) > body + rad + 0.1);
+        let spot_free = ctx.obstacles.iter().all(|o| {
+            segment_distance(o.centre, pp.wait_pose.pos, impact) > body + o.radius_m + 0.1
+        });
         spot_free && lane_clear(plan.intercept, ctx.push_target, ctx.obstacles, r + 0.1)
     }
 
     fn search(&mut self, ctx: &PlayContext, pusher: Vec2) -> Option<PassPlan> {
         let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
-        let opponents: Vec<Vec2> = ctx.obstacles.iter().map(|o| o.0).collect();
+        let opponents: Vec<Vec2> = ctx.obstacles.iter().map(|o| o.centre).collect();
         let mates = [pusher];
         let inp = DepthPassInput {
             field: &ctx.brain.field,
@@ -376,9 +375,9 @@ impl Passer {
         let nearest = ctx
             .obstacles
             .iter()
-            .min_by(|a, b| a.0.distance(p).total_cmp(&b.0.distance(p)));
+            .min_by(|a, b| a.centre.distance(p).total_cmp(&b.centre.distance(p)));
         let sign = match nearest {
-            Some(&(c, _)) if (c - p).dot(side) > 0.0 => -1.0,
+            Some(o) if (o.centre - p).dot(side) > 0.0 => -1.0,
             _ => 1.0,
         };
         let to = p + side * sign;

@@ -66,10 +66,10 @@ pub fn dynpush_plan(
     let mut s = MIN_PUSH_MPS;
     while s <= (g.v_max_mps - 0.3) + 1e-9 {
         let model = |n: Vec2| physics_model(v_in, n, n * s, g.restitution, g.friction_mu);
-        if let Some((n, out, err)) = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians()) {
-            if err < 0.2f64.to_radians() {
-                let fast_enough = out.norm() >= need;
-                best = Some((n, s, out.norm()));
+        if let Some(a) = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians()) {
+            if a.error_rad < 0.2f64.to_radians() {
+                let fast_enough = a.ball_out.norm() >= need;
+                best = Some((a.normal, s, a.ball_out.norm()));
                 if fast_enough {
                     break;
                 }

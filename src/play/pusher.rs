@@ -45,6 +45,55 @@ const SIDESTEP_MPS: f64 = 1.0;
 const FIELD_MARGIN_M: f64 = 0.3;
 /// Freeze the face angle this close to impact: the last frames are too noisy to steer by.
 const FREEZE_S: f64 = 0.08;
+/// How often a solo pusher re-plans its intercept before its run-up begins.
+const SOLO_REPLAN_US: Micros = 100_000;
+/// After the ball has passed the face: carry on through it this long, then stop.
+const FOLLOW_THROUGH_US: Micros = 200_000;
+/// Our last command stands for our velocity while it is this fresh and this close to what
+/// odometry measures (the command is exact, the measurement noisy and late).
+const LAST_CMD_FRESH_US: Micros = 50_000;
+const LAST_CMD_AGREES_MPS: f64 = 0.4;
+/// The ball estimate steers the run-up once the ball rolls this fast, its speed is known this
+/// well, and (a pass) it rolls within acos(0.9) ≈ 26° of the planned direction.
+const USABLE_BALL_MPS: f64 = 0.4;
+const USABLE_SIGMA_MPS: f64 = 0.35;
+const USABLE_DIR_COS: f64 = 0.9;
+/// The ball's path must cross the run-up line at more than asin(0.2) ≈ 12°: nearer parallel,
+/// the crossing point is noise.
+const MIN_CROSSING_SIN: f64 = 0.2;
+/// Slower than this at the crossing, the ball stops before it: nothing to push.
+const BALL_STOPS_MPS: f64 = 0.05;
+/// The face turns at most this fast: one noisy frame must not spin us.
+const MAX_FACE_TURN_RADPS: f64 = std::f64::consts::FRAC_PI_2;
+/// The report variants' least commanded speed and drive-to distance.
+const REPORT_MIN_MPS: f64 = 0.05;
+
+/// Where the ball's path crosses a plan's intercept line, and how it gets there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PathCrossing {
+    point: Vec2,
+    /// The ball's direction of travel.
+    dir: Vec2,
+    /// The ball's speed there.
+    speed_mps: f64,
+    /// When, from now.
+    t_s: f64,
+}
+
+/// What the ball estimate tells a `dynpush` run-up this tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct RunUpView {
+    /// The face normal to push with.
+    normal: Vec2,
+    /// The face's position along its run-up line, relative to the contact point (m, < 0 before).
+    x_m: f64,
+    /// Time until the ball reaches the contact point (∞: unknown).
+    t_go_s: f64,
+    /// The ball's speed along the face at the crossing.
+    ball_along_face_mps: f64,
+    /// The ball has gone past the face.
+    passed: bool,
+}
 
 #[derive(Debug, Clone)]
 pub struct Pusher {
@@ -342,12 +391,12 @@ impl Pusher {
         };
         if self.solo && !self.running && ctx.brain.play.planner == Planner::Dynpush {
             if now >= self.next_solo_plan_us {
-                self.next_solo_plan_us = now + 100_000;
+                self.next_solo_plan_us = now + SOLO_REPLAN_US;
                 // Keep the intercept we are driving to while it still works: a plan hopping
                 // between candidates would never be reached.
                 let kept = Self::intercept_on_path(&plan, &ball, ball.decel_mps2)
-                    .filter(|f| f.2 >= SOLO_MIN_ARRIVAL_MPS * 0.8)
-                    .and_then(|f| self.make_plan(ctx, ball.pos, f.0, f.2));
+                    .filter(|c| c.speed_mps >= SOLO_MIN_ARRIVAL_MPS * 0.8)
+                    .and_then(|c| self.make_plan(ctx, ball.pos, c.point, c.speed_mps));
                 if let Some(p) = kept.or_else(|| self.solo_plan(ctx, &ball)) {
                     self.plan = Some(PushPlan {
                         face: plan.face,
@@ -360,7 +409,7 @@ impl Pusher {
             let in_place = ctx.pose.pos.distance(w.pos) < IN_PLACE_M * 2.0
                 && wrap_angle(ctx.pose.heading_rad - w.heading_rad).abs() < IN_PLACE_RAD * 2.0;
             let t_ball =
-                Self::intercept_on_path(&plan, &ball, ball.decel_mps2).map_or(0.0, |f| f.3);
+                Self::intercept_on_path(&plan, &ball, ball.decel_mps2).map_or(0.0, |c| c.t_s);
             if in_place || t_ball < Self::time_to_impact(ctx, &plan) + 0.1 {
                 self.running = true;
             } else {
@@ -377,18 +426,17 @@ impl Pusher {
 
     /// Where the ball will cross the plan's intercept, projected onto its estimated path, and
     /// when; falls back to a point short of where it stops.
-    fn intercept_on_path(
-        plan: &PushPlan,
-        ball: &BallEstimate,
-        decel: f64,
-    ) -> Option<(Vec2, Vec2, f64, f64)> {
+    fn intercept_on_path(plan: &PushPlan, ball: &BallEstimate, decel: f64) -> Option<PathCrossing> {
         let speed = ball.vel.norm();
         let d = ball.vel.normalized()?;
         let stop = speed * speed / (2.0 * decel.max(0.05));
         let along = (plan.intercept - ball.pos).dot(d).clamp(0.0, stop * 0.9);
-        let i = ball.pos + d * along;
-        let t = arrival_time(speed, decel, along)?;
-        Some((i, d, speed_after(speed, decel, along), t))
+        Some(PathCrossing {
+            point: ball.pos + d * along,
+            dir: d,
+            speed_mps: speed_after(speed, decel, along),
+            t_s: arrival_time(speed, decel, along)?,
+        })
     }
 
     /// `dynpush`: run up along the face normal so the face meets the ball at the planned speed
@@ -405,18 +453,7 @@ impl Pusher {
         let now = ctx.now;
         let r = ctx.brain;
         let s = plan.push_speed_mps;
-        let contact = r.robot.face_distance_m + r.ball_radius_m;
-        let dt = self.last_cmd.map_or(1e-3, |(t, _)| {
-            (now.saturating_sub(t) as f64 * 1e-6).clamp(1e-3, 0.02)
-        });
-        let base = match self.last_cmd {
-            Some((t, v))
-                if now.saturating_sub(t) < 50_000 && (v.v_mps - ctx.vel.v_mps).norm() < 0.4 =>
-            {
-                v
-            }
-            _ => ctx.vel,
-        };
+        let (dt, base) = self.last_velocity(ctx);
         let a_max = r.robot.a_max_mps2;
         let run_up = RunUp {
             push_speed_mps: s,
@@ -426,6 +463,92 @@ impl Pusher {
             overspeed_mps: MAX_OVERSPEED_MPS,
             settle_m: SETTLE_M,
         };
+        let view = self.view_run_up(ctx, plan, ball, &run_up, base, dt);
+        let RunUpView {
+            normal: n,
+            x_m: x,
+            t_go_s: t_go,
+            ball_along_face_mps: ball_along_face,
+            passed,
+        } = view;
+        self.normal_now = Some(n);
+        if passed && self.pushed_seen_us.is_none() {
+            self.pushed_seen_us = Some(now);
+        }
+        let vn = base.v_mps.dot(n);
+        // A solo pusher's run-up law, solved once for its acceleration and its timing error.
+        let solo_law =
+            (self.solo && !passed && t_go.is_finite()).then(|| run_up.solve(-x, vn, t_go));
+        let vn_cmd = self.speed_along_normal(now, &run_up, solo_law, &view, vn, dt, a_max);
+        // Sideways motion is not wanted: the run-up line is the robot's own. Except for a solo
+        // pusher that will be early or late by more than the face can absorb: the ball would
+        // meet a corner, so step along the face to where the ball will be.
+        let t = n.perp();
+        let vt = base.v_mps.dot(t);
+        let mut vt_want = 0.0;
+        if let Some(law) = solo_law {
+            let offset = ball_along_face * law.timing_error_s;
+            if offset.abs() > SIDESTEP_DEADBAND_M {
+                vt_want = (offset / t_go.max(0.15)).clamp(-SIDESTEP_MPS, SIDESTEP_MPS);
+            }
+        }
+        let vt_cmd = vt + (vt_want - vt).clamp(-a_max * dt, a_max * dt);
+        let v = (n * vn_cmd + t * vt_cmd).clamp_norm(r.robot.v_max_mps);
+        let heading = plan.face.heading_for_normal(n);
+        let dh = wrap_angle(heading - ctx.pose.heading_rad);
+        let (_, omega, _) = BangBang1D::plan(
+            0.0,
+            base.omega_radps,
+            dh,
+            r.robot.omega_max_radps,
+            r.robot.alpha_max_radps2,
+        )
+        .sample(dt);
+        let cmd = FieldVel {
+            v_mps: v,
+            omega_radps: omega,
+        };
+        self.last_cmd = Some((now, cmd));
+        PlayOutput {
+            motion: Motion::Velocity(cmd),
+            handler_on: false,
+            kick_effort: 0.0,
+        }
+    }
+
+    /// The time since our last command (1–20 ms) and the velocity to build on: that command
+    /// while it is fresh and odometry agrees with it, else what odometry says.
+    fn last_velocity(&self, ctx: &PlayContext) -> (f64, FieldVel) {
+        let now = ctx.now;
+        let dt = self.last_cmd.map_or(1e-3, |(t, _)| {
+            (now.saturating_sub(t) as f64 * 1e-6).clamp(1e-3, 0.02)
+        });
+        let base = match self.last_cmd {
+            Some((t, v))
+                if now.saturating_sub(t) < LAST_CMD_FRESH_US
+                    && (v.v_mps - ctx.vel.v_mps).norm() < LAST_CMD_AGREES_MPS =>
+            {
+                v
+            }
+            _ => ctx.vel,
+        };
+        (dt, base)
+    }
+
+    /// Where the ball's path crosses our run-up line, when it gets there and with which face
+    /// normal to meet it; the normal turned toward the real bounce law's answer at most
+    /// `MAX_FACE_TURN_RADPS`.
+    fn view_run_up(
+        &mut self,
+        ctx: &PlayContext,
+        plan: &PushPlan,
+        ball: &BallEstimate,
+        run_up: &RunUp,
+        base: FieldVel,
+        dt: f64,
+    ) -> RunUpView {
+        let r = ctx.brain;
+        let contact = r.robot.face_distance_m + r.ball_radius_m;
         let mut n = self.normal_now.unwrap_or(plan.normal);
         let speed = ball.vel.norm();
         let d = ball.vel.normalized();
@@ -437,61 +560,76 @@ impl Pusher {
                 .unwrap_or(plan.normal)
         });
         let usable = d.filter(|d| {
-            speed > 0.4 && ball.vel_sigma_mps < 0.35 && (self.solo || d.dot(planned) > 0.9)
+            speed > USABLE_BALL_MPS
+                && ball.vel_sigma_mps < USABLE_SIGMA_MPS
+                && (self.solo || d.dot(planned) > USABLE_DIR_COS)
         });
-        let mut t_go = f64::INFINITY;
-        let mut x = -plan.run_up_m;
-        // The ball's speed along the face at the crossing.
-        let mut ball_along_face = 0.0;
-        let mut passed = self.pushed_seen_us.is_some();
-        if let (Some(d), false) = (usable, passed) {
-            // Where the path crosses the run-up line pos + n·μ (two lines, solved by crosses).
-            let w = ball.pos - ctx.pose.pos;
-            let nd = n.cross(d);
-            if nd.abs() > 0.2 {
-                let mu = w.cross(d) / nd;
-                let lambda = w.cross(n) / nd;
-                let v_i = speed_after(speed, ball.decel_mps2, lambda.max(0.0));
-                if lambda <= 0.0 || v_i <= 0.05 {
-                    passed = lambda <= 0.0;
-                } else {
-                    let i = ball.pos + d * lambda;
-                    let t_b = arrival_time(speed, ball.decel_mps2, lambda).unwrap_or(f64::INFINITY);
-                    if t_b > FREEZE_S {
-                        let v_in = d * v_i;
-                        let out_dir = (ctx.push_target - i).normalized().unwrap_or(n);
-                        // The angle for the speed the face will have, which a run-up begun
-                        // late may not bring up to the push speed.
-                        let s_hit = run_up.speed_at_contact(mu - contact, base.v_mps.dot(n));
-                        let model = |m: Vec2| {
-                            physics_model(v_in, m, m * s_hit, r.restitution, r.friction_mu)
-                        };
-                        if let Some((m, _, _)) =
-                            dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians())
-                        {
-                            // Turn the face at most 90°/s: one noisy frame must not spin us.
-                            let max_turn = std::f64::consts::FRAC_PI_2 * dt;
-                            let turn = wrap_angle(m.angle() - n.angle()).clamp(-max_turn, max_turn);
-                            n = Vec2::from_angle(n.angle() + turn);
-                        }
-                    }
-                    x = contact - mu;
-                    t_go = t_b - r.robot.actuation_delay_ms * 1e-3;
-                    ball_along_face = (d * v_i).dot(n.perp());
-                }
+        let mut view = RunUpView {
+            normal: n,
+            x_m: -plan.run_up_m,
+            t_go_s: f64::INFINITY,
+            ball_along_face_mps: 0.0,
+            passed: self.pushed_seen_us.is_some(),
+        };
+        let (Some(d), false) = (usable, view.passed) else {
+            return view;
+        };
+        // Where the path crosses the run-up line pos + n·μ (two lines, solved by crosses).
+        let w = ball.pos - ctx.pose.pos;
+        let nd = n.cross(d);
+        if nd.abs() <= MIN_CROSSING_SIN {
+            return view;
+        }
+        let mu = w.cross(d) / nd;
+        let lambda = w.cross(n) / nd;
+        let v_i = speed_after(speed, ball.decel_mps2, lambda.max(0.0));
+        if lambda <= 0.0 || v_i <= BALL_STOPS_MPS {
+            view.passed = lambda <= 0.0;
+            return view;
+        }
+        let i = ball.pos + d * lambda;
+        let t_b = arrival_time(speed, ball.decel_mps2, lambda).unwrap_or(f64::INFINITY);
+        if t_b > FREEZE_S {
+            let v_in = d * v_i;
+            let out_dir = (ctx.push_target - i).normalized().unwrap_or(n);
+            // The angle for the speed the face will have, which a run-up begun late may not
+            // bring up to the push speed.
+            let s_hit = run_up.speed_at_contact(mu - contact, base.v_mps.dot(n));
+            let model = |m: Vec2| physics_model(v_in, m, m * s_hit, r.restitution, r.friction_mu);
+            if let Some(best) = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians()) {
+                let max_turn = MAX_FACE_TURN_RADPS * dt;
+                let turn = wrap_angle(best.normal.angle() - n.angle()).clamp(-max_turn, max_turn);
+                n = Vec2::from_angle(n.angle() + turn);
             }
         }
-        self.normal_now = Some(n);
-        if passed && self.pushed_seen_us.is_none() {
-            self.pushed_seen_us = Some(now);
+        RunUpView {
+            normal: n,
+            x_m: contact - mu,
+            t_go_s: t_b - r.robot.actuation_delay_ms * 1e-3,
+            ball_along_face_mps: (d * v_i).dot(n.perp()),
+            passed: false,
         }
-        let vn = base.v_mps.dot(n);
-        // A solo pusher's run-up law, solved once for its acceleration and its timing error.
-        let solo_law =
-            (self.solo && !passed && t_go.is_finite()).then(|| run_up.solve(-x, vn, t_go));
-        let vn_cmd = if passed {
+    }
+
+    /// The commanded speed along the face normal this tick.
+    #[allow(clippy::too_many_arguments)]
+    fn speed_along_normal(
+        &self,
+        now: Micros,
+        run_up: &RunUp,
+        solo_law: Option<crate::motion::RunUpSolution>,
+        view: &RunUpView,
+        vn: f64,
+        dt: f64,
+        a_max: f64,
+    ) -> f64 {
+        let (s, t_go, x) = (run_up.push_speed_mps, view.t_go_s, view.x_m);
+        if view.passed {
             // Through the ball, then stop.
-            if self.pushed_seen_us.is_some_and(|p| now > p + 200_000) {
+            if self
+                .pushed_seen_us
+                .is_some_and(|p| now > p + FOLLOW_THROUGH_US)
+            {
                 (vn - a_max * dt).max(0.0)
             } else {
                 vn.max(s.min(vn + a_max * dt))
@@ -519,41 +657,6 @@ impl Pusher {
         } else {
             // No usable estimate yet: hold still, or keep going once running.
             (vn - a_max * dt).max(0.0)
-        };
-        // Sideways motion is not wanted: the run-up line is the robot's own. Except for a solo
-        // pusher that will be early or late by more than the face can absorb: the ball would
-        // meet a corner, so step along the face to where the ball will be.
-        let t = n.perp();
-        let vt = base.v_mps.dot(t);
-        let mut vt_want = 0.0;
-        if let Some(law) = solo_law {
-            let offset = ball_along_face * law.timing_error_s;
-            if offset.abs() > SIDESTEP_DEADBAND_M {
-                vt_want = (offset / t_go.max(0.15)).clamp(-SIDESTEP_MPS, SIDESTEP_MPS);
-            }
-        }
-        let vt_cmd = vt + (vt_want - vt).clamp(-a_max * dt, a_max * dt);
-        let v = (n * vn_cmd + t * vt_cmd).clamp_norm(r.robot.v_max_mps);
-        let heading = plan.face.heading_for_normal(n);
-        let dh = wrap_angle(heading - ctx.pose.heading_rad);
-        let omega = BangBang1D::plan(
-            0.0,
-            base.omega_radps,
-            dh,
-            r.robot.omega_max_radps,
-            r.robot.alpha_max_radps2,
-        )
-        .sample(dt)
-        .1;
-        let cmd = FieldVel {
-            v_mps: v,
-            omega_radps: omega,
-        };
-        self.last_cmd = Some((now, cmd));
-        PlayOutput {
-            motion: Motion::Velocity(cmd),
-            handler_on: false,
-            kick_effort: 0.0,
         }
     }
 
@@ -569,7 +672,13 @@ impl Pusher {
     ) -> PlayOutput {
         let r = ctx.brain;
         let decel = r.ball_filter.a_prior_mps2;
-        let Some((i, d, v_i, t_b)) = Self::intercept_on_path(plan, ball, decel) else {
+        let Some(PathCrossing {
+            point: i,
+            dir: d,
+            speed_mps: v_i,
+            t_s: t_b,
+        }) = Self::intercept_on_path(plan, ball, decel)
+        else {
             return PlayOutput::goto(
                 Pose2 {
                     pos: ctx.pose.pos,
@@ -579,7 +688,7 @@ impl Pusher {
                 false,
             );
         };
-        let v_in = d * v_i.max(0.05);
+        let v_in = d * v_i.max(REPORT_MIN_MPS);
         let out_dir = (ctx.push_target - i).normalized().unwrap_or(plan.normal);
         let vt = self.last_vt;
         let n = if t_b < FREEZE_S {
@@ -587,7 +696,7 @@ impl Pusher {
         } else {
             let model = |n: Vec2| report_model(v_in, n, vt, r.restitution);
             dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians())
-                .map_or(plan.normal, |x| x.0)
+                .map_or(plan.normal, |best| best.normal)
         };
         self.normal_now = Some(n);
         // §3.3: the ball-radius correction was always there; 2014 adds the baseplate radius, so
@@ -606,8 +715,8 @@ impl Pusher {
         let to_i = (i - ctx.pose.pos).normalized().unwrap_or(n);
         let moved = match r.play.planner {
             // The report's future work (§5.1): the offset at the intercept point.
-            Planner::Report2014Fixed => ctx.pose.pos + dir_t * speed.max(0.05),
-            _ => ctx.pose.pos + to_i * speed.max(0.05) - offset,
+            Planner::Report2014Fixed => ctx.pose.pos + dir_t * speed.max(REPORT_MIN_MPS),
+            _ => ctx.pose.pos + to_i * speed.max(REPORT_MIN_MPS) - offset,
         };
         let heading = plan.face.heading_for_normal(n);
         PlayOutput::goto(
@@ -615,7 +724,7 @@ impl Pusher {
                 pos: moved,
                 heading_rad: heading,
             },
-            speed.max(0.05),
+            speed.max(REPORT_MIN_MPS),
             false,
         )
     }

@@ -6,7 +6,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::field::Field;
-use crate::geom::{closest_on_segment, Vec2};
+use crate::geom::{segment_distance, Circle, Vec2};
 use crate::mu::{MuField, MuGrid, Peak, Shape};
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -208,10 +208,10 @@ pub fn best_spots(inp: &DepthPassInput, p: &DepthPassParams, k: usize) -> (Vec<P
 
 /// §3.5.1: no obstacle in the rectangle along the line from `from` to `to`, `half_width_m` each
 /// side. Obstacles are (centre, radius).
-pub fn lane_clear(from: Vec2, to: Vec2, obstacles: &[(Vec2, f64)], half_width_m: f64) -> bool {
+pub fn lane_clear(from: Vec2, to: Vec2, obstacles: &[Circle], half_width_m: f64) -> bool {
     obstacles
         .iter()
-        .all(|&(c, r)| closest_on_segment(c, from, to).0.distance(c) >= half_width_m + r)
+        .all(|o| segment_distance(o.centre, from, to) >= half_width_m + o.radius_m)
 }
 
 #[cfg(test)]
@@ -275,9 +275,33 @@ mod tests {
     fn the_check_after_the_field_sees_an_obstacle_in_the_lane() {
         let from = Vec2::new(0.0, 0.0);
         let to = Vec2::new(0.0, 4.0);
-        assert!(lane_clear(from, to, &[(Vec2::new(1.0, 2.0), 0.25)], 0.3));
-        assert!(!lane_clear(from, to, &[(Vec2::new(0.4, 2.0), 0.25)], 0.3));
+        assert!(lane_clear(
+            from,
+            to,
+            &[Circle {
+                centre: Vec2::new(1.0, 2.0),
+                radius_m: 0.25,
+            }],
+            0.3
+        ));
+        assert!(!lane_clear(
+            from,
+            to,
+            &[Circle {
+                centre: Vec2::new(0.4, 2.0),
+                radius_m: 0.25,
+            }],
+            0.3
+        ));
         // Beyond the ends of the lane it does not count.
-        assert!(lane_clear(from, to, &[(Vec2::new(0.0, 5.0), 0.25)], 0.3));
+        assert!(lane_clear(
+            from,
+            to,
+            &[Circle {
+                centre: Vec2::new(0.0, 5.0),
+                radius_m: 0.25,
+            }],
+            0.3
+        ));
     }
 }

@@ -10,16 +10,26 @@ pub fn static_push_normal(ball_dir: Vec2, out_dir: Vec2) -> Option<Vec2> {
     bisector.normalized()
 }
 
+/// The face normal a dynamic push search found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushAngle {
+    pub normal: Vec2,
+    /// The ball's velocity after the push, by the model searched with.
+    pub ball_out: Vec2,
+    /// The angle between that and the wanted direction (rad).
+    pub error_rad: f64,
+}
+
 /// Brute-force search over face-normal angles (getDynamicPushAngleBF): for each candidate normal
 /// the model gives the outgoing ball velocity; the normal whose outgoing direction is nearest
 /// to `out_dir` wins, then a fine pass around it. Only normals facing the incoming ball are
-/// tried. Returns the normal, the outgoing velocity and the angular error (rad).
+/// tried.
 pub fn dynamic_push_normal(
     v_in: Vec2,
     out_dir: Vec2,
     model: impl Fn(Vec2) -> Vec2,
     coarse_step_rad: f64,
-) -> Option<(Vec2, Vec2, f64)> {
+) -> Option<PushAngle> {
     let back = (-v_in).normalized()?;
     let want = out_dir.angle();
     let eval = |phi: f64| {
@@ -58,8 +68,12 @@ pub fn dynamic_push_normal(
             err_best = err;
         }
     }
-    let (n, out, err) = eval(phi_best);
-    Some((n, out, err))
+    let (normal, ball_out, error_rad) = eval(phi_best);
+    Some(PushAngle {
+        normal,
+        ball_out,
+        error_rad,
+    })
 }
 
 #[cfg(test)]
@@ -78,7 +92,11 @@ mod tests {
     fn report_model_search_finds_the_static_angle_for_a_still_turtle() {
         let v_in = Vec2::new(2.0, 0.0);
         let out_dir = Vec2::new(0.0, 1.0);
-        let (n, out, err) = dynamic_push_normal(
+        let PushAngle {
+            normal: n,
+            ball_out: out,
+            error_rad: err,
+        } = dynamic_push_normal(
             v_in,
             out_dir,
             |n| report_model(v_in, n, Vec2::ZERO, 0.71),
@@ -96,7 +114,11 @@ mod tests {
         let out_dir = Vec2::new(-0.3, 1.0).normalized().unwrap();
         // The face moves along its own normal at 1.2 m/s.
         let model = |n: Vec2| physics_model(v_in, n, n * 1.2, 0.71, 0.1);
-        let (n, out, err) = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians()).unwrap();
+        let PushAngle {
+            normal: n,
+            ball_out: out,
+            error_rad: err,
+        } = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians()).unwrap();
         assert!(err < 1e-3, "{err}");
         let check = physics_model(v_in, n, n * 1.2, 0.71, 0.1);
         assert!((check - out).norm() < 1e-12);

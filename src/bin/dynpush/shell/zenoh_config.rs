@@ -33,16 +33,47 @@ pub fn zenoh_config(
     file: Option<&Path>,
     ov: &EndpointOverrides,
 ) -> Result<zenoh::Config, ConfigError> {
-    let mut cfg = match file {
-        Some(p) => zenoh::Config::from_file(p).map_err(|e| ConfigError::File {
-            path: p.display().to_string(),
-            msg: e.to_string(),
-        })?,
-        None => zenoh::Config::from_json5(LOOPBACK_CONFIG).map_err(|e| ConfigError::File {
-            path: "built-in loopback".into(),
-            msg: e.to_string(),
-        })?,
-    };
+    match file {
+        Some(p) => {
+            let path = p.display().to_string();
+            let text = std::fs::read_to_string(p).map_err(|e| ConfigError::File {
+                path: path.clone(),
+                msg: e.to_string(),
+            })?;
+            // zenoh tells JSON5 from YAML by the file's extension; so do we.
+            let yaml = matches!(p.extension().and_then(|e| e.to_str()), Some("yaml" | "yml"));
+            if yaml {
+                let cfg = zenoh::Config::from_file(p).map_err(|e| ConfigError::File {
+                    path,
+                    msg: e.to_string(),
+                })?;
+                with_endpoints(cfg, ov)
+            } else {
+                from_text(&text, &path, ov)
+            }
+        }
+        None => from_text(LOOPBACK_CONFIG, "built-in loopback", ov),
+    }
+}
+
+/// A JSON5 config's text with the endpoint overrides applied; `source` names it in errors.
+/// Everything a user's config file goes through (the fuzz target `zenoh_config` feeds it).
+pub fn from_text(
+    text: &str,
+    source: &str,
+    ov: &EndpointOverrides,
+) -> Result<zenoh::Config, ConfigError> {
+    let cfg = zenoh::Config::from_json5(text).map_err(|e| ConfigError::File {
+        path: source.to_string(),
+        msg: e.to_string(),
+    })?;
+    with_endpoints(cfg, ov)
+}
+
+fn with_endpoints(
+    mut cfg: zenoh::Config,
+    ov: &EndpointOverrides,
+) -> Result<zenoh::Config, ConfigError> {
     for (what, list) in [
         ("listen/endpoints", &ov.listen),
         ("connect/endpoints", &ov.connect),
@@ -80,6 +111,21 @@ mod tests {
     fn the_team_network_config_parses() {
         let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/zenoh/team-network.json5");
         zenoh_config(Some(&p), &EndpointOverrides::default()).unwrap();
+    }
+
+    /// The fuzzer's corpus for this decoder, replayed: whatever it found must still be an
+    /// `Ok` or an `Err`, never a panic.
+    #[test]
+    fn the_fuzz_corpus_replays_without_a_panic() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/zenoh_config");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let bytes = std::fs::read(entry.unwrap().path()).unwrap();
+            let text = String::from_utf8_lossy(&bytes);
+            let _ = from_text(&text, "corpus", &EndpointOverrides::default());
+            n += 1;
+        }
+        assert!(n >= 3, "the corpus in {} is missing", dir.display());
     }
 
     #[test]
