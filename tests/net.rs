@@ -372,16 +372,8 @@ fn a_frozen_pusher_is_given_up_and_driven_again_when_it_thaws() {
     });
 }
 
-/// Team time now, as the daemons stamp their frames.
-fn team_now_us() -> u64 {
-    std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .unwrap()
-        .as_micros() as u64
-}
-
 fn share_frame(team: Team, robot: u8, version: u16) -> Vec<u8> {
-    share_frame_with(team, robot, version, team_now_us(), |_| {})
+    share_frame_with(team, robot, version, TeamClock.now_us(), |_| {})
 }
 
 fn share_frame_with(
@@ -450,13 +442,13 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
         ),
         (
             "dynpush/team/A/7/share",
-            share_frame_with(Team::A, 7, PROTOCOL_VERSION, team_now_us(), |s| {
+            share_frame_with(Team::A, 7, PROTOCOL_VERSION, TeamClock.now_us(), |s| {
                 s.pose[0] = f64::NAN
             }),
         ),
         (
             "dynpush/team/A/7/share",
-            share_frame_with(Team::A, 7, PROTOCOL_VERSION, team_now_us(), |s| {
+            share_frame_with(Team::A, 7, PROTOCOL_VERSION, TeamClock.now_us(), |s| {
                 s.pose[1] = 1e6
             }),
         ),

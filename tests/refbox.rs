@@ -168,6 +168,9 @@ fn glued_split_garbage_and_a_megabyte_leave_the_server_and_other_teams_fine() {
         .unwrap();
     a.write_all(&vec![b'x'; 1 << 20]).unwrap();
     a.write_all(b"\0").unwrap();
+    // Well-formed, but a robot 1 km off the field: rejected as implausible.
+    a.write_all(b"{\"type\":\"worldstate\",\"robots\":[{\"pose\":[0,1000,0]}]}\0")
+        .unwrap();
     a.write_all(ws(4).as_bytes()).unwrap();
     // The other team is unaffected and the server still answers.
     assert!(send(&rb, &["FIRST_HALF"]).status.success());
@@ -200,8 +203,12 @@ fn glued_split_garbage_and_a_megabyte_leave_the_server_and_other_teams_fine() {
     assert_eq!(got, ["1", "2", "3", "4"]);
     let rejected = lines.iter().filter(|l| l["dir"] == "in_rejected").count();
     assert_eq!(
-        rejected, 5,
-        "garbage, unterminated JSON, not an object, not UTF-8, 1 MiB: {text}"
+        rejected, 6,
+        "garbage, unterminated JSON, not an object, not UTF-8, 1 MiB, off the field: {text}"
+    );
+    assert!(
+        text.contains("worldstate.robots.pose: off_field"),
+        "the implausible worldstate names its field: {text}"
     );
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -334,3 +334,95 @@ impl crate::plausible::Plausible for RefereeFrame {
         Ok(())
     }
 }
+
+/// A worldstate as received (the schema allows `null` for any coordinate): every number that is
+/// there must be plausible, positions on the field, speeds in range, confidences in [0, 1].
+pub fn check_worldstate(v: &serde_json::Value) -> Result<(), crate::plausible::Implausible> {
+    use crate::plausible::{within, MAX_POS_M, MAX_SPEED_MPS};
+    let items = |key: &str| v[key].as_array().cloned().unwrap_or_default();
+    let coords = |item: &serde_json::Value, key: &str, n: usize| -> Vec<f64> {
+        item[key]
+            .as_array()
+            .map(|a| a.iter().take(n).filter_map(|x| x.as_f64()).collect())
+            .unwrap_or_default()
+    };
+    let field = |field: &'static str,
+                 xs: Vec<f64>,
+                 lim: f64|
+     -> Result<(), crate::plausible::Implausible> {
+        for x in xs {
+            within(field, x, -lim, lim).map_err(|e| crate::plausible::Implausible {
+                kind: if e.kind == "out_of_range" && lim == MAX_POS_M {
+                    "off_field"
+                } else {
+                    e.kind
+                },
+                ..e
+            })?;
+        }
+        Ok(())
+    };
+    for r in items("robots") {
+        field("worldstate.robots.pose", coords(&r, "pose", 2), MAX_POS_M)?;
+        field(
+            "worldstate.robots.targetPose",
+            coords(&r, "targetPose", 2),
+            MAX_POS_M,
+        )?;
+        field(
+            "worldstate.robots.velocity",
+            coords(&r, "velocity", 2),
+            MAX_SPEED_MPS,
+        )?;
+    }
+    for b in items("balls") {
+        field(
+            "worldstate.balls.position",
+            coords(&b, "position", 3),
+            MAX_POS_M,
+        )?;
+        field(
+            "worldstate.balls.velocity",
+            coords(&b, "velocity", 3),
+            MAX_SPEED_MPS,
+        )?;
+        if let Some(c) = b["confidence"].as_f64() {
+            within("worldstate.balls.confidence", c, 0.0, 1.0)?;
+        }
+    }
+    for o in items("obstacles") {
+        field(
+            "worldstate.obstacles.position",
+            coords(&o, "position", 2),
+            MAX_POS_M,
+        )?;
+        field(
+            "worldstate.obstacles.velocity",
+            coords(&o, "velocity", 2),
+            MAX_SPEED_MPS,
+        )?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod worldstate_tests {
+    use super::check_worldstate;
+    use serde_json::json;
+
+    #[test]
+    fn worldstates_are_checked_number_by_number_and_nulls_pass() {
+        let ok = json!({"type": "worldstate", "robots": [{"pose": [1.0, null, 0.3]}],
+                        "balls": [{"position": [0.0, 2.0, 0.0], "confidence": 0.5}]});
+        assert!(check_worldstate(&ok).is_ok());
+        let far = json!({"robots": [{"pose": [1.0, 500.0, 0.0]}]});
+        assert_eq!(check_worldstate(&far).unwrap_err().kind, "off_field");
+        let fast = json!({"balls": [{"velocity": [0.0, 1e5, 0.0]}]});
+        assert_eq!(check_worldstate(&fast).unwrap_err().kind, "out_of_range");
+        let sure = json!({"balls": [{"confidence": 3.0}]});
+        assert_eq!(
+            check_worldstate(&sure).unwrap_err().field,
+            "worldstate.balls.confidence"
+        );
+    }
+}

@@ -312,7 +312,13 @@ mod tests {
             let p = HandshakeParams::default();
             let mut hs = [Handshake::new(p), Handshake::new(p)];
             let mut rng = SimRng::new(seed, Stream::World, 7);
-            let mut in_flight: Vec<(Micros, usize, u8, u16)> = vec![];
+            // The lab's channel: the bus's one fault model and delay line.
+            let faults = crate::bus::Faults {
+                loss,
+                delay_us: 0,
+                jitter_us: max_latency_ms * 1000,
+            };
+            let mut in_flight: crate::delay_line::DelayLine<(usize, u8, u16)> = Default::default();
             let mut completed = false;
             let mut last_change = [0u64; 2];
             let mut last_state = [PushState::GoToStart; 2];
@@ -325,11 +331,7 @@ mod tests {
                     }
                 }
                 // Deliver what is due.
-                let mut due = vec![];
-                in_flight.retain(|m| if m.0 <= t { due.push(*m); false } else { true });
-                for (_, to, s, a) in due {
-                    hs[to].hear(t, s, a);
-                }
+                in_flight.deliver(t, |(to, s, a)| hs[to].hear(t, s, a));
                 for (i, h) in hs.iter_mut().enumerate() {
                     h.step(t);
                     if h.state != last_state[i] {
@@ -346,9 +348,8 @@ mod tests {
                 }
                 if t % 100_000 == 0 {
                     for (i, h) in hs.iter().enumerate() {
-                        if !rng.chance(loss) {
-                            let lat = (rng.uniform() * max_latency_ms as f64 * 1000.0) as Micros;
-                            in_flight.push((t + lat, 1 - i, h.state as u8, h.attempt));
+                        if let Some(at) = faults.draw(&mut rng, t) {
+                            in_flight.push(at, (1 - i, h.state as u8, h.attempt));
                         }
                     }
                 }

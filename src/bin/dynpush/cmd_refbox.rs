@@ -13,7 +13,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use dynpush::proto::refbox::{Command, Framer, Message, DEFAULT_PORT};
+use dynpush::proto::refbox::{check_worldstate, Command, Framer, Message, DEFAULT_PORT};
 use dynpush::proto::Team;
 use dynpush::refbox::{apply, parse_script, Change, Connections, GameState, Out, TeamTable};
 use serde_json::json;
@@ -467,7 +467,13 @@ async fn base_station(
                 let mut r = lock(&referee);
                 match m {
                     Ok(v) if v["type"] == "worldstate" => {
-                        r.log(json!({"dir": "in", "from": target, "worldstate": v}))
+                        match check_worldstate(&v) {
+                            Ok(()) => r.log(json!({"dir": "in", "from": target, "worldstate": v})),
+                            Err(e) => {
+                                r.count(&format!("worldstate_{}", e.kind));
+                                r.log(json!({"dir": "in_rejected", "from": target, "why": e.to_string()}));
+                            }
+                        }
                     }
                     Ok(v) => {
                         r.count("not_a_worldstate");
