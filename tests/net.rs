@@ -93,6 +93,10 @@ fn start_refbox(port: u16, control: u16, log: &std::path::Path) -> Kid {
 }
 
 fn start_robot(port: u16, scn: &str, id: u8) -> Kid {
+    start_robot_with(port, scn, id, &[])
+}
+
+fn start_robot_with(port: u16, scn: &str, id: u8, extra: &[&str]) -> Kid {
     let child = bin()
         .args([
             "robot",
@@ -104,10 +108,22 @@ fn start_robot(port: u16, scn: &str, id: u8) -> Kid {
         ])
         .arg(scenario(scn))
         .args(["--connect", &format!("tcp/127.0.0.1:{port}")])
+        .args(extra)
         .stdout(Stdio::null())
         .spawn()
         .expect("start robot");
     Kid { child }
+}
+
+/// Team A's multicast group as the daemons join it by default (DESIGN §8: the team table's
+/// group for 127.0.0.*), on `lo` of the test's private namespace.
+const GROUP_A: &str = "224.16.32.127:7450";
+
+/// A socket that sends to the team group over `lo`, like a teammate on this host.
+fn group_sender() -> std::net::UdpSocket {
+    let s = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+    s.set_multicast_ttl_v4(1).unwrap();
+    s
 }
 
 struct Probe {
@@ -412,7 +428,8 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
     let port = free_port();
     let scn = "push-no-obstacles.toml";
     let _sim = start_sim(port, scn);
-    let robot = start_robot(port, scn, 1);
+    // The zenoh team bus: shares arrive on the share keys.
+    let robot = start_robot_with(port, scn, 1, &["--team-bus", "zenoh"]);
     let probe = Probe::connect(port);
     let key = "dynpush/team/A/1/status";
     let before = probe.wait_for(key, Duration::from_secs(20), |v| {
@@ -495,6 +512,134 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
     probe.wait_for("dynpush/sim/status", Duration::from_secs(3), |v| {
         v["rejected"].as_u64() >= Some(1)
     });
+}
+
+#[test]
+fn bad_datagrams_on_the_team_group_are_rejected_by_kind() {
+    if !in_private_netns("bad_datagrams_on_the_team_group_are_rejected_by_kind") {
+        return;
+    }
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let robot = start_robot(port, scn, 1);
+    let teammate = start_robot(port, scn, 2);
+    let probe = Probe::connect(port);
+    let key = "dynpush/team/A/1/status";
+    // A1 hears A2 on the group first: A2's id is bound to A2's socket.
+    probe.wait_for(key, Duration::from_secs(20), |v| {
+        v["bus"]["present"] == serde_json::json!([2])
+    });
+    let tx = group_sender();
+    let now = TeamClock.now_us();
+    let good7 = share_frame_with(Team::A, 7, PROTOCOL_VERSION, now, |_| {});
+    let datagrams: Vec<Vec<u8>> = vec![
+        b"garbage, not bincode at all".to_vec(),
+        b"\x01\x00the right version, then nonsense".to_vec(),
+        vec![1],
+        share_frame(Team::B, 7, PROTOCOL_VERSION),
+        share_frame(Team::A, 7, PROTOCOL_VERSION + 1),
+        vec![0x5a; 20 * 1024],
+        share_frame_with(Team::A, 7, PROTOCOL_VERSION, now, |s| s.vel[0] = f64::NAN),
+        // A7 is new: taken, then the same datagram again is a replay.
+        good7.clone(),
+        good7,
+        // A2 is alive on another socket: this one claiming to be A2 is an impostor.
+        share_frame_with(Team::A, 2, PROTOCOL_VERSION, now + 1, |_| {}),
+    ];
+    for d in &datagrams {
+        tx.send_to(d, GROUP_A).unwrap();
+    }
+    let v = probe.wait_for(key, Duration::from_secs(5), |v| {
+        v["bus"]["rejected"].as_u64() >= Some(8)
+    });
+    let kinds = &v["bus"]["rejected_by_kind"];
+    for kind in [
+        "malformed",
+        "truncated",
+        "wrong_team",
+        "wrong_version",
+        "oversize",
+        "non_finite",
+        "replayed",
+        "source_mismatch",
+    ] {
+        assert!(
+            kinds[kind].as_u64() >= Some(1),
+            "{kind} not counted: {kinds}"
+        );
+    }
+    assert!(
+        v["bus"]["channel"]["datagrams_in"].as_u64() >= Some(datagrams.len() as u64),
+        "{v}"
+    );
+    // A7 joined with its one good datagram (and leaves by its silence); A2 is still A2.
+    assert!(v["bus"]["channel"]["joins"].as_u64() >= Some(2), "{v}");
+    assert!(
+        v["bus"]["present"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!(2)),
+        "{v}"
+    );
+    assert!(pid_alive(robot.pid()) && pid_alive(teammate.pid()));
+}
+
+#[test]
+fn a_late_and_a_restarted_robot_are_heard_on_the_team_group_with_no_manual_step() {
+    if !in_private_netns(
+        "a_late_and_a_restarted_robot_are_heard_on_the_team_group_with_no_manual_step",
+    ) {
+        return;
+    }
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let _a1 = start_robot(port, scn, 1);
+    let probe = Probe::connect(port);
+    let present = |id: u8, who: u8| {
+        probe.wait_for(
+            &format!("dynpush/team/A/{id}/status"),
+            Duration::from_secs(20),
+            |v| {
+                v["bus"]["present"]
+                    .as_array()
+                    .is_some_and(|p| p.iter().any(|x| x.as_u64() == Some(u64::from(who))))
+            },
+        )
+    };
+    probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(20), |v| {
+        v["motion"]["ticks"].as_u64() > Some(0)
+    });
+    // A2 joins late: each hears the other, whoever came first.
+    let mut a2 = start_robot(port, scn, 2);
+    present(1, 2);
+    present(2, 1);
+    // A2 dies; A1 sees it leave by its silence (and by its token), then A2 restarts from
+    // scratch on a new socket with its sequence from 0, and is heard again.
+    send_signal(a2.pid(), "-KILL");
+    let _ = a2.child.wait();
+    let gone = probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(10), |v| {
+        v["bus"]["present"] == serde_json::json!([])
+    });
+    assert!(
+        gone["bus"]["channel"]["leaves"].as_u64() >= Some(1),
+        "{gone}"
+    );
+    let _a2 = start_robot(port, scn, 2);
+    let back = present(1, 2);
+    present(2, 1);
+    assert!(
+        back["bus"]["channel"]["joins"].as_u64() >= Some(2),
+        "{back}"
+    );
+    // The new life's shares are taken, not refused as replays of the old one.
+    let before = back["bus"]["received"].as_u64().unwrap();
+    probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(5), |v| {
+        v["bus"]["received"].as_u64() > Some(before + 5)
+    });
+    let v = probe.status("dynpush/team/A/1/status").unwrap();
+    assert_eq!(v["bus"]["rejected_by_kind"]["replayed"], Value::Null, "{v}");
 }
 
 #[test]
@@ -656,6 +801,30 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     assert_eq!(v["name"], "A2", "{v}");
     assert_eq!(v["role"], "attacker_assist", "{v}");
     assert!(v["motion"]["ticks"].as_u64() > Some(0), "{v}");
+    // Every robot's latest share, readable, with its team-channel counters (the wire carries
+    // bincode datagrams on the team's multicast group).
+    let got = zenoh_cli_run(
+        &cli,
+        port,
+        &[
+            "get",
+            "-s",
+            "dynpush/team/A/*/share",
+            "--decoder",
+            "json",
+            "--line",
+            "{key} {value}",
+        ],
+    );
+    for id in [1, 2] {
+        let line = got
+            .lines()
+            .find(|l| l.starts_with(&format!("dynpush/team/A/{id}/share ")))
+            .unwrap_or_else(|| panic!("no share of A{id}: {got}"));
+        let v: Value = serde_json::from_str(line.split_once(' ').unwrap().1).unwrap();
+        assert!(v["share"]["pose"].is_array(), "{v}");
+        assert!(v["team_channel"]["datagrams_out"].as_u64() > Some(0), "{v}");
+    }
     drop(kid);
 }
 

@@ -18,11 +18,11 @@ services:
   robot-a1:
     <<: *dynpush
     command: [robot, --team, A, --id, "1", --scenario, /scenarios/push-no-obstacles.toml,
-              --zenoh, /etc/dynpush-zenoh-multicast.json5]
+              --team-bus, zenoh, --zenoh, /etc/dynpush-zenoh-multicast.json5]
   robot-a2:
     <<: *dynpush
     command: [robot, --team, A, --id, "2", --scenario, /scenarios/push-no-obstacles.toml,
-              --zenoh, /etc/dynpush-zenoh-multicast.json5]
+              --team-bus, zenoh, --zenoh, /etc/dynpush-zenoh-multicast.json5]
 
 networks:
   teamnet:

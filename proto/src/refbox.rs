@@ -338,69 +338,44 @@ impl crate::plausible::Plausible for RefereeFrame {
 /// A worldstate as received (the schema allows `null` for any coordinate): every number that is
 /// there must be plausible, positions on the field, speeds in range, confidences in [0, 1].
 pub fn check_worldstate(v: &serde_json::Value) -> Result<(), crate::plausible::Implausible> {
-    use crate::plausible::{within, MAX_POS_M, MAX_SPEED_MPS};
+    use crate::plausible::{Implausible, MAX_POS_M, MAX_SPEED_MPS};
     let items = |key: &str| v[key].as_array().cloned().unwrap_or_default();
-    let coords = |item: &serde_json::Value, key: &str, n: usize| -> Vec<f64> {
-        item[key]
-            .as_array()
-            .map(|a| a.iter().take(n).filter_map(|x| x.as_f64()).collect())
-            .unwrap_or_default()
-    };
-    let field = |field: &'static str,
-                 xs: Vec<f64>,
-                 lim: f64|
-     -> Result<(), crate::plausible::Implausible> {
-        for x in xs {
-            within(field, x, -lim, lim).map_err(|e| crate::plausible::Implausible {
-                kind: if e.kind == "out_of_range" && lim == MAX_POS_M {
-                    "off_field"
-                } else {
-                    e.kind
-                },
-                ..e
-            })?;
+    /// The first `n` numbers of `item[key]`, each within ±`lim`, else refused as `kind`.
+    fn check(
+        item: &serde_json::Value,
+        (key, n): (&str, usize),
+        field: &'static str,
+        (lim, kind): (f64, &'static str),
+    ) -> Result<(), Implausible> {
+        let bad = item[key].as_array().is_some_and(|a| {
+            a.iter()
+                .take(n)
+                .filter_map(|x| x.as_f64())
+                .any(|x| !(x.is_finite() && x.abs() <= lim))
+        });
+        if bad {
+            Err(Implausible { kind, field })
+        } else {
+            Ok(())
         }
-        Ok(())
-    };
+    }
+    const POS: (f64, &str) = (MAX_POS_M, "off_field");
+    const VEL: (f64, &str) = (MAX_SPEED_MPS, "out_of_range");
     for r in items("robots") {
-        field("worldstate.robots.pose", coords(&r, "pose", 2), MAX_POS_M)?;
-        field(
-            "worldstate.robots.targetPose",
-            coords(&r, "targetPose", 2),
-            MAX_POS_M,
-        )?;
-        field(
-            "worldstate.robots.velocity",
-            coords(&r, "velocity", 2),
-            MAX_SPEED_MPS,
-        )?;
+        check(&r, ("pose", 2), "worldstate.robots.pose", POS)?;
+        check(&r, ("targetPose", 2), "worldstate.robots.targetPose", POS)?;
+        check(&r, ("velocity", 2), "worldstate.robots.velocity", VEL)?;
     }
     for b in items("balls") {
-        field(
-            "worldstate.balls.position",
-            coords(&b, "position", 3),
-            MAX_POS_M,
-        )?;
-        field(
-            "worldstate.balls.velocity",
-            coords(&b, "velocity", 3),
-            MAX_SPEED_MPS,
-        )?;
+        check(&b, ("position", 3), "worldstate.balls.position", POS)?;
+        check(&b, ("velocity", 3), "worldstate.balls.velocity", VEL)?;
         if let Some(c) = b["confidence"].as_f64() {
-            within("worldstate.balls.confidence", c, 0.0, 1.0)?;
+            crate::plausible::within("worldstate.balls.confidence", c, 0.0, 1.0)?;
         }
     }
     for o in items("obstacles") {
-        field(
-            "worldstate.obstacles.position",
-            coords(&o, "position", 2),
-            MAX_POS_M,
-        )?;
-        field(
-            "worldstate.obstacles.velocity",
-            coords(&o, "velocity", 2),
-            MAX_SPEED_MPS,
-        )?;
+        check(&o, ("position", 2), "worldstate.obstacles.position", POS)?;
+        check(&o, ("velocity", 2), "worldstate.obstacles.velocity", VEL)?;
     }
     Ok(())
 }

@@ -2,9 +2,11 @@
 //! counters the `status` queryable shows. No zenoh here: the sessions live in the binary's shells.
 
 mod fault;
+mod peer_book;
 mod rejects;
 mod seq_tracker;
 
 pub use fault::{FaultInjector, Faults};
+pub use peer_book::{ChannelCounters, PeerBook, Presence, Refused};
 pub use rejects::Rejects;
 pub use seq_tracker::{PeerStats, SeqTracker};

@@ -12,6 +12,8 @@ use crate::rt::Percentiles;
 #[derive(Debug, Clone)]
 struct Peer {
     last_seq: u32,
+    /// The next frame starts a new sequence (the sender restarted).
+    new_life: bool,
     received: u64,
     lost: u64,
     reordered: u64,
@@ -45,6 +47,7 @@ impl SeqTracker {
                 peer.to_string(),
                 Peer {
                     last_seq: seq,
+                    new_life: false,
                     received: 1,
                     lost: 0,
                     reordered: 0,
@@ -55,6 +58,10 @@ impl SeqTracker {
         };
         p.received += 1;
         p.latency_ms.add(latency_ms);
+        if std::mem::take(&mut p.new_life) {
+            p.last_seq = seq;
+            return true;
+        }
         if seq <= p.last_seq {
             // A restarted sender starts again from 0: a big step back is a new life, not a
             // reordering.
@@ -70,6 +77,14 @@ impl SeqTracker {
         p.lost += u64::from(seq - p.last_seq - 1);
         p.last_seq = seq;
         true
+    }
+
+    /// `peer` started a new life (restarted; its sequence begins again): its next frame is
+    /// the new base, neither loss nor a reordering. Counts so far are kept.
+    pub fn new_life(&mut self, peer: &str) {
+        if let Some(p) = self.peers.get_mut(peer) {
+            p.new_life = true;
+        }
     }
 
     pub fn stats(&self) -> Vec<PeerStats> {

@@ -20,6 +20,7 @@ use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
 
 use crate::shell::args;
+use crate::shell::multicast::{TeamBus, TeamNetArgs};
 use crate::shell::{lock, shutdown_signal, zerr, ZenohArgs};
 
 #[derive(Args, Debug)]
@@ -38,6 +39,8 @@ pub struct BasestationArgs {
     /// Stop by itself after this many seconds.
     #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
+    #[command(flatten)]
+    team_net: TeamNetArgs,
     #[command(flatten)]
     zenoh: ZenohArgs,
 }
@@ -66,25 +69,46 @@ async fn station(a: &BasestationArgs) -> anyhow::Result<ExitCode> {
     let session = a.zenoh.open().await?;
     let clock = TeamClock;
     let station = Arc::new(Mutex::new(BaseStation::default()));
-    let _shares = {
-        let (station, team) = (station.clone(), a.team);
-        session
-            .declare_subscriber(keys::team_share_all(a.team))
-            .callback(move |s| {
-                let id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
-                if let Ok(env) = decode::<TeamShare>(
-                    &s.payload().to_bytes(),
-                    Expect::team_at(team, clock.now_us()),
-                ) {
-                    if id == Some(env.robot) {
-                        lock(&station)
-                            .team
-                            .hear(env.robot, &env.body, clock.now_us());
+    // The team's shares: on the team's multicast group (joined like a robot's), or zenoh.
+    let _shares = match a.team_net.team_bus {
+        TeamBus::Zenoh => {
+            let (station, team) = (station.clone(), a.team);
+            Some(
+                session
+                    .declare_subscriber(keys::team_share_all(a.team))
+                    .callback(move |s| {
+                        let id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
+                        if let Ok(env) = decode::<TeamShare>(
+                            &s.payload().to_bytes(),
+                            Expect::team_at(team, clock.now_us()),
+                        ) {
+                            if id == Some(env.robot) {
+                                lock(&station)
+                                    .team
+                                    .hear(env.robot, &env.body, clock.now_us());
+                            }
+                        }
+                    })
+                    .await
+                    .map_err(zerr)?,
+            )
+        }
+        TeamBus::Multicast => {
+            let sock = a.team_net.group(a.team).receiver()?;
+            let (station, team) = (station.clone(), a.team);
+            // The base station only listens: the merge keeps each robot's newest share by its
+            // stamp, and a datagram of another team or a bad frame never gets that far.
+            tokio::spawn(async move {
+                let mut buf = vec![0u8; 65_536];
+                while let Ok((n, _)) = sock.recv_from(&mut buf).await {
+                    let now = clock.now_us();
+                    if let Ok(env) = decode::<TeamShare>(&buf[..n], Expect::team_at(team, now)) {
+                        lock(&station).team.hear(env.robot, &env.body, now);
                     }
                 }
-            })
-            .await
-            .map_err(zerr)?
+            });
+            None
+        }
     };
     let referee_pub = session
         .declare_publisher(keys::team_referee(a.team))

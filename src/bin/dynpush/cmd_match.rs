@@ -21,6 +21,7 @@ use dynpush::scenario::ScenarioFile;
 use serde_json::{json, Value};
 
 use crate::shell::args::{self, FaultArgs};
+use crate::shell::multicast::TeamBus;
 
 #[derive(Args, Debug)]
 pub struct MatchArgs {
@@ -51,6 +52,10 @@ pub struct MatchArgs {
     /// priority (1..=99; needs root or CAP_SYS_NICE). The bare reference loop stays SCHED_OTHER.
     #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
     rt_priority: Option<i32>,
+    /// How the robots share their worldmodels: the team's UDP multicast group (on 127.0.0.1),
+    /// or zenoh.
+    #[arg(long, value_enum, default_value = "multicast")]
+    team_bus: TeamBus,
     /// No referee: the robots play at once (by default the RefBox emulator referees
     /// automatically and a base station per team relays it).
     #[arg(long)]
@@ -172,11 +177,8 @@ fn rt_dir() -> std::path::PathBuf {
 
 /// The RefBox emulator in auto mode and one base station per team that has robots, once the
 /// emulator says it is ready.
-fn start_referee(
-    scn: &dynpush::scenario::Scenario,
-    sim_endpoint: &str,
-    dir: &std::path::Path,
-) -> anyhow::Result<Vec<Proc>> {
+fn start_referee(p: &Plan, dir: &std::path::Path) -> anyhow::Result<Vec<Proc>> {
+    let (scn, sim_endpoint) = (&p.scn, p.endpoint.as_str());
     let port = free_port()?;
     let log = dir.join(format!("dynpush-match-{}-refbox.jsonl", std::process::id()));
     let (ready_tx, ready_rx) = mpsc::channel();
@@ -204,7 +206,7 @@ fn start_referee(
     teams.sort();
     teams.dedup();
     for t in teams {
-        let args: Vec<String> = vec![
+        let mut args: Vec<String> = vec![
             "basestation".into(),
             "--team".into(),
             t.to_string(),
@@ -215,6 +217,7 @@ fn start_referee(
             "--listen".into(),
             "tcp/127.0.0.1:0".into(),
         ];
+        args.extend(p.team_args(t));
         procs.push(spawn(&format!("basestation-{t}"), &args, None)?);
         // The emulator gives sides in connection order (A first): wait for this one's
         // acceptance in its log before starting the next.
@@ -244,6 +247,12 @@ fn free_port() -> anyhow::Result<u16> {
         .port())
 }
 
+fn free_udp_port() -> anyhow::Result<u16> {
+    Ok(std::net::UdpSocket::bind("127.0.0.1:0")?
+        .local_addr()?
+        .port())
+}
+
 /// The processes of one match and what they are for.
 struct Match {
     sim: Proc,
@@ -263,6 +272,19 @@ struct Plan {
     rt_args: Vec<String>,
     loss: f64,
     delay_ms: f64,
+    /// The team channel's flags for each process of a team (one group port per team and per
+    /// match, so two matches on one host do not hear each other).
+    team_net: Vec<(dynpush::proto::Team, Vec<String>)>,
+}
+
+impl Plan {
+    fn team_args(&self, team: dynpush::proto::Team) -> Vec<String> {
+        self.team_net
+            .iter()
+            .find(|(t, _)| *t == team)
+            .map(|(_, a)| a.clone())
+            .unwrap_or_default()
+    }
 }
 
 pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
@@ -322,6 +344,21 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
             .unwrap_or_default(),
         loss: faults.loss,
         delay_ms: faults.delay_us as f64 / 1000.0,
+        team_net: [dynpush::proto::Team::A, dynpush::proto::Team::B]
+            .into_iter()
+            .map(|t| -> anyhow::Result<_> {
+                let args = match a.team_bus {
+                    TeamBus::Zenoh => vec!["--team-bus".to_string(), "zenoh".to_string()],
+                    TeamBus::Multicast => vec![
+                        "--team-bus".to_string(),
+                        "multicast".to_string(),
+                        "--team-port".to_string(),
+                        free_udp_port()?.to_string(),
+                    ],
+                };
+                Ok((t, args))
+            })
+            .collect::<anyhow::Result<_>>()?,
     })
 }
 
@@ -374,6 +411,7 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
         "tcp/127.0.0.1:0".into(),
     ];
     args.extend(p.rt_args.iter().cloned());
+    args.extend(p.team_args(r.team));
     if !a.no_referee {
         args.push("--wait-for-start".into());
     }
@@ -399,7 +437,7 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
     }
     eprintln!("dynpush match: sim up on {}", p.endpoint);
     if !a.no_referee {
-        match start_referee(&p.scn, &p.endpoint, &rt_dir()) {
+        match start_referee(p, &rt_dir()) {
             Ok(procs) => m.referee = procs,
             Err(e) => {
                 m.failure = Some(e);
@@ -506,6 +544,7 @@ fn summarize(
         "planner": a.planner.name(),
         "loss": p.loss,
         "delay_ms": p.delay_ms,
+        "team_bus": format!("{:?}", a.team_bus).to_lowercase(),
         "rt_priority": a.rt_priority,
         "zenoh": p.endpoint,
         "goals": sim_summary["goals"],

@@ -2,7 +2,9 @@
 //! by zenoh callbacks and the bus tasks, read by `status`. (The merged team worldmodel is the
 //! brain's own, shown through the motion loop's snapshot.)
 
-use dynpush::bus::{PeerStats, Rejects, SeqTracker};
+use dynpush::bus::{ChannelCounters, PeerStats, Rejects, SeqTracker};
+use dynpush::proto::team::TeamShare;
+use dynpush::proto::RobotId;
 use dynpush::rt::Percentiles;
 use serde::Serialize;
 
@@ -18,6 +20,12 @@ pub struct BusState {
     pub input_overflow: u64,
     pub peers_vanished: u64,
     pub started: std::time::Instant,
+    /// The multicast team channel's own counters (zeros on the zenoh team bus).
+    pub channel: ChannelCounters,
+    /// Teammates present on the team channel, by their shares.
+    pub present: Vec<RobotId>,
+    /// This robot's latest share and its sequence number, for the `share` queryable.
+    pub latest_share: Option<(u32, TeamShare)>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -37,6 +45,8 @@ pub struct BusReport {
     pub input_overflow: u64,
     pub peers_vanished: u64,
     pub peers: Vec<PeerStats>,
+    pub channel: ChannelCounters,
+    pub present: Vec<RobotId>,
 }
 
 impl BusState {
@@ -51,6 +61,9 @@ impl BusState {
             input_overflow: 0,
             peers_vanished: 0,
             started: std::time::Instant::now(),
+            channel: ChannelCounters::default(),
+            present: Vec::new(),
+            latest_share: None,
         }
     }
 
@@ -78,6 +91,8 @@ impl BusState {
             input_overflow: self.input_overflow,
             peers_vanished: self.peers_vanished,
             peers: self.tracker.stats(),
+            channel: self.channel.clone(),
+            present: self.present.clone(),
         }
     }
 }

@@ -16,7 +16,7 @@ use std::sync::{Arc, Mutex};
 use anyhow::Context;
 use clap::Args;
 use dynpush::brain::{Brain, BrainInput};
-use dynpush::bus::{FaultInjector, Faults};
+use dynpush::bus::{FaultInjector, Faults, PeerBook, Presence, Refused};
 use dynpush::clock::{s_to_micros, Clock};
 use dynpush::play::Planner;
 use dynpush::proto::refbox::RefereeFrame;
@@ -36,7 +36,8 @@ use self::bus_state::BusState;
 use self::config::RobotConfigFile;
 use self::motion_task::{MotionTask, MotionWiring};
 use crate::shell::args::{self, FaultArgs};
-use crate::shell::{age_ms, shutdown_signal, zerr, ZenohArgs};
+use crate::shell::multicast::{TeamBus, TeamGroup, TeamNetArgs};
+use crate::shell::{age_ms, lock, shutdown_signal, zerr, ZenohArgs};
 use crate::UsageError;
 
 #[derive(Args, Debug)]
@@ -76,6 +77,8 @@ pub struct RobotArgs {
     #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
     #[command(flatten)]
+    team_net: TeamNetArgs,
+    #[command(flatten)]
     zenoh: ZenohArgs,
 }
 
@@ -93,6 +96,8 @@ struct Daemon {
     faults: Faults,
     duration_s: Option<f64>,
     rt_priority: Option<i32>,
+    team_net: TeamNetArgs,
+    share_period_us: u64,
     zenoh: ZenohArgs,
 }
 
@@ -135,6 +140,7 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
     })?;
     let mut cfg = scn.brain_config(setup, planner);
     cfg.play.share_period_us = s_to_micros(1.0 / share_hz);
+    let share_period_us = cfg.play.share_period_us;
     let mut brain = Brain::new(cfg, setup.role.clone());
     if a.wait_for_start {
         brain.wait_for_start();
@@ -152,6 +158,8 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
         faults,
         duration_s: a.duration,
         rt_priority: a.rt_priority,
+        team_net: a.team_net,
+        share_period_us,
         zenoh,
     })
 }
@@ -243,6 +251,56 @@ impl Wires {
         }
     }
 
+    /// One datagram off the team's multicast group.
+    fn datagram(&self, bytes: &[u8], src: std::net::SocketAddr, book: &mut PeerBook) {
+        let now = TeamClock.now_us();
+        let presence = {
+            let mut b = lock(&self.bus);
+            b.channel.datagrams_in += 1;
+            b.channel.bytes_in += bytes.len() as u64;
+            let env = match decode::<TeamShare>(bytes, self.expect()) {
+                Ok(env) => env,
+                Err(e) => return b.rejects.count(&e),
+            };
+            let presence = match book.admit(env.robot, env.seq, env.stamp_us, src, now) {
+                Ok(p) => p,
+                Err(Refused::Own) => return,
+                Err(r) => return b.rejects.count_kind(r.kind()),
+            };
+            let peer = format!("{}{}", env.team, env.robot);
+            if matches!(presence, Some(Presence::Restarted(_))) {
+                b.tracker.new_life(&peer);
+            }
+            if !b.tracker.observe(&peer, env.seq, age_ms(env.stamp_us, now)) {
+                return;
+            }
+            drop(b);
+            hand_over(&self.tx, &self.bus, BrainInput::Share(env.robot, env.body));
+            presence
+        };
+        if let Some(p) = presence {
+            self.presence_change(p, book);
+        }
+    }
+
+    fn presence_change(&self, p: Presence, book: &PeerBook) {
+        let mut b = lock(&self.bus);
+        b.present = book.present();
+        match p {
+            Presence::Joined(id) | Presence::Restarted(id) => {
+                b.channel.joins += 1;
+                tracing::info!(peer = id, "teammate on the team channel");
+            }
+            Presence::Left(id) => {
+                b.channel.leaves += 1;
+                b.peers_vanished += 1;
+                drop(b);
+                tracing::warn!(peer = id, "teammate silent on the team channel: gone");
+                hand_over(&self.tx, &self.bus, BrainInput::PeerGone(id));
+            }
+        }
+    }
+
     fn referee(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
         self.sensor::<RefereeFrame>(BrainInput::Referee)
     }
@@ -265,7 +323,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         bus: bus.clone(),
     };
 
-    let subscribers = vec![
+    let mut subscribers = vec![
         session
             .declare_subscriber(keys::sim_vision(team, id))
             .callback(w.sensor::<VisionFrame>(BrainInput::Vision))
@@ -277,16 +335,35 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .await
             .map_err(zerr)?,
         session
-            .declare_subscriber(keys::team_share_all(team))
-            .callback(w.share())
-            .await
-            .map_err(zerr)?,
-        session
             .declare_subscriber(keys::team_referee(team))
             .callback(w.referee())
             .await
             .map_err(zerr)?,
     ];
+    // The team channel: the team's multicast group, or zenoh.
+    let group = d.team_net.group(team);
+    let team_rx = match d.team_net.team_bus {
+        TeamBus::Zenoh => {
+            subscribers.push(
+                session
+                    .declare_subscriber(keys::team_share_all(team))
+                    .callback(w.share())
+                    .await
+                    .map_err(zerr)?,
+            );
+            None
+        }
+        TeamBus::Multicast => {
+            let sock = group.receiver()?;
+            let book = PeerBook::new(Some(id), d.share_period_us, d.team_net.silent_periods);
+            Some(tokio::spawn(receive_multicast(
+                w.clone(),
+                sock,
+                book,
+                d.share_period_us,
+            )))
+        }
+    };
     let token = session
         .liveliness()
         .declare_token(keys::team_alive(team, id))
@@ -323,21 +400,47 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .map_err(zerr)?,
     );
     let cmd_task = tokio::spawn(send_commands(team, id, cmd_pub.clone(), cmd_rx));
-    let share_pub = session
-        .declare_publisher(keys::team_share(team, id))
-        .congestion_control(CongestionControl::Drop)
-        .express(true)
-        .await
-        .map_err(zerr)?;
+    let share_out = match d.team_net.team_bus {
+        TeamBus::Zenoh => ShareOut::Zenoh(Arc::new(
+            session
+                .declare_publisher(keys::team_share(team, id))
+                .congestion_control(CongestionControl::Drop)
+                .express(true)
+                .await
+                .map_err(zerr)?,
+        )),
+        TeamBus::Multicast => ShareOut::Multicast(Arc::new(group.sender()?), group),
+    };
     let faults = FaultInjector::new(d.faults, d.seed, d.index);
     let share_task = tokio::spawn(send_shares(
         team,
         id,
-        Arc::new(share_pub),
+        share_out,
         share_rx,
         faults,
         bus.clone(),
     ));
+    // This robot's latest share as JSON, with the team channel's counters, for a person
+    // with zenoh-cli (`zenoh get -s 'dynpush/team/A/*/share'`): the wire format is bincode.
+    let share_key = keys::team_share(team, id);
+    let share_queryable = session.declare_queryable(&share_key).await.map_err(zerr)?;
+    let share_query_task = {
+        let bus = bus.clone();
+        tokio::spawn(async move {
+            while let Ok(q) = share_queryable.recv_async().await {
+                let body = {
+                    let b = lock(&bus);
+                    json!({
+                        "seq": b.latest_share.as_ref().map(|(seq, _)| *seq),
+                        "share": b.latest_share.as_ref().map(|(_, s)| s),
+                        "team_channel": b.channel,
+                        "present": b.present,
+                    })
+                };
+                let _ = q.reply(&share_key, body.to_string()).await;
+            }
+        })
+    };
 
     // `status`: what a person needs to see, as JSON.
     let status = {
@@ -371,7 +474,11 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     ));
     let _ = cmd_pub.put(halt).await;
     share_task.abort();
+    share_query_task.abort();
     status_task.abort();
+    if let Some(t) = team_rx {
+        t.abort();
+    }
     let mut final_status = status();
     final_status["motion"] = serde_json::to_value(loop_stats)?;
     drop(token);
@@ -420,11 +527,42 @@ async fn send_commands(
     }
 }
 
+/// Where this robot's shares go.
+#[derive(Clone)]
+enum ShareOut {
+    Zenoh(Arc<zenoh::pubsub::Publisher<'static>>),
+    Multicast(Arc<tokio::net::UdpSocket>, TeamGroup),
+}
+
+impl ShareOut {
+    async fn send(&self, bytes: Vec<u8>, bus: &Mutex<BusState>) {
+        match self {
+            ShareOut::Zenoh(p) => {
+                let _ = p.put(bytes).await;
+            }
+            ShareOut::Multicast(sock, group) => {
+                let r = sock.send_to(&bytes, group.addr()).await;
+                let mut b = lock(bus);
+                match r {
+                    Ok(n) => {
+                        b.channel.datagrams_out += 1;
+                        b.channel.bytes_out += n as u64;
+                    }
+                    Err(e) => {
+                        b.channel.send_errors += 1;
+                        tracing::warn!("team group {}: {e}", group.addr());
+                    }
+                }
+            }
+        }
+    }
+}
+
 /// The brain's shares to the team, through the fault injector.
 async fn send_shares(
     team: Team,
     id: RobotId,
-    publisher: Arc<zenoh::pubsub::Publisher<'static>>,
+    out: ShareOut,
     mut rx: mpsc::UnboundedReceiver<TeamShare>,
     mut faults: FaultInjector,
     bus: Arc<Mutex<BusState>>,
@@ -432,27 +570,53 @@ async fn send_shares(
     let mut seq = 0u32;
     while let Some(share) = rx.recv().await {
         let now = TeamClock.now_us();
+        lock(&bus).latest_share = Some((seq, share.clone()));
         let e = Envelope::new(team, id, seq, now, share);
         seq = seq.wrapping_add(1);
         let Some(at) = faults.schedule(now) else {
-            if let Ok(mut b) = bus.lock() {
-                b.injected_drops += 1;
-            }
+            lock(&bus).injected_drops += 1;
             continue;
         };
         let bytes = encode(&e);
-        if let Ok(mut b) = bus.lock() {
+        {
+            let mut b = lock(&bus);
             b.sent += 1;
             b.bytes_sent += bytes.len() as u64;
         }
         if at > now {
-            let p = publisher.clone();
+            let (out, bus) = (out.clone(), bus.clone());
             tokio::spawn(async move {
                 tokio::time::sleep(std::time::Duration::from_micros(at - now)).await;
-                let _ = p.put(bytes).await;
+                out.send(bytes, &bus).await;
             });
         } else {
-            let _ = publisher.put(bytes).await;
+            out.send(bytes, &bus).await;
+        }
+    }
+}
+
+/// The team's multicast group, read as fast as datagrams come: each decoded and checked
+/// (`proto::decode`, then the peer book: own, replayed, impostor), counted per peer, handed to
+/// the brain; once a share period, teammates silent for too long are handed over as gone.
+async fn receive_multicast(
+    w: Wires,
+    sock: tokio::net::UdpSocket,
+    mut book: PeerBook,
+    period_us: u64,
+) {
+    let mut buf = vec![0u8; 65_536];
+    let mut tick = tokio::time::interval(std::time::Duration::from_micros(period_us));
+    loop {
+        tokio::select! {
+            r = sock.recv_from(&mut buf) => {
+                let Ok((n, src)) = r else { continue };
+                w.datagram(&buf[..n], src, &mut book);
+            }
+            _ = tick.tick() => {
+                for p in book.expire(TeamClock.now_us()) {
+                    w.presence_change(p, &book);
+                }
+            }
         }
     }
 }

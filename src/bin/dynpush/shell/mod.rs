@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 pub mod args;
+pub mod multicast;
 pub mod zenoh_config;
 
 pub use zenoh_config::{zenoh_config, EndpointOverrides};
