@@ -297,13 +297,38 @@ struct EngagedPair {
     probe: Probe,
 }
 
-fn engaged_pair() -> EngagedPair {
+/// The sim and the push pair of the no-obstacle scenario, as they start, and a probe on the bus.
+struct Pair {
+    port: u16,
+    sim: Kid,
+    passer: Kid,
+    pusher: Kid,
+    probe: Probe,
+}
+
+fn start_pair() -> Pair {
     let port = free_port();
     let scn = "push-no-obstacles.toml";
     let sim = start_sim(port, scn);
     let passer = start_robot(port, scn, 1);
     let pusher = start_robot(port, scn, 2);
-    let probe = Probe::connect(port);
+    Pair {
+        port,
+        sim,
+        passer,
+        pusher,
+        probe: Probe::connect(port),
+    }
+}
+
+fn engaged_pair() -> EngagedPair {
+    let Pair {
+        sim,
+        passer,
+        pusher,
+        probe,
+        ..
+    } = start_pair();
     probe.wait_for("dynpush/team/A/1/status", Duration::from_secs(20), |v| {
         matches!(
             v["push_state"].as_str(),
@@ -519,12 +544,13 @@ fn bad_datagrams_on_the_team_group_are_rejected_by_kind() {
     if !in_private_netns("bad_datagrams_on_the_team_group_are_rejected_by_kind") {
         return;
     }
-    let port = free_port();
-    let scn = "push-no-obstacles.toml";
-    let _sim = start_sim(port, scn);
-    let robot = start_robot(port, scn, 1);
-    let teammate = start_robot(port, scn, 2);
-    let probe = Probe::connect(port);
+    let Pair {
+        sim: _sim,
+        passer: robot,
+        pusher: teammate,
+        probe,
+        ..
+    } = start_pair();
     let key = "dynpush/team/A/1/status";
     // A1 hears A2 on the group first: A2's id is bound to A2's socket.
     probe.wait_for(key, Duration::from_secs(20), |v| {
@@ -852,11 +878,13 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
     if !in_private_netns("the_referee_stops_and_starts_the_robots_and_the_worldstate_validates") {
         return;
     }
-    let port = free_port();
-    let scn = "push-no-obstacles.toml";
-    let _sim = start_sim(port, scn);
-    let _a1 = start_robot(port, scn, 1);
-    let _a2 = start_robot(port, scn, 2);
+    let Pair {
+        port,
+        sim: _sim,
+        passer: _a1,
+        pusher: _a2,
+        probe,
+    } = start_pair();
     let dir = std::env::temp_dir().join(format!("dynpush-referee-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("refbox.jsonl");
@@ -876,7 +904,6 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
             .spawn()
             .unwrap(),
     };
-    let probe = Probe::connect(port);
     // The base station's worldstates reach the RefBox with both robots in them.
     let until = Instant::now() + Duration::from_secs(20);
     let mut ws = Value::Null;
