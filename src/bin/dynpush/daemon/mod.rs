@@ -323,7 +323,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         bus: bus.clone(),
     };
 
-    let mut subscribers = vec![
+    let subscribers = vec![
         session
             .declare_subscriber(keys::sim_vision(team, id))
             .callback(w.sensor::<VisionFrame>(BrainInput::Vision))
@@ -340,30 +340,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .await
             .map_err(zerr)?,
     ];
-    // The team channel: the team's multicast group, or zenoh.
-    let group = d.team_net.group(team);
-    let team_rx = match d.team_net.team_bus {
-        TeamBus::Zenoh => {
-            subscribers.push(
-                session
-                    .declare_subscriber(keys::team_share_all(team))
-                    .callback(w.share())
-                    .await
-                    .map_err(zerr)?,
-            );
-            None
-        }
-        TeamBus::Multicast => {
-            let sock = group.receiver()?;
-            let book = PeerBook::new(Some(id), d.share_period_us, d.team_net.silent_periods);
-            Some(tokio::spawn(receive_multicast(
-                w.clone(),
-                sock,
-                book,
-                d.share_period_us,
-            )))
-        }
-    };
+    let (team_in, share_out) = open_team_channel(&session, &d, &w).await?;
     let token = session
         .liveliness()
         .declare_token(keys::team_alive(team, id))
@@ -400,17 +377,6 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .map_err(zerr)?,
     );
     let cmd_task = tokio::spawn(send_commands(team, id, cmd_pub.clone(), cmd_rx));
-    let share_out = match d.team_net.team_bus {
-        TeamBus::Zenoh => ShareOut::Zenoh(Arc::new(
-            session
-                .declare_publisher(keys::team_share(team, id))
-                .congestion_control(CongestionControl::Drop)
-                .express(true)
-                .await
-                .map_err(zerr)?,
-        )),
-        TeamBus::Multicast => ShareOut::Multicast(Arc::new(group.sender()?), group),
-    };
     let faults = FaultInjector::new(d.faults, d.seed, d.index);
     let share_task = tokio::spawn(send_shares(
         team,
@@ -422,42 +388,26 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     ));
     // This robot's latest share as JSON, with the team channel's counters, for a person
     // with zenoh-cli (`zenoh get -s 'dynpush/team/A/*/share'`): the wire format is bincode.
-    let share_key = keys::team_share(team, id);
-    let share_queryable = session.declare_queryable(&share_key).await.map_err(zerr)?;
     let share_query_task = {
         let bus = bus.clone();
-        tokio::spawn(async move {
-            while let Ok(q) = share_queryable.recv_async().await {
-                let body = {
-                    let b = lock(&bus);
-                    json!({
-                        "seq": b.latest_share.as_ref().map(|(seq, _)| *seq),
-                        "share": b.latest_share.as_ref().map(|(_, s)| s),
-                        "team_channel": b.channel,
-                        "present": b.present,
-                    })
-                };
-                let _ = q.reply(&share_key, body.to_string()).await;
-            }
+        answer(&session, keys::team_share(team, id), move || {
+            let b = lock(&bus);
+            json!({
+                "seq": b.latest_share.as_ref().map(|(seq, _)| *seq),
+                "share": b.latest_share.as_ref().map(|(_, s)| s),
+                "team_channel": b.channel,
+                "present": b.present,
+            })
         })
+        .await?
     };
-
     // `status`: what a person needs to see, as JSON.
     let status = {
         let (bus, snapshot, name) = (bus.clone(), snapshot.clone(), name.clone());
         let rt_priority = d.rt_priority;
         move || status_json(&name, team, id, role_name, rt_priority, &bus, &snapshot)
     };
-    let status_key = keys::robot_status(team, id);
-    let queryable = session.declare_queryable(&status_key).await.map_err(zerr)?;
-    let status_task = {
-        let status = status.clone();
-        tokio::spawn(async move {
-            while let Ok(q) = queryable.recv_async().await {
-                let _ = q.reply(&status_key, status().to_string()).await;
-            }
-        })
-    };
+    let status_task = answer(&session, keys::robot_status(team, id), status.clone()).await?;
 
     eprintln!("dynpush robot {name}: up ({role_name})");
     wait_for_the_end(d.duration_s).await;
@@ -476,9 +426,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     share_task.abort();
     share_query_task.abort();
     status_task.abort();
-    if let Some(t) = team_rx {
-        t.abort();
-    }
+    team_in.close().await;
     let mut final_status = status();
     final_status["motion"] = serde_json::to_value(loop_stats)?;
     drop(token);
@@ -486,6 +434,75 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     let _ = session.close().await;
     println!("{final_status}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// Where teammates' shares come in: a zenoh subscriber, or the receive task on the group.
+enum TeamIn {
+    Zenoh(zenoh::pubsub::Subscriber<()>),
+    Multicast(tokio::task::JoinHandle<()>),
+}
+
+impl TeamIn {
+    async fn close(self) {
+        match self {
+            TeamIn::Zenoh(sub) => {
+                let _ = sub.undeclare().await;
+            }
+            TeamIn::Multicast(task) => task.abort(),
+        }
+    }
+}
+
+/// The team channel (issue 11): the team's multicast group (`receive_multicast`, one socket to
+/// send from), or the zenoh share keys.
+async fn open_team_channel(
+    session: &zenoh::Session,
+    d: &Daemon,
+    w: &Wires,
+) -> anyhow::Result<(TeamIn, ShareOut)> {
+    let (team, id) = (d.team, d.id);
+    Ok(match d.team_net.team_bus {
+        TeamBus::Zenoh => {
+            let sub = session
+                .declare_subscriber(keys::team_share_all(team))
+                .callback(w.share())
+                .await
+                .map_err(zerr)?;
+            let publisher = session
+                .declare_publisher(keys::team_share(team, id))
+                .congestion_control(CongestionControl::Drop)
+                .express(true)
+                .await
+                .map_err(zerr)?;
+            (TeamIn::Zenoh(sub), ShareOut::Zenoh(Arc::new(publisher)))
+        }
+        TeamBus::Multicast => {
+            let group = d.team_net.group(team);
+            let book = PeerBook::new(Some(id), d.share_period_us, d.team_net.silent_periods);
+            let rx = tokio::spawn(receive_multicast(
+                w.clone(),
+                group.receiver()?,
+                book,
+                d.share_period_us,
+            ));
+            let out = ShareOut::Multicast(Arc::new(group.sender()?), group);
+            (TeamIn::Multicast(rx), out)
+        }
+    })
+}
+
+/// A queryable on `key` answering `body()` as JSON, until aborted.
+async fn answer(
+    session: &zenoh::Session,
+    key: String,
+    body: impl Fn() -> serde_json::Value + Send + 'static,
+) -> anyhow::Result<tokio::task::JoinHandle<()>> {
+    let queryable = session.declare_queryable(&key).await.map_err(zerr)?;
+    Ok(tokio::spawn(async move {
+        while let Ok(q) = queryable.recv_async().await {
+            let _ = q.reply(&key, body().to_string()).await;
+        }
+    }))
 }
 
 async fn wait_for_the_end(duration_s: Option<f64>) {
