@@ -56,6 +56,10 @@ pub struct MatchArgs {
     /// or zenoh.
     #[arg(long, value_enum, default_value = "multicast")]
     team_bus: TeamBus,
+    /// Team A's group port (team B's is the next); 0: free ports, so two matches on one host
+    /// never hear each other.
+    #[arg(long, default_value_t = 0)]
+    team_port: u16,
     /// No referee: the robots play at once (by default the RefBox emulator referees
     /// automatically and a base station per team relays it).
     #[arg(long)]
@@ -353,7 +357,12 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
                         "--team-bus".to_string(),
                         "multicast".to_string(),
                         "--team-port".to_string(),
-                        free_udp_port()?.to_string(),
+                        match (a.team_port, t) {
+                            (0, _) => free_udp_port()?,
+                            (p, dynpush::proto::Team::A) => p,
+                            (p, dynpush::proto::Team::B) => p.wrapping_add(1),
+                        }
+                        .to_string(),
                     ],
                 };
                 Ok((t, args))

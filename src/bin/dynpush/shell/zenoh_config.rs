@@ -6,10 +6,8 @@ use std::path::Path;
 
 use thiserror::Error;
 
-pub const LOOPBACK_CONFIG: &str = include_str!(concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/deploy/zenoh/loopback.json5"
-));
+// Relative to this file, not to a manifest: the fuzz crate compiles this module too.
+pub const LOOPBACK_CONFIG: &str = include_str!("../../../../deploy/zenoh/loopback.json5");
 
 #[derive(Debug, Clone, Default)]
 pub struct EndpointOverrides {
