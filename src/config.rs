@@ -1,13 +1,18 @@
 //! What a robot's brain knows about itself: its hardware's limits and calibrations, and the
-//! play's parameters. Below both `play` and `brain`, so the skills and the brain read the same
-//! record without importing each other.
+//! play's parameters (planner, handshake timeouts, pass and push settings). Below both `play`
+//! and `brain`, and importing neither, so the skills and the brain read the same record without
+//! an import cycle.
 
 use dynpush_proto::{RobotId, Team};
 
+use crate::clock::Micros;
 use crate::field::Field;
 use crate::fusion::BallFilterParams;
+use crate::geom::Vec2;
 use crate::params::{KickerParams, RobotParams, VisionParams};
-use crate::play::PlayParams;
+use crate::push::depth_pass::DepthPassParams;
+use crate::push::kick_effort::KickEffortParams;
+use serde::{Deserialize, Serialize};
 
 /// What a brain knows about itself: its hardware's limits and calibrations, and the play.
 #[derive(Debug, Clone)]
@@ -24,4 +29,110 @@ pub struct BrainConfig {
     pub vision_model: VisionParams,
     pub ball_filter: BallFilterParams,
     pub play: PlayParams,
+}
+
+/// Which push planner a robot runs (DESIGN §6).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Planner {
+    /// The function the report started from: pusher speed from the robot *centre*'s distance
+    /// to the intercept (§3.3 "old implementation").
+    Report2013,
+    /// The report's algorithm as written: speed from the push face's distance, the report's
+    /// bounce model (eq. 3.4), a fixed ball deceleration, and the §3.7 offset flaw.
+    Report2014,
+    /// Diagnostic: `report2014` with only the §3.7 flaw fixed (the offset applied at the
+    /// intercept, the report's own future work, §5.1). Not one of the three compared variants;
+    /// it shows how much of `report2014`'s result is that one flaw.
+    #[serde(rename = "report2014-fixed")]
+    Report2014Fixed,
+    /// Ours: the real bounce law, the offset at the intercept, the online deceleration
+    /// estimate, a run-up along the face normal timed to meet the ball, re-planned every tick.
+    Dynpush,
+}
+
+impl Planner {
+    /// The planner named `s` (the same names as on the command line), with the list of names
+    /// in the error.
+    pub fn parse(s: &str) -> Result<Planner, String> {
+        <Planner as clap::ValueEnum>::from_str(s, false).map_err(|_| {
+            let names: Vec<&str> = Planner::value_variants().iter().map(|p| p.name()).collect();
+            format!(
+                "unknown planner `{s}` (expected one of: {})",
+                names.join(", ")
+            )
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Planner::Report2013 => "report2013",
+            Planner::Report2014 => "report2014",
+            Planner::Report2014Fixed => "report2014-fixed",
+            Planner::Dynpush => "dynpush",
+        }
+    }
+
+    fn value_variants() -> &'static [Planner] {
+        <Planner as clap::ValueEnum>::value_variants()
+    }
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlayParams {
+    pub planner: Planner,
+    /// Where the pushed ball should go; `None`: the centre of the attacked goal.
+    pub push_target: Option<Vec2>,
+    pub kick_effort: KickEffortParams,
+    pub depth_pass: DepthPassParams,
+    pub handshake: HandshakeParams,
+    /// How often a robot shares its state with the team (10 Hz, report §2.2.1).
+    pub share_period_us: Micros,
+    /// Ball speed at the intercept that `dynpush` plans its passes for.
+    pub dynpush_arrival_mps: f64,
+    /// Where the report variants wait before the pass, from the intercept toward their start.
+    pub report_standoff_m: f64,
+}
+
+impl Default for PlayParams {
+    fn default() -> Self {
+        PlayParams {
+            planner: Planner::Dynpush,
+            push_target: None,
+            kick_effort: KickEffortParams::default(),
+            depth_pass: DepthPassParams::default(),
+            handshake: HandshakeParams::default(),
+            share_period_us: 100_000,
+            dynpush_arrival_mps: 2.5,
+            report_standoff_m: 1.5,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandshakeParams {
+    /// A partner not heard for this long is gone.
+    pub partner_lost_us: Micros,
+    /// Longest wait in `Ready` for the partner.
+    pub ready_timeout_us: Micros,
+    /// Longest time from agreeing to the pass (positioning, waiting for a clear lane).
+    pub engaged_timeout_us: Micros,
+    /// Longest push after the pass.
+    pub push_timeout_us: Micros,
+    /// Pause after an abort before the retry.
+    pub abort_hold_us: Micros,
+}
+
+impl Default for HandshakeParams {
+    fn default() -> Self {
+        HandshakeParams {
+            // The daemons' liveliness aborts within 300 ms; over the bus alone allow a few
+            // lost shares at 10 Hz.
+            partner_lost_us: 600_000,
+            ready_timeout_us: 4_000_000,
+            engaged_timeout_us: 12_000_000,
+            push_timeout_us: 6_000_000,
+            abort_hold_us: 400_000,
+        }
+    }
 }

@@ -12,6 +12,7 @@ pub mod fusion;
 pub mod geom;
 pub mod lab;
 pub mod motion;
+pub mod motion_loop;
 pub mod mu;
 pub mod params;
 pub mod physics;

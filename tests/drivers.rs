@@ -1,6 +1,6 @@
 //! One code path, two drivers (DESIGN §1): the lab's lockstep driver and the robot daemon's
 //! motion loop give a brain the same inputs at the same times and get the same commands back,
-//! tick for tick. The motion loop here is the daemon's own (`dynpush::rt::run_motion_loop`,
+//! tick for tick. The motion loop here is the daemon's own (`dynpush::motion_loop::run_motion_loop`,
 //! which the daemon's motion thread runs), driven by a scripted clock instead of the wall clock
 //! and fed through the same `std::sync::mpsc` queue the daemon's zenoh callbacks fill.
 
@@ -15,10 +15,11 @@ use std::time::Duration;
 
 use dynpush::brain::{Brain, BrainInput};
 use dynpush::clock::{Clock, Micros};
+use dynpush::motion_loop::{run_motion_loop, MotionSink, MotionSnapshot};
 use dynpush::play::Planner;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
-use dynpush::rt::{run_motion_loop, MotionSink, MotionSnapshot, PaceClock, Pacer};
+use dynpush::rt::{PaceClock, Pacer};
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::{Lockstep, RunOptions, TickRecord};
 use dynpush::world::EventKind;

@@ -2,12 +2,14 @@
 //! faster than real time, judged from the world's ground truth, summed up with Wilson intervals.
 
 mod eval;
+mod match_tally;
 mod outcome;
 mod plot;
 mod trial;
 mod wilson;
 
 pub use eval::{evaluate, EvalOptions, EvalReport};
+pub use match_tally::{push_roles, MatchTally, TallyReport};
 pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;
 pub use trial::{run_trial, trial_seed, TrialRecord, TrialResult};

@@ -3,10 +3,11 @@
 use serde::Serialize;
 
 use super::outcome::{Outcome, OutcomeTracker};
+use super::push_roles;
 use crate::geom::Vec2;
 use crate::mu::MuGrid;
 use crate::scenario::ScenarioFile;
-use crate::sim::{push_roles, Lockstep, RunOptions};
+use crate::sim::{Lockstep, RunOptions};
 use crate::world::{EventKind, DT_US};
 
 /// Paths and impacts of a trial, for plots.

@@ -7,6 +7,7 @@
 //! `Ready` with the next attempt number, so a retry cannot be confused with the old attempt.
 
 use crate::clock::Micros;
+use crate::config::HandshakeParams;
 
 /// The states of Figure 3.1, numbered as they go on the wire.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
@@ -66,34 +67,6 @@ impl PushState {
     /// Past the handshake (both robots have agreed to play).
     pub fn engaged(self) -> bool {
         (PushState::DriveToPosition as u8..=PushState::Push as u8).contains(&(self as u8))
-    }
-}
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HandshakeParams {
-    /// A partner not heard for this long is gone.
-    pub partner_lost_us: Micros,
-    /// Longest wait in `Ready` for the partner.
-    pub ready_timeout_us: Micros,
-    /// Longest time from agreeing to the pass (positioning, waiting for a clear lane).
-    pub engaged_timeout_us: Micros,
-    /// Longest push after the pass.
-    pub push_timeout_us: Micros,
-    /// Pause after an abort before the retry.
-    pub abort_hold_us: Micros,
-}
-
-impl Default for HandshakeParams {
-    fn default() -> Self {
-        HandshakeParams {
-            // The daemons' liveliness aborts within 300 ms; over the bus alone allow a few
-            // lost shares at 10 Hz.
-            partner_lost_us: 600_000,
-            ready_timeout_us: 4_000_000,
-            engaged_timeout_us: 12_000_000,
-            push_timeout_us: 6_000_000,
-            abort_hold_us: 400_000,
-        }
     }
 }
 

@@ -1,13 +1,11 @@
 //! Real-time helpers for the shells (sim server, robot daemon, match runner): a fixed-rate pacer
-//! that never drops a tick, the motion loop every robot daemon runs, and the statistics a person
-//! needs to judge a loop on a VM that wakes sleeping threads late. No zenoh and no tokio here:
-//! the loop talks to its shell through a `std::sync::mpsc` queue in and a `MotionSink` out.
+//! that never drops a tick, and the statistics a person needs to judge a loop on a VM that wakes
+//! sleeping threads late. No zenoh and no tokio here, and nothing of the robot: the motion loop
+//! that drives a brain with this pacer is `crate::motion_loop`.
 
-mod motion_loop;
 mod pacer;
 mod percentiles;
 
-pub use motion_loop::{run_motion_loop, MotionSink, MotionSnapshot, SNAPSHOT_EVERY};
 pub use pacer::{bare_sleep_loop, LoopStats, ManualTime, PaceClock, Pacer, RealTime, MAX_CATCH_UP};
 pub use percentiles::Percentiles;
 

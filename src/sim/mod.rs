@@ -2,13 +2,11 @@
 //! fast as the CPU allows.
 
 mod lockstep;
-mod match_tally;
 mod report;
 mod team_channel;
 mod watchdog;
 
 pub use lockstep::{build_world, Lockstep, RunOptions, TickRecord, TickRecording};
-pub use match_tally::{push_roles, MatchTally, TallyReport};
 pub use report::{FinalBall, FinalRobot, FinalState, Report};
 pub use team_channel::TeamChannel;
 pub use watchdog::{Watchdog, COMMAND_TIMEOUT_US};

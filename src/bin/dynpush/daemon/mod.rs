@@ -1,5 +1,5 @@
 //! `dynpush robot`: one process per robot (DESIGN §1). The brain runs at 1 kHz on the motion
-//! thread (`dynpush::rt::run_motion_loop`); tokio tasks around it move sensor frames in, commands
+//! thread (`dynpush::motion_loop::run_motion_loop`); tokio tasks around it move sensor frames in, commands
 //! and shares out, answer `status` and watch the teammates' presence tokens. Everything a brain
 //! decides with (the team merge, the kick hold, the referee's mode) lives in the brain itself,
 //! so this shell only decodes, hands over and encodes.
@@ -18,13 +18,14 @@ use clap::Args;
 use dynpush::brain::{Brain, BrainInput};
 use dynpush::bus::{FaultInjector, Faults, PeerBook, Presence, Refused};
 use dynpush::clock::{s_to_micros, Clock};
+use dynpush::motion_loop::MotionSnapshot;
 use dynpush::play::Planner;
 use dynpush::proto::refbox::RefereeFrame;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::sim_to_robot::{OdometryFrame, VisionFrame};
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{decode, encode, keys, Envelope, Expect, Plausible, RobotId, Team};
-use dynpush::rt::{MotionSnapshot, TeamClock};
+use dynpush::rt::TeamClock;
 use dynpush::scenario::ScenarioFile;
 use serde::de::DeserializeOwned;
 use serde_json::json;

@@ -1,4 +1,4 @@
-//! The motion thread: `dynpush::rt::run_motion_loop` (the brain at 1 kHz, DESIGN §3) on its own
+//! The motion thread: `dynpush::motion_loop::run_motion_loop` (the brain at 1 kHz, DESIGN §3) on its own
 //! OS thread with the wall clock. It never waits on the network: its inputs arrive on a bounded
 //! queue that it drains each tick; its command goes out through a latest-value `watch`, its share
 //! through an unbounded queue and its snapshot through `try_lock`, none of which can block it.
@@ -10,11 +10,10 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use dynpush::brain::{Brain, BrainInput};
+use dynpush::motion_loop::{run_motion_loop, MotionSink, MotionSnapshot};
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
-use dynpush::rt::{
-    run_motion_loop, set_realtime_priority, LoopStats, MotionSink, MotionSnapshot, Pacer, TeamClock,
-};
+use dynpush::rt::{set_realtime_priority, LoopStats, Pacer, TeamClock};
 use tokio::sync::{mpsc, watch};
 
 pub struct MotionTask {

@@ -11,9 +11,9 @@ use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::team::TeamShare;
 use serde::Serialize;
 
-use super::pacer::{LoopStats, PaceClock, Pacer};
 use crate::brain::{Brain, BrainInput, BrainStatus, Inbox, RefereeMode};
 use crate::clock::{Clock, Micros};
+use crate::rt::{LoopStats, PaceClock, Pacer};
 use crate::team::TeamWorldView;
 
 /// Ticks between snapshots (20 Hz): enough for a person, cheap for the loop.

@@ -4,9 +4,9 @@
 
 use serde::Serialize;
 
+use super::{Outcome, OutcomeTracker};
 use crate::brain::Role;
 use crate::field::GoalSide;
-use crate::lab::{Outcome, OutcomeTracker};
 use crate::scenario::Scenario;
 use crate::world::{Event, EventKind};
 
