@@ -56,7 +56,10 @@ impl Planner {
     /// in the error.
     pub fn parse(s: &str) -> Result<Planner, String> {
         <Planner as clap::ValueEnum>::from_str(s, false).map_err(|_| {
-            let names: Vec<&str> = Planner::value_variants().iter().map(|p| p.name()).collect();
+            let names: Vec<&str> = <Planner as clap::ValueEnum>::value_variants()
+                .iter()
+                .map(|p| p.name())
+                .collect();
             format!(
                 "unknown planner `{s}` (expected one of: {})",
                 names.join(", ")
@@ -71,10 +74,6 @@ impl Planner {
             Planner::Report2014Fixed => "report2014-fixed",
             Planner::Dynpush => "dynpush",
         }
-    }
-
-    fn value_variants() -> &'static [Planner] {
-        <Planner as clap::ValueEnum>::value_variants()
     }
 }
 

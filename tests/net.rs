@@ -115,6 +115,17 @@ fn start_robot_with(port: u16, scn: &str, id: u8, extra: &[&str]) -> Kid {
     Kid { child }
 }
 
+/// Every one of `kinds` counted at least once among a robot status's rejected frames.
+fn assert_counted(status: &Value, kinds: &[&str]) {
+    let counted = &status["bus"]["rejected_by_kind"];
+    for kind in kinds {
+        assert!(
+            counted[kind].as_u64() >= Some(1),
+            "{kind} not counted: {counted}"
+        );
+    }
+}
+
 /// Team A's multicast group as the daemons join it by default (DESIGN §8: the team table's
 /// group for 127.0.0.*), on `lo` of the test's private namespace.
 const GROUP_A: &str = "224.16.32.127:7450";
@@ -507,24 +518,21 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
     let v = probe.wait_for(key, Duration::from_secs(5), |v| {
         v["bus"]["rejected"].as_u64() >= Some(11)
     });
-    let kinds = &v["bus"]["rejected_by_kind"];
-    for kind in [
-        "malformed",
-        "truncated",
-        "wrong_team",
-        "wrong_version",
-        "oversize",
-        "trailing_bytes",
-        "key_mismatch",
-        "non_finite",
-        "off_field",
-        "bad_time",
-    ] {
-        assert!(
-            kinds[kind].as_u64() >= Some(1),
-            "{kind} not counted: {kinds}"
-        );
-    }
+    assert_counted(
+        &v,
+        &[
+            "malformed",
+            "truncated",
+            "wrong_team",
+            "wrong_version",
+            "oversize",
+            "trailing_bytes",
+            "key_mismatch",
+            "non_finite",
+            "off_field",
+            "bad_time",
+        ],
+    );
     // Still running: the motion loop went on, and nothing bad reached the team worldmodel.
     assert_eq!(v["bus"]["received"].as_u64(), Some(0), "{v}");
     let ticks = v["motion"]["ticks"]
@@ -579,22 +587,19 @@ fn bad_datagrams_on_the_team_group_are_rejected_by_kind() {
     let v = probe.wait_for(key, Duration::from_secs(5), |v| {
         v["bus"]["rejected"].as_u64() >= Some(8)
     });
-    let kinds = &v["bus"]["rejected_by_kind"];
-    for kind in [
-        "malformed",
-        "truncated",
-        "wrong_team",
-        "wrong_version",
-        "oversize",
-        "non_finite",
-        "replayed",
-        "source_mismatch",
-    ] {
-        assert!(
-            kinds[kind].as_u64() >= Some(1),
-            "{kind} not counted: {kinds}"
-        );
-    }
+    assert_counted(
+        &v,
+        &[
+            "malformed",
+            "truncated",
+            "wrong_team",
+            "wrong_version",
+            "oversize",
+            "non_finite",
+            "replayed",
+            "source_mismatch",
+        ],
+    );
     assert!(
         v["bus"]["channel"]["datagrams_in"].as_u64() >= Some(datagrams.len() as u64),
         "{v}"

@@ -1,6 +1,6 @@
 //! Who is on the team's multicast channel (issue 11): presence from the shares themselves (a
 //! teammate silent for N share periods is gone), each robot id bound to the address it sends
-//! from, and replays refused. Pure: the daemon's and the base station's receive loops feed it.
+//! from, and replays refused. Pure: the daemon's receive loop feeds it.
 //!
 //! MSL team channels (Tech United's comm, the Falcons' RtDB comm) identify a sender by the id in
 //! its datagram; on one host every robot sends from 127.0.0.1, so the id is bound to the source
@@ -58,16 +58,16 @@ pub enum Presence {
 
 #[derive(Debug, Clone)]
 pub struct PeerBook {
-    own: Option<RobotId>,
+    own: RobotId,
     /// How long a silent teammate counts as present.
     silence_us: Micros,
     peers: BTreeMap<RobotId, Peer>,
 }
 
 impl PeerBook {
-    /// `own`: this robot's id (`None` for a base station); a teammate is gone after
-    /// `silent_periods` share periods of `period_us` without a datagram.
-    pub fn new(own: Option<RobotId>, period_us: Micros, silent_periods: u32) -> Self {
+    /// `own`: this robot's id; a teammate is gone after `silent_periods` share periods of
+    /// `period_us` without a datagram.
+    pub fn new(own: RobotId, period_us: Micros, silent_periods: u32) -> Self {
         PeerBook {
             own,
             silence_us: period_us * Micros::from(silent_periods.max(1)),
@@ -85,7 +85,7 @@ impl PeerBook {
         source: SocketAddr,
         now: Micros,
     ) -> Result<Option<Presence>, Refused> {
-        if Some(id) == self.own {
+        if id == self.own {
             return Err(Refused::Own);
         }
         let fresh = Peer {
@@ -168,7 +168,7 @@ mod tests {
 
     #[test]
     fn a_teammate_joins_with_its_first_share_and_leaves_after_n_silent_periods() {
-        let mut b = PeerBook::new(Some(1), 100 * MS, 3);
+        let mut b = PeerBook::new(1, 100 * MS, 3);
         assert_eq!(
             b.admit(2, 0, 10, at(5000), 0),
             Ok(Some(Presence::Joined(2)))
@@ -194,7 +194,7 @@ mod tests {
 
     #[test]
     fn own_datagrams_replays_and_impostors_are_refused() {
-        let mut b = PeerBook::new(Some(1), 100 * MS, 3);
+        let mut b = PeerBook::new(1, 100 * MS, 3);
         assert_eq!(b.admit(1, 0, 10, at(5000), 0), Err(Refused::Own));
         b.admit(2, 5, 50, at(5000), 0).unwrap();
         assert_eq!(b.admit(2, 5, 50, at(5000), MS), Err(Refused::Replayed));
@@ -209,7 +209,7 @@ mod tests {
 
     #[test]
     fn a_restarted_robot_takes_over_its_id_once_the_old_socket_fell_silent() {
-        let mut b = PeerBook::new(None, 100 * MS, 3);
+        let mut b = PeerBook::new(1, 100 * MS, 3);
         b.admit(3, 900, 9_000, at(5000), 0).unwrap();
         // Restarted: new socket, sequence from 0. While the old one is fresh: refused.
         assert_eq!(

@@ -188,21 +188,51 @@ impl Wires {
         Expect::team_at(self.team, TeamClock.now_us())
     }
 
-    /// A sim frame decoded, its bus latency counted, handed to the motion task.
-    fn sensor<T: DeserializeOwned + Plausible + 'static>(
+    /// A frame decoded and handed to the motion task (a refused one counted by kind); a sim
+    /// frame (`sim_frame`) also counts its bus latency.
+    fn frames<T: DeserializeOwned + Plausible + 'static>(
         &self,
         wrap: fn(T) -> BrainInput,
+        sim_frame: bool,
     ) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
         let w = self.clone();
         move |s| match decode::<T>(&s.payload().to_bytes(), w.expect()) {
             Ok(env) => {
-                if let Ok(mut b) = w.bus.lock() {
-                    b.sensor_latency_ms
+                if sim_frame {
+                    lock(&w.bus)
+                        .sensor_latency_ms
                         .add(age_ms(env.stamp_us, TeamClock.now_us()));
                 }
                 hand_over(&w.tx, &w.bus, wrap(env.body));
             }
-            Err(e) => w.bus.lock().map(|mut b| b.rejects.count(&e)).unwrap_or(()),
+            Err(e) => lock(&w.bus).rejects.count(&e),
+        }
+    }
+
+    fn sensor<T: DeserializeOwned + Plausible + 'static>(
+        &self,
+        wrap: fn(T) -> BrainInput,
+    ) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
+        self.frames(wrap, true)
+    }
+
+    /// A teammate's share that passed its channel's checks: counted per peer by sequence
+    /// number (a restarted sender's sequence begins again), handed to the brain, whose merge
+    /// keeps the newest.
+    fn take_share(
+        &self,
+        mut b: std::sync::MutexGuard<'_, BusState>,
+        env: Envelope<TeamShare>,
+        restarted: bool,
+    ) {
+        let peer = format!("{}{}", env.team, env.robot);
+        if restarted {
+            b.tracker.new_life(&peer);
+        }
+        let latency = age_ms(env.stamp_us, TeamClock.now_us());
+        if b.tracker.observe(&peer, env.seq, latency) {
+            drop(b);
+            hand_over(&self.tx, &self.bus, BrainInput::Share(env.robot, env.body));
         }
     }
 
@@ -212,18 +242,11 @@ impl Wires {
         let w = self.clone();
         move |s| {
             let key_id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
-            let Ok(mut b) = w.bus.lock() else { return };
+            let mut b = lock(&w.bus);
             match decode::<TeamShare>(&s.payload().to_bytes(), w.expect()) {
                 Ok(env) if key_id != Some(env.robot) => b.rejects.count_kind("key_mismatch"),
                 Ok(env) if env.robot == w.id => {}
-                Ok(env) => {
-                    let now = TeamClock.now_us();
-                    let peer = format!("{}{}", env.team, env.robot);
-                    if b.tracker.observe(&peer, env.seq, age_ms(env.stamp_us, now)) {
-                        drop(b);
-                        hand_over(&w.tx, &w.bus, BrainInput::Share(env.robot, env.body));
-                    }
-                }
+                Ok(env) => w.take_share(b, env, false),
                 Err(e) => b.rejects.count(&e),
             }
         }
@@ -242,9 +265,7 @@ impl Wires {
             match s.kind() {
                 SampleKind::Delete => {
                     tracing::warn!(peer = id, "teammate vanished");
-                    if let Ok(mut b) = w.bus.lock() {
-                        b.peers_vanished += 1;
-                    }
+                    lock(&w.bus).peers_vanished += 1;
                     hand_over(&w.tx, &w.bus, BrainInput::PeerGone(id));
                 }
                 SampleKind::Put => tracing::info!(peer = id, "teammate present"),
@@ -268,15 +289,7 @@ impl Wires {
                 Err(Refused::Own) => return,
                 Err(r) => return b.rejects.count_kind(r.kind()),
             };
-            let peer = format!("{}{}", env.team, env.robot);
-            if matches!(presence, Some(Presence::Restarted(_))) {
-                b.tracker.new_life(&peer);
-            }
-            if !b.tracker.observe(&peer, env.seq, age_ms(env.stamp_us, now)) {
-                return;
-            }
-            drop(b);
-            hand_over(&self.tx, &self.bus, BrainInput::Share(env.robot, env.body));
+            self.take_share(b, env, matches!(presence, Some(Presence::Restarted(_))));
             presence
         };
         if let Some(p) = presence {
@@ -302,8 +315,9 @@ impl Wires {
         }
     }
 
+    /// The base station's referee commands (not sim frames: no sensor latency).
     fn referee(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
-        self.sensor::<RefereeFrame>(BrainInput::Referee)
+        self.frames::<RefereeFrame>(BrainInput::Referee, false)
     }
 }
 
@@ -479,7 +493,7 @@ async fn open_team_channel(
         }
         TeamBus::Multicast => {
             let group = d.team_net.group(team);
-            let book = PeerBook::new(Some(id), d.share_period_us, d.team_net.silent_periods);
+            let book = PeerBook::new(id, d.share_period_us, d.team_net.silent_periods);
             let rx = tokio::spawn(receive_multicast(
                 w.clone(),
                 group.receiver()?,
