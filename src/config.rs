@@ -135,3 +135,19 @@ impl Default for HandshakeParams {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `name()` and the command line's names (clap's, derived) must agree for every planner.
+    #[test]
+    fn every_planner_parses_back_from_its_name() {
+        for p in <Planner as clap::ValueEnum>::value_variants() {
+            assert_eq!(Planner::parse(p.name()), Ok(*p));
+        }
+        assert!(Planner::parse("report2015")
+            .unwrap_err()
+            .contains("report2014-fixed"));
+    }
+}
