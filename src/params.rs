@@ -241,6 +241,11 @@ impl Default for VisionParams {
 
 impl VisionParams {
     /// 1-σ of a ball seen at `distance_m`: (along the ray, across it).
+    /// An obstacle's σ per axis at `distance_m` from the camera.
+    pub fn obstacle_sigma(&self, distance_m: f64) -> f64 {
+        self.obstacle_sigma_m + self.obstacle_sigma_per_m * distance_m
+    }
+
     pub fn ball_sigma(&self, distance_m: f64) -> (f64, f64) {
         (
             self.ball_along_sigma_m + self.ball_along_sigma_per_m * distance_m,

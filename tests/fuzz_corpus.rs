@@ -35,7 +35,9 @@ fn write_the_seed_corpora() {
     use dynpush::proto::sim_to_robot::{
         BallSeen, ObstacleSeen, OdometryFrame, PoseMsg, VisionFrame,
     };
-    use dynpush::proto::team::{BallShare, KickShare, PushShare, RoleTag, TeamShare};
+    use dynpush::proto::team::{
+        BallShare, KickShare, ObstacleShare, PushShare, RoleTag, TeamShare,
+    };
     use dynpush::proto::{encode, Envelope, Team};
     let put = |target: &str, name: &str, bytes: &[u8]| {
         let dir = corpus(target);
@@ -66,6 +68,9 @@ fn write_the_seed_corpora() {
             }),
             ..PushShare::new(5, 1, [0.0, 9.0])
         },
+        obstacles: (0..5)
+            .map(|k| ObstacleShare::new([k as f64, 3.0], [0.2, 0.0], 0.05, 0.25, 0.01))
+            .collect(),
     };
     put(
         "wire_frame",

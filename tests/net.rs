@@ -442,6 +442,7 @@ fn share_frame_with(
         ball: None,
         role: dynpush::proto::team::RoleTag::Other,
         push: dynpush::proto::team::PushShare::new(0, 0, [0.0, 9.0]),
+        obstacles: Vec::new(),
     };
     edit(&mut share);
     let mut bytes = encode(&Envelope {
@@ -509,7 +510,10 @@ fn bad_frames_on_the_team_keys_are_rejected_and_counted() {
             "dynpush/team/A/7/share",
             share_frame_with(Team::A, 7, PROTOCOL_VERSION, 0, |_| {}),
         ),
-        ("dynpush/sim/A/1/vision", b"\x01\x00not a frame".to_vec()),
+        (
+            "dynpush/sim/A/1/vision",
+            [&PROTOCOL_VERSION.to_le_bytes()[..], b"not a frame"].concat(),
+        ),
         ("dynpush/sim/A/1/cmd", b"junk".to_vec()),
     ];
     for (k, f) in frames {
@@ -569,7 +573,11 @@ fn bad_datagrams_on_the_team_group_are_rejected_by_kind() {
     let good7 = share_frame_with(Team::A, 7, PROTOCOL_VERSION, now, |_| {});
     let datagrams: Vec<Vec<u8>> = vec![
         b"garbage, not bincode at all".to_vec(),
-        b"\x01\x00the right version, then nonsense".to_vec(),
+        [
+            &PROTOCOL_VERSION.to_le_bytes()[..],
+            b"the right version, then nonsense",
+        ]
+        .concat(),
         vec![1],
         share_frame(Team::B, 7, PROTOCOL_VERSION),
         share_frame(Team::A, 7, PROTOCOL_VERSION + 1),

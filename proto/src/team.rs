@@ -13,6 +13,70 @@ pub struct TeamShare {
     pub ball: Option<BallShare>,
     pub role: RoleTag,
     pub push: PushShare,
+    /// The sender's own obstacle tracks (teammates already taken out), sharpest first, at most
+    /// `MAX_SHARED_OBSTACLES`; the team merge fuses them (DESIGN §5).
+    pub obstacles: Vec<ObstacleShare>,
+}
+
+/// At most this many tracks ride in one share: five opponents and a few more, in one small
+/// datagram (a share with five tracks stays under 300 B).
+pub const MAX_SHARED_OBSTACLES: usize = 8;
+
+/// One obstacle track, quantised for the wire: millimetres and mm/s (i16 spans ±32 m, beyond
+/// any field), σ in mm, radius in cm, all predicted to the share's `t_us`, and how long before
+/// that it was last seen (it expires 0.5 s after).
+/// 13 bytes where f64s would take 48; a track's σ is centimetres, so nothing is lost.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ObstacleShare {
+    pub pos_mm: [i16; 2],
+    pub vel_mmps: [i16; 2],
+    pub sigma_mm: u16,
+    pub radius_cm: u8,
+    /// Milliseconds from the last sighting to the share's `t_us`.
+    pub age_ms: u16,
+}
+
+fn quantise_i16(v: f64, scale: f64) -> i16 {
+    // `as` saturates and maps NaN to 0: a wild estimate cannot wrap around the field.
+    (v * scale).round() as i16
+}
+
+impl ObstacleShare {
+    /// Metres, m/s, seconds in; rounded and saturated to the wire's units.
+    pub fn new(pos: [f64; 2], vel: [f64; 2], sigma_m: f64, radius_m: f64, age_s: f64) -> Self {
+        ObstacleShare {
+            pos_mm: [quantise_i16(pos[0], 1e3), quantise_i16(pos[1], 1e3)],
+            vel_mmps: [quantise_i16(vel[0], 1e3), quantise_i16(vel[1], 1e3)],
+            // A σ below a millimetre would claim more than the quantisation knows; a NaN σ is
+            // no estimate at all, the vaguest the wire can say.
+            sigma_mm: if sigma_m.is_nan() {
+                u16::MAX
+            } else {
+                (sigma_m * 1e3).round().clamp(1.0, u16::MAX as f64) as u16
+            },
+            radius_cm: (radius_m * 1e2).round().clamp(0.0, u8::MAX as f64) as u8,
+            age_ms: (age_s * 1e3).round().clamp(0.0, u16::MAX as f64) as u16,
+        }
+    }
+
+    pub fn pos_m(&self) -> [f64; 2] {
+        [self.pos_mm[0] as f64 * 1e-3, self.pos_mm[1] as f64 * 1e-3]
+    }
+
+    pub fn vel_mps(&self) -> [f64; 2] {
+        [
+            self.vel_mmps[0] as f64 * 1e-3,
+            self.vel_mmps[1] as f64 * 1e-3,
+        ]
+    }
+
+    pub fn sigma_m(&self) -> f64 {
+        self.sigma_mm as f64 * 1e-3
+    }
+
+    pub fn radius_m(&self) -> f64 {
+        self.radius_cm as f64 * 1e-2
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -104,6 +168,20 @@ impl crate::plausible::Plausible for TeamShare {
             time("share.push.kick.t_us", k.t_us, stamp_us)?;
             position("share.push.kick.from", k.from[0], k.from[1])?;
             speed("share.push.kick.vel", k.vel[0], k.vel[1])?;
+        }
+        if self.obstacles.len() > MAX_SHARED_OBSTACLES {
+            return Err(crate::plausible::Implausible {
+                kind: "out_of_range",
+                field: "share.obstacles",
+            });
+        }
+        for o in &self.obstacles {
+            // Integers are finite; what is left to check is the field, the speed, the size.
+            let [x, y] = o.pos_m();
+            position("share.obstacles.pos", x, y)?;
+            let [vx, vy] = o.vel_mps();
+            speed("share.obstacles.vel", vx, vy)?;
+            within("share.obstacles.radius", o.radius_m(), 0.0, 2.0)?;
         }
         Ok(())
     }

@@ -3,7 +3,9 @@
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{BallSeen, OdometryFrame, PoseMsg, VisionFrame};
 use dynpush_proto::world::{BallState, RobotState, WorldSnapshot};
-use dynpush_proto::{decode, encode, DecodeError, Envelope, Expect, Team, MAX_FRAME_BYTES};
+use dynpush_proto::{
+    decode, encode, DecodeError, Envelope, Expect, Team, MAX_FRAME_BYTES, PROTOCOL_VERSION,
+};
 use proptest::prelude::*;
 
 fn command() -> Envelope<RobotCommand> {
@@ -28,7 +30,7 @@ fn command() -> Envelope<RobotCommand> {
 fn robot_command_golden_bytes() {
     let bytes = encode(&command());
     let expected: Vec<u8> = [
-        &[1u8, 0][..],                      // version 1, u16 LE
+        &[2u8, 0][..],                      // version 2, u16 LE
         &[0, 0, 0, 0],                      // Team::A, variant index u32 LE
         &[2],                               // robot 2
         &[7, 0, 0, 0],                      // seq 7, u32 LE
@@ -125,10 +127,11 @@ fn roundtrip_all_message_kinds() {
 #[test]
 fn wrong_version_is_rejected_before_decoding() {
     let mut bytes = encode(&command());
-    bytes[0] = 2;
+    let other = PROTOCOL_VERSION + 1;
+    bytes[..2].copy_from_slice(&other.to_le_bytes());
     assert_eq!(
         decode::<RobotCommand>(&bytes, Expect::default()),
-        Err(DecodeError::WrongVersion { got: 2 })
+        Err(DecodeError::WrongVersion { got: other })
     );
 }
 
@@ -185,7 +188,8 @@ fn oversize_and_truncated_frames_are_rejected() {
 #[test]
 fn a_vision_frame_claiming_a_huge_obstacle_list_is_rejected() {
     // Version, team, robot, seq, stamp, capture, None pose, None ball, then a length of 2^40.
-    let mut bytes = vec![1, 0, 0, 0, 0, 0, 1];
+    let mut bytes = PROTOCOL_VERSION.to_le_bytes().to_vec();
+    bytes.extend_from_slice(&[0, 0, 0, 0, 1]);
     bytes.extend_from_slice(&[0; 4]);
     bytes.extend_from_slice(&[0; 8]);
     bytes.extend_from_slice(&[0; 8]);
@@ -214,4 +218,85 @@ proptest! {
         let back = decode::<RobotCommand>(&encode(&env), Expect { team: Some(Team::B), ..Expect::default() }).unwrap();
         prop_assert_eq!(back, env);
     }
+}
+
+/// The fullest share a robot sends in a 5-a-side match: its ball, a push plan with the kick,
+/// and five obstacle tracks. One datagram of at most 300 bytes (issue 11's budget).
+fn full_share(tracks: usize) -> Envelope<dynpush_proto::team::TeamShare> {
+    use dynpush_proto::team::{BallShare, KickShare, ObstacleShare, PushShare, RoleTag, TeamShare};
+    let t = 5_000_000;
+    Envelope::new(
+        Team::A,
+        3,
+        11,
+        t,
+        TeamShare {
+            t_us: t,
+            pose: [1.0, -2.0, 0.5],
+            vel: [0.3, 0.1],
+            ball: Some(BallShare {
+                pos: [0.5, 1.5],
+                vel: [0.0, 2.0],
+                pos_sigma_m: 0.05,
+                vel_sigma_mps: 0.1,
+                decel_mps2: 0.6,
+                held: false,
+            }),
+            role: RoleTag::AttackerMain,
+            push: PushShare {
+                intercept: Some([2.0, 6.0]),
+                arrival_speed_mps: 2.5,
+                kick: Some(KickShare {
+                    t_us: t,
+                    from: [0.0, 0.0],
+                    vel: [1.0, 4.0],
+                }),
+                ..PushShare::new(5, 1, [0.0, 9.0])
+            },
+            obstacles: (0..tracks)
+                .map(|k| ObstacleShare::new([k as f64 - 2.0, 3.0], [0.4, -0.2], 0.06, 0.25, 0.012))
+                .collect(),
+        },
+    )
+}
+
+#[test]
+fn a_share_with_five_obstacle_tracks_fits_in_300_bytes_and_round_trips() {
+    let env = full_share(5);
+    let bytes = encode(&env);
+    assert!(bytes.len() <= 300, "{} bytes", bytes.len());
+    let back = decode::<dynpush_proto::team::TeamShare>(&bytes, Expect::default()).unwrap();
+    assert_eq!(back, env);
+    let o = back.body.obstacles[4];
+    assert_eq!(o.pos_m(), [2.0, 3.0]);
+    assert_eq!(o.vel_mps(), [0.4, -0.2]);
+    assert!((o.sigma_m() - 0.06).abs() < 1e-12);
+    assert!((o.radius_m() - 0.25).abs() < 1e-12);
+    assert_eq!(o.age_ms, 12);
+}
+
+#[test]
+fn a_share_with_too_many_or_wild_tracks_is_rejected() {
+    use dynpush_proto::team::{ObstacleShare, MAX_SHARED_OBSTACLES};
+    let too_many = encode(&full_share(MAX_SHARED_OBSTACLES + 1));
+    let err = decode::<dynpush_proto::team::TeamShare>(&too_many, Expect::default()).unwrap_err();
+    assert_eq!(err.kind(), "out_of_range", "{err}");
+    // Quantising saturates: a track claimed at 1 km sits at the i16 limit, 32.767 m, off the field.
+    let mut far = full_share(1);
+    far.body.obstacles[0] = ObstacleShare::new([1000.0, 0.0], [0.0, 0.0], 0.1, 0.25, 0.0);
+    assert_eq!(far.body.obstacles[0].pos_mm[0], i16::MAX);
+    let err =
+        decode::<dynpush_proto::team::TeamShare>(&encode(&far), Expect::default()).unwrap_err();
+    assert_eq!(err.kind(), "off_field", "{err}");
+    let mut nan = full_share(1);
+    nan.body.obstacles[0] = ObstacleShare::new([f64::NAN, 0.0], [0.0, 0.0], f64::NAN, 0.25, 0.0);
+    assert_eq!(
+        nan.body.obstacles[0].pos_mm[0], 0,
+        "NaN quantises to 0, never garbage"
+    );
+    assert_eq!(
+        nan.body.obstacles[0].sigma_mm,
+        u16::MAX,
+        "a NaN σ is the vaguest"
+    );
 }

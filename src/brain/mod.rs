@@ -14,7 +14,9 @@ pub use role::Role;
 
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
-use dynpush_proto::team::{BallShare, PushShare, RoleTag, TeamShare};
+use dynpush_proto::team::{
+    BallShare, ObstacleShare, PushShare, RoleTag, TeamShare, MAX_SHARED_OBSTACLES,
+};
 use dynpush_proto::{RobotId, Team};
 use serde::Serialize;
 
@@ -24,13 +26,10 @@ use crate::fusion::{BallEstimate, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
-use crate::team::{TeamWorld, TeamWorldView};
+use crate::team::{OwnPicture, TeamWorld, TeamWorldView, TrackReport, MATE_TRACK_GATE_M};
 
 /// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
 const SIGNAL_US: Micros = 3_000_000;
-/// Teammates closer than this to an obstacle track are that track (vision cannot tell them
-/// from opponents; the shares can): a robot's diameter plus the shares' age and noise.
-const MATE_TRACK_GATE_M: f64 = 0.6;
 
 /// Frames that arrived since the previous tick.
 #[derive(Debug, Clone, Copy, Default)]
@@ -106,6 +105,11 @@ impl Brain {
         &self.role
     }
 
+    /// Self-localisation has a fix: the brain acts and shares.
+    pub fn localised(&self) -> bool {
+        self.fusion.self_pose.is_initialized()
+    }
+
     pub fn config(&self) -> &BrainConfig {
         &self.cfg
     }
@@ -137,9 +141,15 @@ impl Brain {
         now < self.signal_until_us
     }
 
-    /// The team's picture as this robot holds it: its own ball fused with the teammates'.
+    /// The team's picture as this robot holds it: its own ball and obstacle tracks fused with
+    /// the teammates'.
     pub fn team_view(&self, now: Micros) -> TeamWorldView {
-        self.team.view(self.ball(now), now)
+        let own = OwnPicture {
+            ball: self.ball(now),
+            pos: Some(self.fusion.pose(now).pos),
+            tracks: self.own_tracks(now),
+        };
+        self.team.view(&own, now)
     }
 
     /// Where pushes go: the scenario's `push_target`, else the centre of the attacked goal.
@@ -408,18 +418,77 @@ impl Brain {
         out
     }
 
-    /// Obstacle tracks with the teammates taken out (DESIGN §5): vision cannot tell a teammate
-    /// from an opponent, the team shares can.
-    pub fn obstacles(&self, now: Micros) -> Vec<Circle> {
-        let mates: Vec<Vec2> = self.team.mate_positions(now).collect();
+    /// This robot's own obstacle tracks, predicted to `now`.
+    fn own_tracks(&self, now: Micros) -> Vec<TrackReport> {
         self.fusion
             .obstacles
-            .at(now)
+            .live(now)
+            .map(|t| {
+                let p = t.at(now);
+                TrackReport {
+                    source: self.cfg.id,
+                    pos: p.pos,
+                    vel: p.vel,
+                    pos_sigma_m: p.pos_sigma_m,
+                    radius_m: p.radius_m,
+                    t_us: now,
+                    seen_us: t.last_seen_us,
+                }
+            })
+            .collect()
+    }
+
+    /// The team's obstacles (DESIGN §5): this robot's tracks merged with its teammates' shared
+    /// ones, teammates and itself taken out. An opponent hidden from this robot behind another
+    /// is still avoided and kept out of its pass lanes.
+    pub fn obstacles(&self, now: Micros) -> Vec<Circle> {
+        self.team
+            .obstacles(&self.own_tracks(now), Some(self.fusion.pose(now).pos), now)
+            .into_iter()
+            .map(|o| Circle {
+                centre: o.pos,
+                radius_m: o.radius_m,
+            })
+            .collect()
+    }
+
+    /// Our own tracks with the teammates taken out (DESIGN §5), at `now`.
+    fn own_tracks_without_mates(&self, now: Micros) -> Vec<TrackReport> {
+        let mates: Vec<Vec2> = self.team.mate_positions(now).collect();
+        self.own_tracks(now)
             .into_iter()
             .filter(|t| mates.iter().all(|m| m.distance(t.pos) > MATE_TRACK_GATE_M))
+            .collect()
+    }
+
+    /// What this robot alone knows of the obstacles (its tracks predicted to now, teammates
+    /// out): the lab's yardstick for the merge.
+    pub fn own_obstacles(&self, now: Micros) -> Vec<Circle> {
+        self.own_tracks_without_mates(now)
+            .iter()
             .map(|t| Circle {
                 centre: t.pos,
                 radius_m: t.radius_m,
+            })
+            .collect()
+    }
+
+    /// What goes in the share: our own tracks (never the merge, which would count a teammate's
+    /// sighting twice when it comes back), teammates out, sharpest first.
+    fn shared_tracks(&self, now: Micros) -> Vec<ObstacleShare> {
+        let mut tracks = self.own_tracks_without_mates(now);
+        tracks.sort_by(|a, b| a.pos_sigma_m.total_cmp(&b.pos_sigma_m));
+        tracks
+            .iter()
+            .take(MAX_SHARED_OBSTACLES)
+            .map(|t| {
+                ObstacleShare::new(
+                    t.pos.to_array(),
+                    t.vel.to_array(),
+                    t.pos_sigma_m,
+                    t.radius_m,
+                    now.saturating_sub(t.seen_us) as f64 * 1e-6,
+                )
             })
             .collect()
     }
@@ -450,6 +519,7 @@ impl Brain {
                 _ => RoleTag::Other,
             },
             push,
+            obstacles: self.shared_tracks(now),
         }
     }
 

@@ -5,7 +5,9 @@ mod obstacle_tracks;
 mod self_pose;
 
 pub use ball_filter::{BallEstimate, BallFilter, BallFilterParams, BallFilterStats};
-pub use obstacle_tracks::{ObstacleTrack, ObstacleTracker};
+pub use obstacle_tracks::{
+    ObstacleTrack, ObstacleTracker, DRIFT_SIGMA_MPS, EXPIRE_US as OBSTACLE_EXPIRE_US,
+};
 pub use self_pose::SelfPoseFilter;
 
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
@@ -56,7 +58,10 @@ impl Fusion {
             let ray = (z - eye).normalized().unwrap_or(Vec2::new(1.0, 0.0));
             self.ball.update(f.capture_us, z, ray, along, across);
         }
-        self.obstacles.on_frame(f.capture_us, &f.obstacles);
+        let model = &self.vision_model;
+        self.obstacles.on_frame(f.capture_us, &f.obstacles, |z| {
+            model.obstacle_sigma(eye.distance(z))
+        });
     }
 
     pub fn pose(&self, now: Micros) -> Pose2 {

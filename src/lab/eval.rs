@@ -13,6 +13,7 @@ use serde::Serialize;
 use super::outcome::{FailureClass, Outcome};
 use super::trial::{run_trial, trial_seed, TrialResult};
 use super::wilson::wilson95;
+use super::worldmodel_error::{WorldmodelError, WorldmodelSummary};
 use crate::scenario::ScenarioFile;
 use crate::sim::RunOptions;
 
@@ -48,6 +49,8 @@ pub struct EvalReport {
     pub threads: usize,
     /// The first failed trials: `dynpush sim --headless --scenario FILE --seed SEED` replays one.
     pub failed_trials: Vec<FailedTrial>,
+    /// Each robot's own obstacles and ball against the team's merged ones, vs ground truth.
+    pub worldmodel: WorldmodelSummary,
     #[serde(skip)]
     pub results: Vec<TrialResult>,
 }
@@ -111,8 +114,10 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
     let mut failures = FailureClass::zero_counts();
     let mut successes = 0;
     let mut sim_time_s = 0.0;
+    let mut worldmodel = WorldmodelError::default();
     for r in &results {
         sim_time_s += r.sim_time_s;
+        worldmodel.add(&r.worldmodel);
         match r.outcome {
             Outcome::Success => successes += 1,
             Outcome::Failure(c) => *failures.entry(c.name()).or_default() += 1,
@@ -151,6 +156,7 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
         realtime_factor: sim_time_s / wall.max(1e-9),
         threads,
         failed_trials,
+        worldmodel: worldmodel.summary(),
         results,
     }
 }

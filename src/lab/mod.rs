@@ -7,6 +7,7 @@ mod outcome;
 mod plot;
 mod trial;
 mod wilson;
+mod worldmodel_error;
 
 pub use eval::{evaluate, EvalOptions, EvalReport};
 pub use match_tally::{push_roles, MatchTally, TallyReport};
@@ -14,3 +15,4 @@ pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;
 pub use trial::{run_trial, trial_seed, TrialRecord, TrialResult};
 pub use wilson::wilson95;
+pub use worldmodel_error::{ErrorSum, ErrorSummary, WorldmodelError, WorldmodelSummary};

@@ -4,6 +4,7 @@ use serde::Serialize;
 
 use super::outcome::{Outcome, OutcomeTracker};
 use super::push_roles;
+use super::worldmodel_error::WorldmodelError;
 use crate::geom::Vec2;
 use crate::mu::MuGrid;
 use crate::scenario::ScenarioFile;
@@ -30,6 +31,9 @@ pub struct TrialResult {
     pub sim_time_s: f64,
     #[serde(skip)]
     pub record: Option<TrialRecord>,
+    /// The robots' pictures against the truth, sampled every `SAMPLE_EVERY` steps.
+    #[serde(skip)]
+    pub worldmodel: WorldmodelError,
 }
 
 /// The seed of trial `index` of a run seeded `seed`: independent of how trials are spread over
@@ -46,6 +50,8 @@ pub fn trial_seed(seed: u64, index: u64) -> u64 {
 
 /// Samples of paths are kept every this many steps.
 const RECORD_EVERY: u64 = 20;
+/// The worldmodel is judged every this many steps (10 ms: several vision frames apart).
+const SAMPLE_EVERY: u64 = 10;
 
 pub fn run_trial(
     file: &ScenarioFile,
@@ -74,6 +80,7 @@ pub fn run_trial(
         ..TrialRecord::default()
     });
     let steps = (scn.duration_s * 1e6 / DT_US as f64).round() as u64;
+    let mut worldmodel = WorldmodelError::default();
     for k in 0..steps {
         let events = ls.step();
         if let Some(r) = &mut rec {
@@ -84,6 +91,9 @@ pub fn run_trial(
             }
         }
         tracker.observe(events);
+        if k % SAMPLE_EVERY == 0 {
+            worldmodel.sample(&ls.world, &ls.brains);
+        }
         if let Some(r) = &mut rec {
             if k % RECORD_EVERY == 0 {
                 r.ball.push(ls.world.ball.pos);
@@ -121,5 +131,6 @@ pub fn run_trial(
         outcome,
         sim_time_s: ls.now_us() as f64 * 1e-6,
         record: rec,
+        worldmodel,
     }
 }

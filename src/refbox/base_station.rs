@@ -2,12 +2,14 @@
 //! `targetTeam`, the robot a REPAIR sends out) and the worldstate it sends back from the team's
 //! merged worldmodel. `dynpush basestation` is the TCP and zenoh shell around it.
 
-use dynpush_proto::refbox::{Command, Message, RefereeFrame, Worldstate, WsBall, WsRobot};
+use dynpush_proto::refbox::{
+    Command, Message, RefereeFrame, Worldstate, WsBall, WsObstacle, WsRobot,
+};
 use dynpush_proto::team::{RoleTag, TeamShare};
 use dynpush_proto::RobotId;
 
 use crate::clock::Micros;
-use crate::team::{TeamWorld, TeamWorldView};
+use crate::team::{OwnPicture, TeamWorld, TeamWorldView};
 
 #[derive(Debug, Clone, Default)]
 pub struct BaseStation {
@@ -53,7 +55,11 @@ impl BaseStation {
             .fresh_mates(now)
             .map(|(id, s, _)| (id, s))
             .collect();
-        worldstate(team_name, &self.team.view(None, now), &shares)
+        worldstate(
+            team_name,
+            &self.team.view(&OwnPicture::default(), now),
+            &shares,
+        )
     }
 }
 
@@ -96,7 +102,17 @@ pub fn worldstate(
         .map(|b| WsBall {
             position: [b.pos.x, b.pos.y, 0.0],
             velocity: [b.vel.x, b.vel.y, 0.0],
-            confidence: (1.0 / (1.0 + 10.0 * b.pos_sigma_m)).clamp(0.0, 1.0),
+            confidence: confidence(b.pos_sigma_m),
+        })
+        .collect();
+    let obstacles = view
+        .obstacles
+        .iter()
+        .map(|o| WsObstacle {
+            position: o.pos.to_array(),
+            velocity: o.vel.to_array(),
+            radius: o.radius_m,
+            confidence: confidence(o.pos_sigma_m),
         })
         .collect();
     Worldstate {
@@ -105,9 +121,14 @@ pub fn worldstate(
         intention: "dynamic push".into(),
         robots,
         balls,
-        obstacles: Vec::new(),
+        obstacles,
         age_ms: view.mates.iter().map(|m| m.age_ms).fold(0.0, f64::max),
     }
+}
+
+/// The schema's `confidence` in [0, 1] from a position σ: 1 for an exact estimate, ½ at 10 cm.
+fn confidence(pos_sigma_m: f64) -> f64 {
+    (1.0 / (1.0 + 10.0 * pos_sigma_m)).clamp(0.0, 1.0)
 }
 
 #[cfg(test)]
@@ -123,6 +144,7 @@ mod tests {
             ball: None,
             role,
             push: PushShare::new(0, 0, [0.0, 9.0]),
+            obstacles: Vec::new(),
         }
     }
 
@@ -208,9 +230,23 @@ mod tests {
     fn the_worldstate_lists_the_fresh_robots() {
         let mut b = BaseStation::default();
         b.team.hear(2, &share(RoleTag::AttackerMain), 0);
+        let mut seeing = share(RoleTag::Other);
+        seeing.pose = [-3.0, 0.0, 0.0];
+        seeing.obstacles = vec![dynpush_proto::team::ObstacleShare::new(
+            [1.0, 1.0],
+            [0.5, 0.0],
+            0.1,
+            0.25,
+            0.0,
+        )];
+        b.team.hear(3, &seeing, 0);
         let ws = b.worldstate("dynpush", 1_000);
-        assert_eq!(ws.robots.len(), 1);
+        assert_eq!(ws.robots.len(), 2);
         assert_eq!(ws.robots[0].id, 2);
+        // The merged obstacles, predicted to now on their velocity.
+        assert_eq!(ws.obstacles.len(), 1, "{:?}", ws.obstacles);
+        assert!((ws.obstacles[0].position[0] - 1.0005).abs() < 1e-9);
+        assert!((ws.obstacles[0].confidence - 0.5).abs() < 0.01);
         assert!(b.worldstate("dynpush", 10_000_000).robots.is_empty());
     }
 }

@@ -100,7 +100,7 @@ impl VisionSensor {
             if d > p.range_m || hidden(c, Some(k)) {
                 continue;
             }
-            let s = p.obstacle_sigma_m + p.obstacle_sigma_per_m * d;
+            let s = p.obstacle_sigma(d);
             let m = if noise {
                 c + Vec2::new(rng.normal(s), rng.normal(s))
             } else {

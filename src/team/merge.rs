@@ -1,4 +1,5 @@
-//! Inverse-covariance fusion of ball estimates from several robots. Each estimate is first
+//! The team merge: teammates' latest shares, and inverse-covariance fusion of ball estimates
+//! from several robots (obstacles: `obstacle_merge`). Each estimate is first
 //! predicted to the common time with the constant-deceleration model of the ball filter (the
 //! ball slows along its velocity and stops); its position variance grows by the velocity
 //! variance over the gap. Covariances are isotropic here because the shares carry one σ each.
@@ -9,6 +10,7 @@ use dynpush_proto::team::TeamShare;
 use dynpush_proto::RobotId;
 use serde::Serialize;
 
+use super::obstacle_merge::{merge_obstacles, MergedObstacle, TrackReport};
 use crate::clock::Micros;
 use crate::fusion::BallEstimate;
 use crate::geom::Vec2;
@@ -85,6 +87,17 @@ pub struct TeamWorldView {
     /// How many robots' estimates went into `ball`.
     pub ball_sources: usize,
     pub mates: Vec<MateView>,
+    /// Everyone's obstacle tracks merged, teammates and the robot itself taken out.
+    pub obstacles: Vec<MergedObstacle>,
+}
+
+/// What the robot asking knows itself (nothing, for the base station).
+#[derive(Debug, Clone, Default)]
+pub struct OwnPicture {
+    pub ball: Option<BallEstimate>,
+    /// Where the robot is: its own body is no obstacle to it.
+    pub pos: Option<Vec2>,
+    pub tracks: Vec<TrackReport>,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -128,9 +141,37 @@ impl TeamWorld {
         })
     }
 
-    pub fn view(&self, own_ball: Option<BallEstimate>, now: Micros) -> TeamWorldView {
+    /// The teammates' shared tracks beside `own`, merged; teammates and `own_pos` taken out.
+    pub fn obstacles(
+        &self,
+        own: &[TrackReport],
+        own_pos: Option<Vec2>,
+        now: Micros,
+    ) -> Vec<MergedObstacle> {
+        let mut tracks = own.to_vec();
+        for (id, s, _) in self.fresh_mates(now) {
+            tracks.extend(s.obstacles.iter().map(|o| {
+                let [x, y] = o.pos_m();
+                let [vx, vy] = o.vel_mps();
+                TrackReport {
+                    source: id,
+                    pos: Vec2::new(x, y),
+                    vel: Vec2::new(vx, vy),
+                    pos_sigma_m: o.sigma_m(),
+                    radius_m: o.radius_m(),
+                    t_us: s.t_us,
+                    seen_us: s.t_us.saturating_sub(o.age_ms as Micros * 1000),
+                }
+            }));
+        }
+        let robots: Vec<Vec2> = self.mate_positions(now).chain(own_pos).collect();
+        merge_obstacles(&tracks, &robots, now)
+    }
+
+    pub fn view(&self, own: &OwnPicture, now: Micros) -> TeamWorldView {
         let fresh = |t: Micros, limit: Micros| now.saturating_sub(t) <= limit;
-        let mut balls: Vec<BallEstimate> = own_ball
+        let mut balls: Vec<BallEstimate> = own
+            .ball
             .into_iter()
             .filter(|b| fresh(b.t_us, BALL_EXPIRE_US))
             .collect();
@@ -167,6 +208,7 @@ impl TeamWorld {
             ball_sources: balls.len(),
             ball: fuse_balls(&balls, now),
             mates,
+            obstacles: self.obstacles(&own.tracks, own.pos, now),
         }
     }
 }
@@ -216,13 +258,80 @@ mod tests {
             ball: None,
             role: dynpush_proto::team::RoleTag::Other,
             push: dynpush_proto::team::PushShare::new(0, 0, [0.0, 9.0]),
+            obstacles: Vec::new(),
         };
         let mut w = TeamWorld::default();
         w.hear(3, &share, 0);
-        assert_eq!(w.view(None, 1_000_000).mates.len(), 1);
-        assert_eq!(w.view(None, MATE_EXPIRE_US + 1).mates.len(), 0);
-        let own = est(0.0, 0.0, 0.1, 0);
-        assert_eq!(w.view(Some(own), 1_000).ball_sources, 1);
-        assert_eq!(w.view(Some(own), BALL_EXPIRE_US + 1).ball_sources, 0);
+        let nothing = OwnPicture::default();
+        assert_eq!(w.view(&nothing, 1_000_000).mates.len(), 1);
+        assert_eq!(w.view(&nothing, MATE_EXPIRE_US + 1).mates.len(), 0);
+        let own = OwnPicture {
+            ball: Some(est(0.0, 0.0, 0.1, 0)),
+            ..OwnPicture::default()
+        };
+        assert_eq!(w.view(&own, 1_000).ball_sources, 1);
+        assert_eq!(w.view(&own, BALL_EXPIRE_US + 1).ball_sources, 0);
+    }
+
+    #[test]
+    fn a_mates_shared_track_joins_ours_and_the_mate_and_we_are_no_obstacles() {
+        use dynpush_proto::team::ObstacleShare;
+        let mut share = TeamShare {
+            t_us: 100_000,
+            pose: [1.0, 2.0, 0.0],
+            vel: [0.0, 0.0],
+            ball: None,
+            role: dynpush_proto::team::RoleTag::Other,
+            push: dynpush_proto::team::PushShare::new(0, 0, [0.0, 9.0]),
+            obstacles: Vec::new(),
+        };
+        // The mate sees the opponent at (3, 0) sharply (seen 20 ms before its share), and us.
+        share
+            .obstacles
+            .push(ObstacleShare::new([3.0, 0.0], [0.0, 0.0], 0.03, 0.25, 0.02));
+        share
+            .obstacles
+            .push(ObstacleShare::new([0.0, -1.0], [0.0, 0.0], 0.05, 0.25, 0.0));
+        let mut w = TeamWorld::default();
+        w.hear(4, &share, 100_000);
+        let own = OwnPicture {
+            ball: None,
+            pos: Some(Vec2::new(0.0, -1.0)),
+            // We see the opponent vaguely, 0.2 m off, and the mate itself.
+            tracks: vec![
+                TrackReport {
+                    source: 1,
+                    pos: Vec2::new(3.2, 0.0),
+                    vel: Vec2::ZERO,
+                    pos_sigma_m: 0.15,
+                    radius_m: 0.25,
+                    t_us: 100_000,
+                    seen_us: 100_000,
+                },
+                TrackReport {
+                    source: 1,
+                    pos: Vec2::new(1.0, 2.1),
+                    vel: Vec2::ZERO,
+                    pos_sigma_m: 0.05,
+                    radius_m: 0.25,
+                    t_us: 100_000,
+                    seen_us: 100_000,
+                },
+            ],
+        };
+        let v = w.view(&own, 100_000);
+        assert_eq!(v.obstacles.len(), 1, "{:?}", v.obstacles);
+        let o = &v.obstacles[0];
+        assert_eq!(o.sources, 2);
+        assert!(o.pos.x > 3.0 && o.pos.x < 3.02, "{:?}", o.pos);
+        assert_eq!(o.seen_us, 100_000);
+        // The mate's track was last seen 20 ms before its share: it expires 20 ms earlier.
+        assert_eq!(w.view(&own, 100_000 + 480_000).obstacles[0].sources, 2);
+        assert_eq!(w.view(&own, 100_000 + 481_000).obstacles[0].sources, 1);
+        let blind = OwnPicture {
+            tracks: Vec::new(),
+            ..own.clone()
+        };
+        assert_eq!(w.view(&blind, 100_000 + 481_000).obstacles.len(), 0);
     }
 }

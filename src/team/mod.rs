@@ -1,9 +1,13 @@
 //! The team's merged worldmodel (DESIGN §5): each robot's shared ball estimate predicted to
-//! "now" and fused by inverse covariance, teammates' poses, stale data expired. Pure: the
-//! daemon's worldmodel task feeds it shares and its own estimate and asks it for the picture.
+//! "now" and fused by inverse covariance, everyone's obstacle tracks gated and fused the same
+//! way, teammates' poses, stale data expired. Pure: both drivers feed it shares and the robot's
+//! own estimates through the brain and ask it for the picture.
 
 mod merge;
+mod obstacle_merge;
 
 pub use merge::{
-    fuse_balls, predict_ball, MateView, TeamWorld, TeamWorldView, BALL_EXPIRE_US, MATE_EXPIRE_US,
+    fuse_balls, predict_ball, MateView, OwnPicture, TeamWorld, TeamWorldView, BALL_EXPIRE_US,
+    MATE_EXPIRE_US,
 };
+pub use obstacle_merge::{merge_obstacles, MergedObstacle, TrackReport, MATE_TRACK_GATE_M};

@@ -113,6 +113,19 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
                 );
             }
         }
+        let w = &report.worldmodel;
+        println!(
+            "worldmodel vs truth (RMS, recall): obstacles own {:.3} m {:.1} %, merged {:.3} m {:.1} % \
+             (where own knows them: {:.3} vs {:.3} m); ball own {:.3} m, merged {:.3} m",
+            w.own_obstacles.rms_m,
+            100.0 * w.own_obstacles.recall,
+            w.merged_obstacles.rms_m,
+            100.0 * w.merged_obstacles.recall,
+            w.own_paired.rms_m,
+            w.merged_paired.rms_m,
+            w.own_ball.rms_m,
+            w.merged_ball.rms_m
+        );
         println!(
             "{:.1} trials/s, {:.0}× real time on {} threads ({:.1} s wall)",
             report.trials_per_s, report.realtime_factor, report.threads, report.wall_time_s
