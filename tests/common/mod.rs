@@ -24,6 +24,37 @@ const NETNS_ENV: &str = "DYNPUSH_TEST_IN_NETNS";
 /// process, `true` inside, where it brings `lo` up first. As root this is a plain network
 /// namespace; otherwise a user namespace maps us to root in it.
 pub fn in_private_netns(test: &str) -> bool {
+    in_namespaces(test, &[])
+}
+
+/// The bridge's address in the test's namespace, where the sim and the base stations live.
+pub const HOST_ADDR: &str = "10.77.0.254";
+/// The robots' namespaces are this prefix and their names (`dp-A1`).
+pub const NETNS_PREFIX: &str = "dp-";
+
+/// Like `in_private_netns`, in a private mount namespace too, with one network namespace per
+/// name in `hosts` on a bridge (`deploy/netns-team.sh up dp- A1 A2 ...`): the k-th at
+/// 10.77.0.k on its `eth0`, this namespace at `HOST_ADDR`. All of it vanishes with the test.
+pub fn in_private_hosts(test: &str, hosts: &[&str]) -> bool {
+    in_namespaces(test, hosts)
+}
+
+/// `deploy/netns-team.sh` with `args`, asserting it succeeded.
+pub fn netns_team(args: &[&str]) {
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/deploy/netns-team.sh");
+    let out = Command::new("bash")
+        .arg(script)
+        .args(args)
+        .output()
+        .expect("run deploy/netns-team.sh");
+    assert!(
+        out.status.success(),
+        "netns-team.sh {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn in_namespaces(test: &str, hosts: &[&str]) -> bool {
     if std::env::var_os(NETNS_ENV).is_some() {
         let up = Command::new("ip")
             .args(["link", "set", "lo", "up"])
@@ -33,6 +64,17 @@ pub fn in_private_netns(test: &str) -> bool {
             up.success(),
             "ip link set lo up failed inside the namespace"
         );
+        if !hosts.is_empty() {
+            std::fs::create_dir_all("/run/netns").expect("mkdir /run/netns");
+            let mounted = Command::new("mount")
+                .args(["-t", "tmpfs", "none", "/run/netns"])
+                .status()
+                .expect("run mount");
+            assert!(mounted.success(), "mount a tmpfs on /run/netns");
+            let mut args = vec!["up", NETNS_PREFIX];
+            args.extend_from_slice(hosts);
+            netns_team(&args);
+        }
         return true;
     }
     // One networked test at a time: each runs real-time processes that share the two cores.
@@ -43,8 +85,11 @@ pub fn in_private_netns(test: &str) -> bool {
     if !root {
         c.arg("--map-root-user");
     }
-    c.arg("--net")
-        .arg("--")
+    c.arg("--net");
+    if !hosts.is_empty() {
+        c.args(["--mount", "--propagation", "private"]);
+    }
+    c.arg("--")
         .arg(exe)
         .args(["--exact", test, "--nocapture", "--test-threads", "1"])
         .env(NETNS_ENV, "1");

@@ -60,6 +60,15 @@ pub struct MatchArgs {
     /// never hear each other.
     #[arg(long, default_value_t = 0)]
     team_port: u16,
+    /// Run each robot daemon inside the network namespace `/run/netns/{NETNS}{team}{id}`
+    /// (e.g. `dp-A1`, made by `deploy/netns-team.sh up dp- A1 A2`): one host per robot on a
+    /// bridge, the team group on each one's `eth0`, real packets between them.
+    #[arg(long, value_name = "PREFIX")]
+    netns: Option<String>,
+    /// The address the sim, the RefBox emulator's link and the base stations use, and the
+    /// robots connect to: 127.0.0.1, or this namespace's address on the robots' bridge.
+    #[arg(long, default_value = "127.0.0.1")]
+    host_addr: std::net::Ipv4Addr,
     /// No referee: the robots play at once (by default the RefBox emulator referees
     /// automatically and a base station per team relays it).
     #[arg(long)]
@@ -95,17 +104,47 @@ struct Proc {
 }
 
 fn spawn(name: &str, args: &[String], ready: Option<mpsc::Sender<()>>) -> anyhow::Result<Proc> {
+    spawn_in(name, args, ready, None)
+}
+
+/// `spawn`, the child entering the network namespace at `netns` (a `/run/netns/*` file)
+/// before it runs.
+fn spawn_in(
+    name: &str,
+    args: &[String],
+    ready: Option<mpsc::Sender<()>>,
+    netns: Option<&std::path::Path>,
+) -> anyhow::Result<Proc> {
+    use std::os::fd::AsRawFd;
     let exe = std::env::current_exe().context("locating the dynpush binary")?;
     let mut cmd = Command::new(exe);
     cmd.args(args).stdin(Stdio::null()).stdout(Stdio::piped());
-    // SAFETY: prctl is async-signal-safe and touches only the child being started.
+    let ns = netns
+        .map(|p| {
+            std::fs::File::open(p).with_context(|| {
+                format!(
+                    "network namespace {} (deploy/netns-team.sh up)",
+                    p.display()
+                )
+            })
+        })
+        .transpose()?;
+    let ns_fd = ns.as_ref().map(|f| f.as_raw_fd());
+    // SAFETY: prctl and setns are async-signal-safe and touch only the child being started;
+    // the namespace's file stays open in the parent until spawn returns.
     unsafe {
-        cmd.pre_exec(|| {
+        cmd.pre_exec(move || {
             libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM);
+            if let Some(fd) = ns_fd {
+                if libc::setns(fd, libc::CLONE_NEWNET) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+            }
             Ok(())
         });
     }
     let mut child = cmd.spawn().with_context(|| format!("starting {name}"))?;
+    drop(ns);
     eprintln!("dynpush match: {name} pid {}", child.id());
     let out = child.stdout.take().context("child stdout")?;
     let lines = Arc::new(Mutex::new(Vec::new()));
@@ -222,6 +261,10 @@ fn start_referee(p: &Plan, dir: &std::path::Path) -> anyhow::Result<Vec<Proc>> {
             "tcp/127.0.0.1:0".into(),
         ];
         args.extend(p.team_args(t));
+        if p.netns.is_some() {
+            // The robots' group is on the bridge, where this namespace has `host_addr`.
+            args.extend(["--team-iface".into(), p.host_addr.to_string()]);
+        }
         procs.push(spawn(&format!("basestation-{t}"), &args, None)?);
         // The emulator gives sides in connection order (A first): wait for this one's
         // acceptance in its log before starting the next.
@@ -279,6 +322,9 @@ struct Plan {
     /// The team channel's flags for each process of a team (one group port per team and per
     /// match, so two matches on one host do not hear each other).
     team_net: Vec<(dynpush::proto::Team, Vec<String>)>,
+    /// Robots in their own network namespaces (`--netns`): the prefix of their names.
+    netns: Option<String>,
+    host_addr: std::net::Ipv4Addr,
 }
 
 impl Plan {
@@ -341,13 +387,15 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
         scenario: a.scenario.display().to_string(),
         seed,
         duration_s,
-        endpoint: format!("tcp/127.0.0.1:{port}"),
+        endpoint: format!("tcp/{}:{port}", a.host_addr),
         rt_args: a
             .rt_priority
             .map(|p| vec!["--rt-priority".to_string(), p.to_string()])
             .unwrap_or_default(),
         loss: faults.loss,
         delay_ms: faults.delay_us as f64 / 1000.0,
+        netns: a.netns.clone(),
+        host_addr: a.host_addr,
         team_net: [dynpush::proto::Team::A, dynpush::proto::Team::B]
             .into_iter()
             .map(|t| -> anyhow::Result<_> {
@@ -417,10 +465,20 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
         "--connect".into(),
         p.endpoint.clone(),
         "--listen".into(),
-        "tcp/127.0.0.1:0".into(),
+        // In its own namespace a robot is reached at its own address: zenoh's gossip names
+        // every address of an unspecified listener.
+        if p.netns.is_some() {
+            "tcp/0.0.0.0:0"
+        } else {
+            "tcp/127.0.0.1:0"
+        }
+        .into(),
     ];
     args.extend(p.rt_args.iter().cloned());
     args.extend(p.team_args(r.team));
+    if p.netns.is_some() {
+        args.extend(["--team-iface".into(), "eth0".into()]);
+    }
     if !a.no_referee {
         args.push("--wait-for-start".into());
     }
@@ -455,7 +513,12 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
         }
     }
     for r in &p.scn.robots {
-        match spawn(&format!("{}{}", r.team, r.id), &robot_args(a, p, r), None) {
+        let name = format!("{}{}", r.team, r.id);
+        let ns = p
+            .netns
+            .as_ref()
+            .map(|prefix| std::path::PathBuf::from(format!("/run/netns/{prefix}{name}")));
+        match spawn_in(&name, &robot_args(a, p, r), None, ns.as_deref()) {
             Ok(proc) => m.robots.push(proc),
             Err(e) => {
                 m.failure = Some(e);
@@ -554,6 +617,7 @@ fn summarize(
         "loss": p.loss,
         "delay_ms": p.delay_ms,
         "team_bus": format!("{:?}", a.team_bus).to_lowercase(),
+        "netns": p.netns,
         "rt_priority": a.rt_priority,
         "zenoh": p.endpoint,
         "goals": sim_summary["goals"],

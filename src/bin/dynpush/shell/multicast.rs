@@ -34,12 +34,56 @@ pub struct TeamNetArgs {
     /// The group's UDP port (default: 7450 for team A, 7451 for B).
     #[arg(long)]
     pub team_port: Option<u16>,
-    /// The interface (its IPv4 address) to join the group on and send from.
-    #[arg(long, default_value = "127.0.0.1")]
+    /// The interface to join the group on and send from: its IPv4 address, or its name
+    /// (`eth0`, `wlan0`: its first IPv4 address, looked up when the robot starts).
+    #[arg(long, default_value = "127.0.0.1", value_parser = iface_addr)]
     pub team_iface: Ipv4Addr,
     /// A teammate silent for this many share periods has left.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(2..=1000))]
     pub silent_periods: u32,
+}
+
+/// `--team-iface`: an IPv4 address as given, or an interface's first IPv4 address by name.
+pub fn iface_addr(s: &str) -> Result<Ipv4Addr, String> {
+    if let Ok(a) = s.parse::<Ipv4Addr>() {
+        return Ok(a);
+    }
+    interface_ipv4(s)?.ok_or_else(|| format!("no interface `{s}` with an IPv4 address here"))
+}
+
+/// The first IPv4 address of the interface named `name`, from getifaddrs(3).
+fn interface_ipv4(name: &str) -> Result<Option<Ipv4Addr>, String> {
+    let mut list: *mut libc::ifaddrs = std::ptr::null_mut();
+    // SAFETY: getifaddrs fills `list` with a linked list we free below with freeifaddrs.
+    if unsafe { libc::getifaddrs(&mut list) } != 0 {
+        return Err(format!(
+            "cannot list interfaces: {}",
+            std::io::Error::last_os_error()
+        ));
+    }
+    let mut found = None;
+    let mut cur = list;
+    while !cur.is_null() {
+        // SAFETY: `cur` is a node of the list getifaddrs returned, valid until freeifaddrs.
+        let ifa = unsafe { &*cur };
+        cur = ifa.ifa_next;
+        if ifa.ifa_addr.is_null() || ifa.ifa_name.is_null() {
+            continue;
+        }
+        // SAFETY: a non-null ifa_name is a NUL-terminated C string owned by the list.
+        let n = unsafe { std::ffi::CStr::from_ptr(ifa.ifa_name) };
+        // SAFETY: ifa_addr is non-null and at least a sockaddr.
+        let family = unsafe { (*ifa.ifa_addr).sa_family } as i32;
+        if n.to_bytes() == name.as_bytes() && family == libc::AF_INET {
+            // SAFETY: an AF_INET address is a sockaddr_in.
+            let sin = unsafe { &*(ifa.ifa_addr as *const libc::sockaddr_in) };
+            found = Some(Ipv4Addr::from(u32::from_be(sin.sin_addr.s_addr)));
+            break;
+        }
+    }
+    // SAFETY: `list` came from getifaddrs and is freed once.
+    unsafe { libc::freeifaddrs(list) };
+    Ok(found)
 }
 
 impl TeamNetArgs {
@@ -106,5 +150,18 @@ impl TeamGroup {
             .with_context(what)?;
         s.set_nonblocking(true).with_context(what)?;
         UdpSocket::from_std(s.into()).with_context(what)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_team_interface_is_an_address_or_a_name() {
+        assert_eq!(iface_addr("10.1.2.3"), Ok(Ipv4Addr::new(10, 1, 2, 3)));
+        assert_eq!(iface_addr("lo"), Ok(Ipv4Addr::LOCALHOST));
+        let err = iface_addr("no-such-if0").unwrap_err();
+        assert!(err.contains("no-such-if0"), "{err}");
     }
 }
