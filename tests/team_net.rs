@@ -80,6 +80,17 @@ fn real_packet_drop_is_measured_within_five_points_and_every_push_is_decided() {
             "{v}"
         );
         assert!(attempts >= 1, "drop {pct} %: no pass was made: {v}");
+        // Each verdict has its times, in order: play began, the pass, the verdict.
+        let start = v["play_started_s"].as_f64().expect("play started");
+        let decisions = v["decisions"].as_array().unwrap();
+        assert_eq!(decisions.len() as u64, attempts, "{v}");
+        for d in decisions {
+            let kick = d["kick_s"].as_f64().unwrap();
+            assert!(
+                start <= kick && kick <= d["verdict_s"].as_f64().unwrap(),
+                "{d}"
+            );
+        }
     }
 }
 
@@ -106,6 +117,10 @@ fn start_robot_in(port: u16, id: u8) -> Kid {
         .expect("start robot (nsenter from util-linux)");
     // nsenter execs the daemon in place (no --fork): the pid is the robot's own.
     Kid { child }
+}
+
+fn ms(since: Instant) -> u128 {
+    since.elapsed().as_millis()
 }
 
 fn present_ids(v: &Value) -> Vec<u64> {
@@ -143,6 +158,7 @@ fn a_partitioned_frozen_killed_and_restarted_robot_rejoins_with_no_manual_step()
     netns_team(&["cut", NETNS_PREFIX, "A2"]);
     let cut = Instant::now();
     lost(1, 2);
+    println!("partition: A1 gave A2 up {} ms after the cut", ms(cut));
     lost(2, 1);
     let held = Duration::from_secs(3).saturating_sub(cut.elapsed());
     // The partition's length is the scenario, not a wait for an event.
@@ -152,8 +168,8 @@ fn a_partitioned_frozen_killed_and_restarted_robot_rejoins_with_no_manual_step()
     let back = hears(1, 2);
     hears(2, 1);
     println!(
-        "partition: healed, A1 heard A2 again within {:.0} ms",
-        healed.elapsed().as_secs_f64() * 1e3
+        "partition: A1 heard A2 again {} ms after the heal",
+        ms(healed)
     );
     assert!(
         back["bus"]["channel"]["leaves"].as_u64() >= Some(1),
@@ -162,25 +178,31 @@ fn a_partitioned_frozen_killed_and_restarted_robot_rejoins_with_no_manual_step()
 
     // Frozen: A2 stops sending mid-share; it is given up, and heard again when it thaws.
     send_signal(a2.pid(), "-STOP");
+    let frozen = Instant::now();
     lost(1, 2);
+    println!("freeze: A1 gave A2 up {} ms after SIGSTOP", ms(frozen));
     send_signal(a2.pid(), "-CONT");
     let thawed = Instant::now();
     hears(1, 2);
-    println!(
-        "freeze: A1 heard A2 again {:.0} ms after SIGCONT",
-        thawed.elapsed().as_secs_f64() * 1e3
-    );
+    println!("freeze: A1 heard A2 again {} ms after SIGCONT", ms(thawed));
 
     // Killed, then restarted in its namespace: a new life with its sequence from 0, taken at
     // once (not refused as a replay of the old one), and A2 hears A1.
     send_signal(a2.pid(), "-KILL");
+    let killed = Instant::now();
     let _ = a2.child.wait();
     lost(1, 2);
+    println!("kill: A1 gave A2 up {} ms after SIGKILL", ms(killed));
     let joins_before = probe.status(&status(1)).unwrap()["bus"]["channel"]["joins"]
         .as_u64()
         .unwrap();
+    let restarted = Instant::now();
     let _a2 = start_robot_in(port, 2);
     let back = hears(1, 2);
+    println!(
+        "restart: A1 heard the new A2 {} ms after it was started (its start-up included)",
+        ms(restarted)
+    );
     hears(2, 1);
     assert!(
         back["bus"]["channel"]["joins"].as_u64() > Some(joins_before),

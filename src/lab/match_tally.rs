@@ -41,6 +41,20 @@ pub struct MatchTally {
     pub goals_a: u32,
     pub goals_b: u32,
     pub outcomes: Vec<Outcome>,
+    /// Per attempt: when the pass was kicked and when its verdict came (sim seconds).
+    pub decisions: Vec<Decision>,
+    open_kick_s: Option<f64>,
+    last_t_s: f64,
+    /// When the first robot moved: under the referee, play's START.
+    pub play_started_s: Option<f64>,
+}
+
+/// One push attempt's timing, sim seconds.
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Decision {
+    /// The pass (`None`: a scenario that rolls the ball itself).
+    pub kick_s: Option<f64>,
+    pub verdict_s: f64,
 }
 
 #[derive(Debug, Clone, Serialize, PartialEq)]
@@ -51,6 +65,8 @@ pub struct TallyReport {
     pub push_attempts: u32,
     pub push_successes: u32,
     pub outcomes: Vec<String>,
+    pub decisions: Vec<Decision>,
+    pub play_started_s: Option<f64>,
 }
 
 impl MatchTally {
@@ -71,11 +87,21 @@ impl MatchTally {
             goals_a: 0,
             goals_b: 0,
             outcomes: Vec::new(),
+            decisions: Vec::new(),
+            open_kick_s: None,
+            last_t_s: 0.0,
+            play_started_s: None,
         }
+    }
+
+    /// A robot was commanded to move at `t_s`: the first time is when play started.
+    pub fn robot_moved(&mut self, t_s: f64) {
+        self.play_started_s.get_or_insert(t_s);
     }
 
     pub fn observe(&mut self, events: &[Event]) {
         for e in events {
+            self.last_t_s = e.t;
             if e.kind == EventKind::Goal {
                 match e.team {
                     Some(dynpush_proto::Team::B) => self.goals_b += 1,
@@ -88,6 +114,7 @@ impl MatchTally {
             if passer_kick && self.current.is_none() {
                 if let Some(p) = &self.pusher {
                     self.attempts += 1;
+                    self.open_kick_s = Some(e.t);
                     self.current = Some(OutcomeTracker::new(
                         p.clone(),
                         self.passer.clone(),
@@ -109,6 +136,10 @@ impl MatchTally {
             self.successes += 1;
         }
         self.outcomes.push(o);
+        self.decisions.push(Decision {
+            kick_s: self.open_kick_s.take(),
+            verdict_s: self.last_t_s,
+        });
         self.current = None;
     }
 
@@ -117,8 +148,9 @@ impl MatchTally {
         self.attempts > 0 && self.current.is_none()
     }
 
-    /// Closes an open attempt at the end of the match.
-    pub fn finish(&mut self, ball_moving: bool) {
+    /// Closes an open attempt at the end of the match, at `now_s`.
+    pub fn finish(&mut self, ball_moving: bool, now_s: f64) {
+        self.last_t_s = now_s;
         if let Some(t) = self.current.take() {
             let o = t.finish(ball_moving);
             self.current = Some(t);
@@ -141,6 +173,8 @@ impl MatchTally {
                     Outcome::Failure(c) => c.name().to_string(),
                 })
                 .collect(),
+            decisions: self.decisions.clone(),
+            play_started_s: self.play_started_s,
         }
     }
 }

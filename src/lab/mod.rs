@@ -10,7 +10,7 @@ mod wilson;
 mod worldmodel_error;
 
 pub use eval::{evaluate, EvalOptions, EvalReport};
-pub use match_tally::{push_roles, MatchTally, TallyReport};
+pub use match_tally::{push_roles, Decision, MatchTally, TallyReport};
 pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;
 pub use trial::{run_trial, trial_seed, TrialRecord, TrialResult};

@@ -624,6 +624,8 @@ fn summarize(
         "push_attempts": sim_summary["push_attempts"],
         "push_successes": sim_summary["push_successes"],
         "outcomes": sim_summary["outcomes"],
+        "decisions": sim_summary["decisions"],
+        "play_started_s": sim_summary["play_started_s"],
         "sim_time_s": sim_summary["sim_time_s"],
         "wall_time_s": started.elapsed().as_secs_f64(),
         "interrupted": interrupted,

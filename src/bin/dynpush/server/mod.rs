@@ -230,6 +230,8 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         "push_attempts": tally.push_attempts,
         "push_successes": tally.push_successes,
         "outcomes": tally.outcomes,
+        "decisions": tally.decisions,
+        "play_started_s": tally.play_started_s,
         "world_loop": loop_stats,
         "rejected": ib.rejects.total(),
         "halts": ib.watchdogs.iter().map(|w| w.halts).collect::<Vec<_>>(),
@@ -269,7 +271,11 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
         let t = world.now_us();
         if let Ok(mut ib) = w.inbox.lock() {
             for (i, wd) in ib.watchdogs.iter_mut().enumerate() {
-                world.set_command(i, wd.command(now_wall));
+                let cmd = wd.command(now_wall);
+                if cmd.vx_mps != 0.0 || cmd.vy_mps != 0.0 || cmd.omega_radps != 0.0 {
+                    tally.robot_moved(t as f64 * 1e-6);
+                }
+                world.set_command(i, cmd);
             }
         }
         let events = world.step();
@@ -344,6 +350,6 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
         }
     }
     let moving = world.ball.vel.norm() > 0.05 && world.ball.in_play;
-    tally.finish(moving);
+    tally.finish(moving, world.now_us() as f64 * 1e-6);
     (tally.report(), pacer.stats(), world.now_us() as f64 * 1e-6)
 }
