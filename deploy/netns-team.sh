@@ -21,6 +21,10 @@
 #   cut PREFIX NAME        NAME neither sends nor receives any team-group datagram (a partition)
 #   heal PREFIX NAME       NAME's fault rules removed
 #   down PREFIX NAME...    namespaces and bridge deleted
+#   drop-container CONTAINER PCT   the same drop inside a docker container's network namespace,
+#                          entered from the host with nsenter (the compose match: e.g.
+#                          `deploy/netns-team.sh drop-container dynpush-robot-a2-1 30`);
+#                          cut-container and heal-container likewise
 #
 # The team groups are 224.16.32.0/24 (the MSL team table's); only they are touched, so the
 # zenoh links to the sim and the RefBox keep working through a fault, as on a real field where
@@ -32,14 +36,38 @@ SUBNET=10.77.0
 TABLE=dynpush_fault
 
 usage() {
-    sed -n '2,30p' "$0" >&2
+    sed -n '2,34p' "$0" >&2
     exit 2
 }
 
 ns_nft() {
     local ns=$1
     shift
-    ip netns exec "$ns" nft "$@"
+    case "$ns" in
+    pid:*) nsenter --target "${ns#pid:}" --net -- nft "$@" ;;
+    *) ip netns exec "$ns" nft "$@" ;;
+    esac
+}
+
+container_ns() {
+    local pid
+    pid=$(docker inspect --format '{{.State.Pid}}' "$1")
+    [ "$pid" -gt 0 ] || { echo "container $1 is not running" >&2; exit 1; }
+    echo "pid:$pid"
+}
+
+drop_in() {
+    local ns=$1 pct=$2
+    fresh_table "$ns"
+    if [ "$pct" -gt 0 ]; then
+        ns_nft "$ns" add rule inet "$TABLE" in ip daddr "$GROUPS_NET" numgen random mod 100 "<" "$pct" counter drop
+    fi
+}
+
+cut_in() {
+    fresh_table "$1"
+    ns_nft "$1" add rule inet "$TABLE" in ip daddr "$GROUPS_NET" counter drop
+    ns_nft "$1" add rule inet "$TABLE" out ip daddr "$GROUPS_NET" counter drop
 }
 
 fresh_table() {
@@ -79,22 +107,22 @@ up)
     done
     ;;
 drop)
-    ns="${1:?prefix}${2:?name}"
-    pct=${3:?percent}
-    fresh_table "$ns"
-    if [ "$pct" -gt 0 ]; then
-        ns_nft "$ns" add rule inet "$TABLE" in ip daddr "$GROUPS_NET" numgen random mod 100 "<" "$pct" counter drop
-    fi
+    drop_in "${1:?prefix}${2:?name}" "${3:?percent}"
     ;;
 cut)
-    ns="${1:?prefix}${2:?name}"
-    fresh_table "$ns"
-    ns_nft "$ns" add rule inet "$TABLE" in ip daddr "$GROUPS_NET" counter drop
-    ns_nft "$ns" add rule inet "$TABLE" out ip daddr "$GROUPS_NET" counter drop
+    cut_in "${1:?prefix}${2:?name}"
     ;;
 heal)
-    ns="${1:?prefix}${2:?name}"
-    ns_nft "$ns" delete table inet "$TABLE" 2>/dev/null || true
+    ns_nft "${1:?prefix}${2:?name}" delete table inet "$TABLE" 2>/dev/null || true
+    ;;
+drop-container)
+    drop_in "$(container_ns "${1:?container}")" "${2:?percent}"
+    ;;
+cut-container)
+    cut_in "$(container_ns "${1:?container}")"
+    ;;
+heal-container)
+    ns_nft "$(container_ns "${1:?container}")" delete table inet "$TABLE" 2>/dev/null || true
     ;;
 down)
     prefix=${1:?prefix}

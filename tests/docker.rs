@@ -1,8 +1,11 @@
 //! The docker-compose deployment (`deploy/docker/`): a refereed match with every process in its
-//! own container on a private, internal bridge network, from an image built FROM scratch here.
+//! own container on a private bridge network (the team on its multicast group, masquerading off),
+//! from an image built FROM scratch here.
 //!
 //! Needs a Docker engine and docker-compose. Without them the test says so and passes, unless
 //! `DYNPUSH_REQUIRE_DOCKER=1` (set by `.ci/run` whenever `docker info` answers) makes it fail.
+
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -86,6 +89,20 @@ fn a_refereed_match_in_containers_scores() {
         .unwrap();
     // The match ends by itself 2.5 s after the push is decided (18 s at most); the bound is for
     // a broken deployment, which then fails here instead of hanging.
+    // While it plays: a 30 % drop of robot A2's team datagrams in its container, from the
+    // host (nft via nsenter, as README says), and zenoh-cli on the live bus from the host.
+    let a2 = wait_for_container(&project, "robot-a2");
+    let drop = Command::new("bash")
+        .arg(root.join("deploy/netns-team.sh"))
+        .args(["drop-container", &a2, "30"])
+        .output()
+        .unwrap();
+    assert!(
+        drop.status.success(),
+        "drop-container: {}",
+        String::from_utf8_lossy(&drop.stderr)
+    );
+    let shares = common::zenoh_cli().map(|cli| read_shares(&cli));
     let deadline = Instant::now() + Duration::from_secs(120);
     let status = loop {
         if let Some(s) = up.try_wait().unwrap() {
@@ -132,4 +149,85 @@ fn a_refereed_match_in_containers_scores() {
     // Team A's base station was known by its container address and welcomed.
     let bs_log = logs("basestation-a");
     assert!(bs_log.contains("START"), "{bs_log}");
+    // The team's shares crossed the containers on the multicast group: each robot heard the
+    // other, and A2 measured the drop it was given.
+    for (robot, loss) in [("robot-a1", 0.0..0.05), ("robot-a2", 0.12..0.5)] {
+        let log = logs(robot);
+        let last: serde_json::Value = log
+            .lines()
+            .rev()
+            .find_map(|l| serde_json::from_str(l).ok())
+            .unwrap_or_else(|| panic!("no final status from {robot}:\n{log}"));
+        let bus = &last["bus"];
+        assert!(bus["received"].as_u64() > Some(20), "{robot}: {bus}");
+        let rate = bus["loss_rate"].as_f64().unwrap();
+        println!(
+            "{robot}: received {} shares on the multicast group, measured loss {:.1} %",
+            bus["received"],
+            100.0 * rate
+        );
+        assert!(loss.contains(&rate), "{robot} measured loss {rate}: {bus}");
+    }
+    if let Some(shares) = shares {
+        for id in [1, 2] {
+            let line = shares
+                .lines()
+                .find(|l| l.starts_with(&format!("dynpush/team/A/{id}/share ")))
+                .unwrap_or_else(|| panic!("zenoh-cli saw no share of A{id}: {shares}"));
+            let v: serde_json::Value = serde_json::from_str(line.split_once(' ').unwrap().1)
+                .unwrap_or_else(|e| panic!("not JSON ({e}): {line}"));
+            assert!(v["share"]["pose"].is_array(), "{v}");
+        }
+    }
+}
+
+/// The id of `service`'s container once it runs.
+fn wait_for_container(project: &Project, service: &str) -> String {
+    let until = Instant::now() + Duration::from_secs(60);
+    while Instant::now() < until {
+        let out = project
+            .compose()
+            .args(["ps", "-q", service])
+            .output()
+            .unwrap();
+        let id = String::from_utf8_lossy(&out.stdout).trim().to_string();
+        if !id.is_empty() {
+            let running = Command::new("docker")
+                .args(["inspect", "--format", "{{.State.Running}}", &id])
+                .output()
+                .unwrap();
+            if String::from_utf8_lossy(&running.stdout).trim() == "true" {
+                return id;
+            }
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    panic!("{service} did not start within 60 s");
+}
+
+/// Every robot's latest share as JSON, read by zenoh-cli from the host through the sim's
+/// endpoint on the compose network (polled until both robots answer, at most 30 s).
+fn read_shares(cli: &Path) -> String {
+    let until = Instant::now() + Duration::from_secs(30);
+    let mut got = String::new();
+    while Instant::now() < until {
+        got = common::zenoh_cli_run(
+            cli,
+            "tcp/10.77.0.2:7447",
+            &[
+                "get",
+                "-s",
+                "dynpush/team/A/*/share",
+                "--decoder",
+                "json",
+                "--line",
+                "{key} {value}",
+            ],
+        );
+        if got.contains("dynpush/team/A/1/share ") && got.contains("dynpush/team/A/2/share ") {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    got
 }

@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 mod bus;
 
 use bus::{send_signal, start_sim, Kid, Probe};
-use common::{bin, free_port, in_private_netns, pid_alive, scenario};
+use common::{bin, free_port, in_private_netns, pid_alive, scenario, zenoh_cli, zenoh_cli_run};
 use dynpush::clock::Clock;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{encode, Envelope, Team, PROTOCOL_VERSION};
@@ -610,50 +610,6 @@ fn at_30_percent_loss_the_play_is_decided_and_the_loss_is_seen() {
     }
 }
 
-/// zenoh-cli (PyPI), the stock tool a team would use: `ZENOH_CLI` names its `zenoh` script, else
-/// `zenoh` on PATH. CI installs it into a venv and sets `DYNPUSH_REQUIRE_ZENOH_CLI=1`, so there
-/// a missing tool fails the test instead of skipping it.
-fn zenoh_cli() -> Option<std::path::PathBuf> {
-    let candidate = std::env::var_os("ZENOH_CLI")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| "zenoh".into());
-    let works = Command::new(&candidate)
-        .arg("--help")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if works {
-        return Some(candidate);
-    }
-    assert!(
-        std::env::var_os("DYNPUSH_REQUIRE_ZENOH_CLI").is_none(),
-        "zenoh-cli is required here but {} does not run",
-        candidate.display()
-    );
-    None
-}
-
-fn zenoh_cli_run(cli: &std::path::Path, port: u16, args: &[&str]) -> String {
-    let out = Command::new(cli)
-        .args([
-            "--mode",
-            "client",
-            "--connect",
-            &format!("tcp/127.0.0.1:{port}"),
-        ])
-        .args(["--cfg", "scouting/multicast/enabled:false"])
-        .args(args)
-        .output()
-        .expect("run zenoh-cli");
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
 #[test]
 fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     if !in_private_netns("zenoh_cli_lists_the_live_robots_and_reads_their_status") {
@@ -664,6 +620,7 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
         return;
     };
     let port = free_port();
+    let endpoint = format!("tcp/127.0.0.1:{port}");
     let mut m = bin()
         .args([
             "match",
@@ -698,7 +655,7 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     while Instant::now() < until {
         listed = zenoh_cli_run(
             &cli,
-            port,
+            &endpoint,
             &["liveliness", "get", "-k", "dynpush/**", "-t", "1"],
         );
         if listed.contains("dynpush/team/A/1/alive") && listed.contains("dynpush/team/A/2/alive") {
@@ -709,7 +666,7 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     assert!(listed.contains("dynpush/team/A/2/alive"), "{listed}");
     let got = zenoh_cli_run(
         &cli,
-        port,
+        &endpoint,
         &[
             "get",
             "-s",
@@ -728,7 +685,7 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     // bincode datagrams on the team's multicast group).
     let got = zenoh_cli_run(
         &cli,
-        port,
+        &endpoint,
         &[
             "get",
             "-s",

@@ -133,3 +133,43 @@ pub fn free_port() -> u16 {
         .unwrap()
         .port()
 }
+
+/// zenoh-cli (PyPI), the stock tool a team would use: `ZENOH_CLI` names its `zenoh` script, else
+/// `zenoh` on PATH. CI installs it into a venv and sets `DYNPUSH_REQUIRE_ZENOH_CLI=1`, so there
+/// a missing tool fails the test instead of skipping it.
+pub fn zenoh_cli() -> Option<std::path::PathBuf> {
+    let candidate = std::env::var_os("ZENOH_CLI")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| "zenoh".into());
+    let works = Command::new(&candidate)
+        .arg("--help")
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if works {
+        return Some(candidate);
+    }
+    assert!(
+        std::env::var_os("DYNPUSH_REQUIRE_ZENOH_CLI").is_none(),
+        "zenoh-cli is required here but {} does not run",
+        candidate.display()
+    );
+    None
+}
+
+/// zenoh-cli as a client of `endpoint` (`tcp/127.0.0.1:7447`), never scouting; its stdout.
+pub fn zenoh_cli_run(cli: &std::path::Path, endpoint: &str, args: &[&str]) -> String {
+    let out = Command::new(cli)
+        .args(["--mode", "client", "--connect", endpoint])
+        .args(["--cfg", "scouting/multicast/enabled:false"])
+        .args(args)
+        .output()
+        .expect("run zenoh-cli");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
