@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates README's results table: every report experiment with every planner, 500 trials
 # each (override with TRIALS=N), dynpush also at 10 % and 30 % team-message loss. Prints
-# Markdown. Takes about 10 minutes on 2 cores.
+# Markdown, then the merged worldmodel's errors. Takes about 20 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS=${TRIALS:-500}
@@ -22,6 +22,23 @@ push-no-obstacles|no obstacles (Fig. 4.1)|100 % (20)
 push-two-obstacles|two obstacles either side of the pass line (Fig. 4.2)|90 % (20); old 60 %
 push-pusher-path|obstacles in the pusher's path (Fig. 4.3–4.4)|80 % (30)
 push-slow-balls|slow balls, no obstacles (§3.3)|old 20 % → new 100 % (10)
+push-five-obstacles|five opponents (two by the pass line, a keeper, one by the pusher, one marking the passer)|—
 ROWS
+echo
+# The merged worldmodel against each robot's own picture, judged against the world's truth.
+echo "| drill, team-message loss | obstacles: own RMS, recall | merged RMS, recall | where own knows them: own vs merged RMS | ball: own RMS | merged RMS |"
+echo "|---|---|---|---|---|---|"
+for scn in push-two-obstacles push-five-obstacles; do
+  for loss in 0 0.3; do
+    "$bin" eval --json --trials "$TRIALS" --scenario "deploy/scenarios/$scn.toml" --loss "$loss" |
+      python3 -c '
+import json, sys
+r = json.load(sys.stdin); w = r["worldmodel"]; cm = lambda k: 100 * w[k]["rms_m"]
+print("| %s, %.0f %% | %.1f cm, %.1f %% | %.1f cm, %.1f %% | %.1f vs %.1f cm | %.1f cm | %.1f cm |" % (
+    r["scenario"], 100 * r["loss"], cm("own_obstacles"), 100 * w["own_obstacles"]["recall"],
+    cm("merged_obstacles"), 100 * w["merged_obstacles"]["recall"], cm("own_paired"), cm("merged_paired"),
+    cm("own_ball"), cm("merged_ball")))'
+  done
+done
 echo
 "$bin" eval --trials "$TRIALS" --scenario deploy/scenarios/push-no-obstacles.toml | tail -n 1

@@ -202,8 +202,11 @@ struct Pair {
 }
 
 fn start_pair() -> Pair {
+    start_pair_in("push-no-obstacles.toml")
+}
+
+fn start_pair_in(scn: &str) -> Pair {
     let port = free_port();
-    let scn = "push-no-obstacles.toml";
     let sim = start_sim(port, scn);
     let passer = start_robot(port, scn, 1);
     let pusher = start_robot(port, scn, 2);
@@ -738,7 +741,7 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
         passer: _a1,
         pusher: _a2,
         probe,
-    } = start_pair();
+    } = start_pair_in("push-two-obstacles.toml");
     let dir = std::env::temp_dir().join(format!("dynpush-referee-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let log = dir.join("refbox.jsonl");
@@ -758,7 +761,8 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
             .spawn()
             .unwrap(),
     };
-    // The base station's worldstates reach the RefBox with both robots in them.
+    // The base station's worldstates reach the RefBox with both robots in them, and the
+    // team's merged obstacles (the scenario has two).
     let until = Instant::now() + Duration::from_secs(20);
     let mut ws = Value::Null;
     while Instant::now() < until {
@@ -768,7 +772,10 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
             .filter_map(|l| serde_json::from_str::<Value>(l).ok())
             .filter(|l| l["dir"] == "in")
             .map(|l| l["worldstate"].clone())
-            .find(|w| w["robots"].as_array().is_some_and(|r| r.len() == 2))
+            .find(|w| {
+                w["robots"].as_array().is_some_and(|r| r.len() == 2)
+                    && w["obstacles"].as_array().is_some_and(|o| o.len() == 2)
+            })
         {
             ws = v;
             break;
@@ -777,7 +784,7 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
     }
     assert!(
         ws.is_object(),
-        "no worldstate with both robots reached the refbox"
+        "no worldstate with both robots and both obstacles reached the refbox"
     );
     if let Some(py) = python_with_jsonschema() {
         let ws_file = dir.join("worldstate.json");
