@@ -99,6 +99,14 @@ for pct in levels:
           f"{100*a['measured_loss']:.1f} % | {a['ttd_mean']:.2f} / {a['ttd_p90']:.2f} s | "
           f"{b['scored']}/{b['n']} ({100*b['scored']/max(b['n'],1):.0f} %) | {100*b['measured_loss']:.1f} % | "
           f"{b['ttd_mean']:.2f} / {b['ttd_p90']:.2f} s |")
+allruns = [r for pct in levels for m in ("real", "injected") for r in runs(m, pct)]
+p99 = [x["motion"]["late_p99_us"] for r in allruns for x in r.get("robots", []) if x.get("motion")]
+bare = [r["bare_loop"]["late_p99_us"] for r in allruns if r.get("bare_loop")]
+ratio = [x["motion"]["late_p99_us"] / r["bare_loop"]["late_p99_us"] for r in allruns
+         for x in r.get("robots", []) if x.get("motion") and r.get("bare_loop", {}).get("late_p99_us")]
+if p99 and bare:
+    print(f"motion loops: late p99 {min(p99):.0f}–{max(p99):.0f} µs; bare 1 kHz loop in the same runs "
+          f"{min(bare):.0f}–{max(bare):.0f} µs; ratio ≤ {max(ratio):.2f}")
 reactions = {}
 for p in sorted(glob.glob(os.path.join(d, "reaction-*.txt"))):
     for line in open(p):
