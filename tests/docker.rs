@@ -170,12 +170,8 @@ fn a_refereed_match_in_containers_scores() {
     }
     if let Some(shares) = shares {
         for id in [1, 2] {
-            let line = shares
-                .lines()
-                .find(|l| l.starts_with(&format!("dynpush/team/A/{id}/share ")))
+            let v = common::share_of(&shares, id)
                 .unwrap_or_else(|| panic!("zenoh-cli saw no share of A{id}: {shares}"));
-            let v: serde_json::Value = serde_json::from_str(line.split_once(' ').unwrap().1)
-                .unwrap_or_else(|e| panic!("not JSON ({e}): {line}"));
             assert!(v["share"]["pose"].is_array(), "{v}");
         }
     }
@@ -211,20 +207,8 @@ fn read_shares(cli: &Path) -> String {
     let until = Instant::now() + Duration::from_secs(30);
     let mut got = String::new();
     while Instant::now() < until {
-        got = common::zenoh_cli_run(
-            cli,
-            "tcp/10.77.0.2:7447",
-            &[
-                "get",
-                "-s",
-                "dynpush/team/A/*/share",
-                "--decoder",
-                "json",
-                "--line",
-                "{key} {value}",
-            ],
-        );
-        if got.contains("dynpush/team/A/1/share ") && got.contains("dynpush/team/A/2/share ") {
+        got = common::zenoh_cli_shares(cli, "tcp/10.77.0.2:7447");
+        if common::share_of(&got, 1).is_some() && common::share_of(&got, 2).is_some() {
             break;
         }
         std::thread::sleep(Duration::from_millis(200));

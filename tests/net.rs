@@ -12,7 +12,10 @@ use std::time::{Duration, Instant};
 mod bus;
 
 use bus::{send_signal, start_sim, Kid, Probe};
-use common::{bin, free_port, in_private_netns, pid_alive, scenario, zenoh_cli, zenoh_cli_run};
+use common::{
+    bin, free_port, in_private_netns, pid_alive, scenario, share_of, zenoh_cli, zenoh_cli_run,
+    zenoh_cli_shares,
+};
 use dynpush::clock::Clock;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{encode, Envelope, Team, PROTOCOL_VERSION};
@@ -686,25 +689,9 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     assert!(v["motion"]["ticks"].as_u64() > Some(0), "{v}");
     // Every robot's latest share, readable, with its team-channel counters (the wire carries
     // bincode datagrams on the team's multicast group).
-    let got = zenoh_cli_run(
-        &cli,
-        &endpoint,
-        &[
-            "get",
-            "-s",
-            "dynpush/team/A/*/share",
-            "--decoder",
-            "json",
-            "--line",
-            "{key} {value}",
-        ],
-    );
+    let got = zenoh_cli_shares(&cli, &endpoint);
     for id in [1, 2] {
-        let line = got
-            .lines()
-            .find(|l| l.starts_with(&format!("dynpush/team/A/{id}/share ")))
-            .unwrap_or_else(|| panic!("no share of A{id}: {got}"));
-        let v: Value = serde_json::from_str(line.split_once(' ').unwrap().1).unwrap();
+        let v = share_of(&got, id).unwrap_or_else(|| panic!("no share of A{id}: {got}"));
         assert!(v["share"]["pose"].is_array(), "{v}");
         assert!(v["team_channel"]["datagrams_out"].as_u64() > Some(0), "{v}");
     }

@@ -26,7 +26,7 @@ use crate::fusion::{BallEstimate, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
-use crate::team::{OwnPicture, TeamWorld, TeamWorldView, TrackReport, MATE_TRACK_GATE_M};
+use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 
 /// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
 const SIGNAL_US: Micros = 3_000_000;
@@ -422,18 +422,16 @@ impl Brain {
     fn own_tracks(&self, now: Micros) -> Vec<TrackReport> {
         self.fusion
             .obstacles
-            .live(now)
-            .map(|t| {
-                let p = t.at(now);
-                TrackReport {
-                    source: self.cfg.id,
-                    pos: p.pos,
-                    vel: p.vel,
-                    pos_sigma_m: p.pos_sigma_m,
-                    radius_m: p.radius_m,
-                    t_us: now,
-                    seen_us: t.last_seen_us,
-                }
+            .at(now)
+            .into_iter()
+            .map(|t| TrackReport {
+                source: self.cfg.id,
+                pos: t.pos,
+                vel: t.vel,
+                pos_sigma_m: t.pos_sigma_m,
+                radius_m: t.radius_m,
+                t_us: now,
+                seen_us: t.last_seen_us,
             })
             .collect()
     }
@@ -444,11 +442,8 @@ impl Brain {
     pub fn obstacles(&self, now: Micros) -> Vec<Circle> {
         self.team
             .obstacles(&self.own_tracks(now), Some(self.fusion.pose(now).pos), now)
-            .into_iter()
-            .map(|o| Circle {
-                centre: o.pos,
-                radius_m: o.radius_m,
-            })
+            .iter()
+            .map(|o| o.circle())
             .collect()
     }
 
@@ -457,7 +452,7 @@ impl Brain {
         let mates: Vec<Vec2> = self.team.mate_positions(now).collect();
         self.own_tracks(now)
             .into_iter()
-            .filter(|t| mates.iter().all(|m| m.distance(t.pos) > MATE_TRACK_GATE_M))
+            .filter(|t| !is_a_robot(t.pos, &mates))
             .collect()
     }
 

@@ -149,16 +149,13 @@ impl ObstacleTracker {
         self.tracks.retain(|tr| tr.last_seen_us + EXPIRE_US >= t_us);
     }
 
-    /// Live tracks as last updated (not predicted), for the share with their age.
-    pub fn live(&self, now: Micros) -> impl Iterator<Item = &ObstacleTrack> {
+    /// Live tracks predicted to `now` (each keeps its `last_seen_us`, for its age).
+    pub fn at(&self, now: Micros) -> Vec<ObstacleTrack> {
         self.tracks
             .iter()
-            .filter(move |tr| tr.last_seen_us + EXPIRE_US >= now)
-    }
-
-    /// Live tracks predicted to `now`.
-    pub fn at(&self, now: Micros) -> Vec<ObstacleTrack> {
-        self.live(now).map(|tr| tr.at(now)).collect()
+            .filter(|tr| tr.last_seen_us + EXPIRE_US >= now)
+            .map(|tr| tr.at(now))
+            .collect()
     }
 }
 

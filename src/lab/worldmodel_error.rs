@@ -153,13 +153,15 @@ impl WorldmodelError {
                         .map(|r| r.pose.pos),
                 )
                 .collect();
-            let (own, merged) = (brain.own_obstacles(now), brain.obstacles(now));
+            // One merge per look: the team view holds the very obstacles the brain plans with.
+            let view = brain.team_view(now);
+            let own = brain.own_obstacles(now);
+            let merged: Vec<Circle> = view.obstacles.iter().map(|o| o.circle()).collect();
             self.own_obstacles.obstacles(&own, &truth, |_| true);
             self.merged_obstacles.obstacles(&merged, &truth, |_| true);
             let known = |i: usize| nearest(&own, truth[i]) <= MATCH_M;
             self.own_paired.obstacles(&own, &truth, known);
             self.merged_paired.obstacles(&merged, &truth, known);
-            let view = brain.team_view(now);
             self.own_ball
                 .point(brain.ball(now).map(|b| b.pos), world.ball.pos);
             self.merged_ball

@@ -10,4 +10,6 @@ pub use merge::{
     fuse_balls, predict_ball, MateView, OwnPicture, TeamWorld, TeamWorldView, BALL_EXPIRE_US,
     MATE_EXPIRE_US,
 };
-pub use obstacle_merge::{merge_obstacles, MergedObstacle, TrackReport, MATE_TRACK_GATE_M};
+pub use obstacle_merge::{
+    is_a_robot, merge_obstacles, MergedObstacle, TrackReport, MATE_TRACK_GATE_M,
+};

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use crate::clock::Micros;
 use crate::fusion::{DRIFT_SIGMA_MPS, OBSTACLE_EXPIRE_US as EXPIRE_US};
-use crate::geom::Vec2;
+use crate::geom::{Circle, Vec2};
 
 /// Tracks whose centres are closer than this share of their radii's sum are one body whatever
 /// their σ say: two bodies touching stand a radius sum apart, and the camera's noise is
@@ -21,6 +21,11 @@ const GATE_CHI2: f64 = 9.21;
 /// vision cannot tell a teammate from an opponent, the shares can. A robot's diameter plus the
 /// shares' age and noise.
 pub const MATE_TRACK_GATE_M: f64 = 0.6;
+
+/// A track this close to one of `robots` (teammates, the robot itself) is that robot.
+pub fn is_a_robot(pos: Vec2, robots: &[Vec2]) -> bool {
+    !robots.iter().all(|r| r.distance(pos) > MATE_TRACK_GATE_M)
+}
 
 /// One robot's track, as it went into the merge.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +54,16 @@ pub struct MergedObstacle {
     pub sources: usize,
     /// The latest sighting among them (team clock).
     pub seen_us: Micros,
+}
+
+impl MergedObstacle {
+    /// The body to keep clear of.
+    pub fn circle(&self) -> Circle {
+        Circle {
+            centre: self.pos,
+            radius_m: self.radius_m,
+        }
+    }
 }
 
 impl TrackReport {
@@ -108,7 +123,7 @@ pub fn merge_obstacles(
         .iter()
         .filter(|t| now.saturating_sub(t.seen_us) <= EXPIRE_US)
         .map(|t| t.at(now))
-        .filter(|t| robots.iter().all(|r| r.distance(t.pos) > MATE_TRACK_GATE_M))
+        .filter(|t| !is_a_robot(t.pos, robots))
         .collect();
     live.sort_by(|a, b| a.pos_sigma_m.total_cmp(&b.pos_sigma_m));
     let mut clusters: Vec<Cluster> = Vec::new();

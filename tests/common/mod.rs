@@ -173,3 +173,29 @@ pub fn zenoh_cli_run(cli: &std::path::Path, endpoint: &str, args: &[&str]) -> St
     );
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
+
+/// Every robot's latest share of team A, read with zenoh-cli through `endpoint`: one
+/// `{key} {json}` line per robot that answered.
+pub fn zenoh_cli_shares(cli: &std::path::Path, endpoint: &str) -> String {
+    zenoh_cli_run(
+        cli,
+        endpoint,
+        &[
+            "get",
+            "-s",
+            "dynpush/team/A/*/share",
+            "--decoder",
+            "json",
+            "--line",
+            "{key} {value}",
+        ],
+    )
+}
+
+/// Robot A`id`'s share in what `zenoh_cli_shares` printed, as JSON (`None`: it did not answer).
+pub fn share_of(got: &str, id: u8) -> Option<serde_json::Value> {
+    let line = got
+        .lines()
+        .find(|l| l.starts_with(&format!("dynpush/team/A/{id}/share ")))?;
+    Some(serde_json::from_str(line.split_once(' ')?.1).expect("a share as JSON"))
+}
