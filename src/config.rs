@@ -77,6 +77,62 @@ impl Planner {
     }
 }
 
+/// What one team of a match plays: its push planner, and whether the push is one of its
+/// skills at all. Named on the command line as a planner's name, or `nopush` (the dynpush
+/// team play without the depth pass + push).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct TeamSetup {
+    pub planner: Planner,
+    pub push_skill: bool,
+}
+
+impl Default for TeamSetup {
+    fn default() -> Self {
+        TeamSetup {
+            planner: Planner::Dynpush,
+            push_skill: true,
+        }
+    }
+}
+
+impl TeamSetup {
+    pub fn parse(s: &str) -> Result<TeamSetup, String> {
+        if s == "nopush" {
+            return Ok(TeamSetup {
+                planner: Planner::Dynpush,
+                push_skill: false,
+            });
+        }
+        Planner::parse(s)
+            .map(|planner| TeamSetup {
+                planner,
+                push_skill: true,
+            })
+            .map_err(|e| format!("{e}, or nopush"))
+    }
+
+    pub fn name(self) -> &'static str {
+        if self.push_skill {
+            self.planner.name()
+        } else {
+            "nopush"
+        }
+    }
+}
+
+impl std::fmt::Display for TeamSetup {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for TeamSetup {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        TeamSetup::parse(s)
+    }
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlayParams {
     pub planner: Planner,
@@ -91,6 +147,8 @@ pub struct PlayParams {
     pub dynpush_arrival_mps: f64,
     /// Where the report variants wait before the pass, from the intercept toward their start.
     pub report_standoff_m: f64,
+    /// The team play's settings (a robot in the `team` role).
+    pub team: TeamPlayParams,
 }
 
 impl Default for PlayParams {
@@ -104,6 +162,45 @@ impl Default for PlayParams {
             share_period_us: 100_000,
             dynpush_arrival_mps: 2.5,
             report_standoff_m: 1.5,
+            team: TeamPlayParams::default(),
+        }
+    }
+}
+
+/// The skill selector's weights at the ball player (report §2.2.2.1: success chance × weight).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SkillWeights {
+    pub shoot: f64,
+    pub pass: f64,
+    pub dribble: f64,
+    pub push: f64,
+}
+
+/// What a team plays: its skills, their weights, and who keeps goal.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TeamPlayParams {
+    /// The depth pass + dynamic push is one of the ball player's skills (off: a team that
+    /// plays without it, for the lab's comparison).
+    pub push_skill: bool,
+    pub weights: SkillWeights,
+    /// Bonus of the running skill against switching.
+    pub skill_hysteresis: f64,
+    /// The keeper's robot number (MSL: robot 1 keeps goal); `None`: no keeper.
+    pub keeper_id: Option<RobotId>,
+}
+
+impl Default for TeamPlayParams {
+    fn default() -> Self {
+        TeamPlayParams {
+            push_skill: true,
+            weights: SkillWeights {
+                shoot: 1.0,
+                pass: 0.75,
+                dribble: 0.5,
+                push: 0.9,
+            },
+            skill_hysteresis: 0.1,
+            keeper_id: Some(1),
         }
     }
 }

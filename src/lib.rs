@@ -24,6 +24,7 @@ pub mod rt;
 pub mod scenario;
 pub mod sensors;
 pub mod sim;
+pub mod strategy;
 pub mod team;
 pub mod world;
 

@@ -91,9 +91,13 @@ pub struct BallShare {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum RoleTag {
+    /// A drill's fixed role outside the team's five (idle, goto, kick, ...).
     Other,
     AttackerMain,
     AttackerAssist,
+    Keeper,
+    DefenderMain,
+    DefenderAssist,
 }
 
 /// The push handshake as the report numbers it (§3.1, §3.4), plus the plan the passer shares.

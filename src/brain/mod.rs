@@ -25,7 +25,10 @@ use crate::field::GoalSide;
 use crate::fusion::{BallEstimate, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
-use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
+use crate::play::{
+    Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, PushState, Pusher,
+};
+use crate::strategy::{MateInfo, Restart, SetPiece, TeamAction, TeamPlay, TeamPlayInput, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 
 /// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
@@ -57,6 +60,9 @@ pub struct BrainStatus {
     pub ball_held: bool,
     pub obstacles: usize,
     pub aborts: u32,
+    /// The team play's role and skill (a robot in the `team` role).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub team: Option<crate::strategy::TeamPlayStatus>,
 }
 
 #[derive(Debug, Clone)]
@@ -79,6 +85,14 @@ pub struct Brain {
     referee: RefereeMode,
     /// IS_ALIVE for this robot: it signals (status, lights on a real robot) until then.
     signal_until_us: Micros,
+    /// The team play, for a robot in the `team` role.
+    team_play: Option<TeamPlay>,
+    /// The restart the referee gave, until it is taken.
+    restart: Option<Restart>,
+    /// This robot's side of a push in progress (team play: the passer or the pusher).
+    push_side: Option<TeamRole>,
+    /// Pushes this robot started as the passer (the next one's attempt number).
+    push_attempts: u16,
 }
 
 impl Brain {
@@ -96,6 +110,10 @@ impl Brain {
             kick_hold: KickHold::default(),
             referee: RefereeMode::Play,
             signal_until_us: 0,
+            team_play: matches!(role, Role::Team).then(TeamPlay::default),
+            restart: None,
+            push_side: None,
+            push_attempts: 0,
             role,
             cfg,
         }
@@ -116,10 +134,53 @@ impl Brain {
 
     /// The push handshake of this robot's play, when it plays one.
     pub fn handshake(&self) -> Option<&Handshake> {
+        if self.team_play.is_some() {
+            return match self.push_side {
+                Some(TeamRole::AttackerMain) => self.passer.as_ref().map(|p| &p.hs),
+                Some(_) => self.pusher.as_ref().map(|p| &p.hs),
+                None => None,
+            };
+        }
         self.passer
             .as_ref()
             .map(|p| &p.hs)
             .or(self.pusher.as_ref().map(|p| &p.hs))
+    }
+
+    /// The team play, for a robot in the `team` role.
+    pub fn team_play(&self) -> Option<&TeamPlay> {
+        self.team_play.as_ref()
+    }
+
+    /// The role this robot plays now: the team play's when it has one, else the scenario's.
+    pub fn role_now(&self) -> &'static str {
+        match &self.team_play {
+            Some(tp) => tp.role.map_or("-", TeamRole::name),
+            None => self.role.name(),
+        }
+    }
+
+    /// The side of a push this robot plays now.
+    pub fn push_side(&self) -> Option<TeamRole> {
+        self.push_side
+    }
+
+    /// Which partner's shares the push handshake listens to.
+    fn partner_tag(&self) -> Option<RoleTag> {
+        let side = match (&self.role, self.push_side) {
+            (Role::AttackerMain, _) | (Role::Team, Some(TeamRole::AttackerMain)) => {
+                TeamRole::AttackerMain
+            }
+            (Role::AttackerAssist, _) | (Role::Team, Some(TeamRole::AttackerAssist)) => {
+                TeamRole::AttackerAssist
+            }
+            _ => return None,
+        };
+        Some(if side == TeamRole::AttackerMain {
+            RoleTag::AttackerAssist
+        } else {
+            RoleTag::AttackerMain
+        })
     }
 
     /// The passer's state, when this robot is the passer (the lab's plot reads its plan).
@@ -196,10 +257,8 @@ impl Brain {
         if !self.team.hear(id, share, now) {
             return;
         }
-        let partner_tag = match self.role {
-            Role::AttackerMain => RoleTag::AttackerAssist,
-            Role::AttackerAssist => RoleTag::AttackerMain,
-            _ => return,
+        let Some(partner_tag) = self.partner_tag() else {
+            return;
         };
         if share.role == partner_tag {
             if let Some(p) = &mut self.passer {
@@ -226,6 +285,27 @@ impl Brain {
             self.signal_until_us = now + SIGNAL_US;
         }
         self.referee = self.referee.after(command, for_us, robot, self.cfg.id);
+        match command {
+            dynpush_proto::refbox::Command::Start => {
+                let ball = self.team_ball(now).map(|b| b.pos);
+                if let Some(r) = &mut self.restart {
+                    r.start(now, ball);
+                }
+            }
+            c => {
+                if let Some(kind) = SetPiece::from_command(c) {
+                    self.restart = Some(Restart::given(kind, for_us));
+                } else if matches!(
+                    c,
+                    dynpush_proto::refbox::Command::Stop
+                        | dynpush_proto::refbox::Command::HalfTime
+                        | dynpush_proto::refbox::Command::EndGame
+                        | dynpush_proto::refbox::Command::Reset
+                ) {
+                    self.restart = None;
+                }
+            }
+        }
     }
 
     /// Play is held by the referee.
@@ -239,10 +319,8 @@ impl Brain {
         let Some(gone) = self.team.forget(id) else {
             return;
         };
-        let partner_tag = match self.role {
-            Role::AttackerMain => RoleTag::AttackerAssist,
-            Role::AttackerAssist => RoleTag::AttackerMain,
-            _ => return,
+        let Some(partner_tag) = self.partner_tag() else {
+            return;
         };
         if gone.role != partner_tag {
             return;
@@ -275,6 +353,15 @@ impl Brain {
             // Not localised yet: do nothing rather than drive blind.
             self.goto.reset();
             return RobotCommand::HALT;
+        }
+        let team_mode = matches!(
+            self.referee,
+            RefereeMode::Play | RefereeMode::Stand | RefereeMode::KeepClear { .. }
+        );
+        if self.team_play.is_some() && team_mode {
+            let obstacles = self.obstacles(now);
+            let out = self.team_decide(now, &obstacles);
+            return self.drive(now, out, &obstacles);
         }
         if self.referee != RefereeMode::Play {
             return self.obey_referee(now);
@@ -318,7 +405,16 @@ impl Brain {
                 }
             }
             Role::AttackerMain | Role::AttackerAssist => self.play(now, pose, vel, &obstacles),
+            Role::Team => PlayOutput::stop(false),
         };
+        self.drive(now, out, &obstacles)
+    }
+
+    /// The play's output as a wheel command: the goto action around the obstacles, or the
+    /// play's own velocity.
+    fn drive(&mut self, now: Micros, out: PlayOutput, obstacles: &[Circle]) -> RobotCommand {
+        let pose = self.fusion.pose(now);
+        let vel = self.fusion.velocity();
         let v = match out.motion {
             Motion::Stop => {
                 self.goto.reset();
@@ -326,7 +422,7 @@ impl Brain {
             }
             Motion::Goto { target, v_max_mps } => self
                 .goto
-                .command(now, pose, vel, target, &obstacles, v_max_mps),
+                .command(now, pose, vel, target, obstacles, v_max_mps),
             Motion::Velocity(v) => {
                 self.goto.note(now, v);
                 v
@@ -383,11 +479,10 @@ impl Brain {
     ) -> PlayOutput {
         let ball = self.ball(now);
         let push_target = self.push_target();
-        let partner_tag = if self.passer.is_some() {
-            RoleTag::AttackerAssist
-        } else {
-            RoleTag::AttackerMain
+        let Some(partner_tag) = self.partner_tag() else {
+            return PlayOutput::stop(false);
         };
+        let as_passer = partner_tag == RoleTag::AttackerAssist;
         // The merge iterates by id: the lowest-numbered partner wins when two claim the role.
         let partner = self
             .team
@@ -405,17 +500,131 @@ impl Brain {
             partner,
             push_target,
         };
-        let out = if let Some(p) = &mut self.passer {
-            p.tick(&ctx)
-        } else if let Some(p) = &mut self.pusher {
-            p.tick(&ctx)
-        } else {
-            PlayOutput::stop(false)
+        let out = match (as_passer, &mut self.passer, &mut self.pusher) {
+            (true, Some(p), _) => p.tick(&ctx),
+            (false, _, Some(p)) => p.tick(&ctx),
+            _ => PlayOutput::stop(false),
         };
-        if let Some(k) = self.passer.as_ref().and_then(|p| p.kick) {
+        if let Some(k) = self
+            .passer
+            .as_ref()
+            .filter(|_| as_passer)
+            .and_then(|p| p.kick)
+        {
             self.take_kick(&k);
         }
         out
+    }
+
+    /// The ball as the team knows it: this robot's own estimate fused with the teammates'
+    /// (every robot then assigns roles from nearly the same ball, and a ball hidden from us
+    /// behind an opponent is still known).
+    pub fn team_ball(&self, now: Micros) -> Option<BallEstimate> {
+        // A held ball is where the holder's mouth is: our own picture is exact then.
+        if self.fusion.ball_held {
+            return self.ball(now);
+        }
+        let mut balls: Vec<BallEstimate> = self.ball(now).into_iter().collect();
+        balls.extend(self.team.mates_ball(now));
+        crate::team::fuse_balls(&balls, now)
+    }
+
+    /// The teammates as the team play needs them.
+    fn mate_infos(&self, now: Micros) -> Vec<MateInfo> {
+        self.team
+            .fresh_mates(now)
+            .map(|(id, s, _)| {
+                let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
+                MateInfo {
+                    id,
+                    pos: Vec2::new(s.pose[0] + s.vel[0] * dt, s.pose[1] + s.vel[1] * dt),
+                    vel: Vec2::new(s.vel[0], s.vel[1]),
+                    holds_ball: s.ball.is_some_and(|b| b.held),
+                    role: TeamRole::from_tag(s.role),
+                    push_state: PushState::from_u8(s.push.state),
+                    push_attempt: s.push.attempt,
+                }
+            })
+            .collect()
+    }
+
+    /// Whether this robot's side of the push is over: the passer done or aborted; the pusher
+    /// done, aborted, or left waiting by a ball player that gave the push up.
+    fn push_over(&self, now: Micros) -> bool {
+        match self.push_side {
+            Some(TeamRole::AttackerMain) => self
+                .passer
+                .as_ref()
+                .is_none_or(|p| matches!(p.hs.state, PushState::Done | PushState::Abort)),
+            Some(_) => {
+                let Some(p) = &self.pusher else {
+                    return true;
+                };
+                if matches!(p.hs.state, PushState::Done | PushState::Abort) {
+                    return true;
+                }
+                let passer_on = self.team.fresh_mates(now).any(|(_, s, _)| {
+                    s.role == RoleTag::AttackerMain
+                        && PushState::from_u8(s.push.state)
+                            .is_some_and(|st| (PushState::Ready..=PushState::Push).contains(&st))
+                });
+                !passer_on && p.hs.state != PushState::Push
+            }
+            None => false,
+        }
+    }
+
+    /// One tick of the team play (a robot in the `team` role), the push play when one runs.
+    fn team_decide(&mut self, now: Micros, obstacles: &[Circle]) -> PlayOutput {
+        let pose = self.fusion.pose(now);
+        let vel = self.fusion.velocity();
+        if self.push_over(now) {
+            self.push_side = None;
+        }
+        if self.referee != RefereeMode::Play {
+            // A push does not survive the referee stopping play.
+            self.push_side = None;
+        }
+        let mates = self.mate_infos(now);
+        let input = TeamPlayInput {
+            now,
+            cfg: &self.cfg,
+            pose,
+            vel,
+            ball: self.team_ball(now),
+            held: self.fusion.ball_held,
+            obstacles,
+            mates: &mates,
+            play_on: self.referee == RefereeMode::Play,
+            restart: self.restart,
+            pushing: self.push_side,
+        };
+        let Some(tp) = &mut self.team_play else {
+            return PlayOutput::stop(false);
+        };
+        match tp.tick(&input) {
+            TeamAction::Act(out) => out,
+            TeamAction::Halt => PlayOutput::stop(self.fusion.ball_held),
+            TeamAction::Passer => {
+                if self.push_side.is_none() {
+                    self.push_attempts = self.push_attempts.wrapping_add(1);
+                    let mut hs = Handshake::new(self.cfg.play.handshake);
+                    hs.attempt = self.push_attempts;
+                    self.passer = Some(Passer::new(hs));
+                    self.push_side = Some(TeamRole::AttackerMain);
+                }
+                self.play(now, pose, vel, obstacles)
+            }
+            TeamAction::Pusher { attempt } => {
+                if self.push_side.is_none() {
+                    let mut hs = Handshake::new(self.cfg.play.handshake);
+                    hs.attempt = attempt;
+                    self.pusher = Some(Pusher::new(hs));
+                    self.push_side = Some(TeamRole::AttackerAssist);
+                }
+                self.play(now, pose, vel, obstacles)
+            }
+        }
     }
 
     /// This robot's own obstacle tracks, predicted to `now`.
@@ -491,9 +700,9 @@ impl Brain {
     fn share(&self, now: Micros) -> TeamShare {
         let pose = self.fusion.pose(now);
         let target = self.push_target();
-        let push = match (&self.passer, &self.pusher) {
-            (Some(p), _) => p.share(target),
-            (_, Some(p)) => p.share(target),
+        let push = match (self.partner_tag(), &self.passer, &self.pusher) {
+            (Some(RoleTag::AttackerAssist), Some(p), _) => p.share(target),
+            (Some(RoleTag::AttackerMain), _, Some(p)) => p.share(target),
             _ => PushShare::new(0, 0, target.to_array()),
         };
         TeamShare {
@@ -508,9 +717,10 @@ impl Brain {
                 decel_mps2: b.decel_mps2,
                 held: self.fusion.ball_held,
             }),
-            role: match self.role {
-                Role::AttackerMain => RoleTag::AttackerMain,
-                Role::AttackerAssist => RoleTag::AttackerAssist,
+            role: match (&self.role, &self.team_play) {
+                (Role::AttackerMain, _) => RoleTag::AttackerMain,
+                (Role::AttackerAssist, _) => RoleTag::AttackerAssist,
+                (Role::Team, Some(tp)) => tp.role.map_or(RoleTag::Other, TeamRole::tag),
                 _ => RoleTag::Other,
             },
             push,
@@ -542,7 +752,7 @@ impl Brain {
     pub fn status(&self, now: Micros) -> BrainStatus {
         let hs = self.handshake();
         BrainStatus {
-            role: self.role.name(),
+            role: self.role_now(),
             phase: match (&self.role, hs) {
                 (Role::Kick { .. }, _) => self.kick.phase.name(),
                 (_, Some(hs)) => hs.state.name(),
@@ -553,6 +763,7 @@ impl Brain {
             ball_held: self.fusion.ball_held,
             obstacles: self.obstacles(now).len(),
             aborts: hs.map_or(0, |h| h.aborts),
+            team: self.team_play.as_ref().map(TeamPlay::status),
         }
     }
 }

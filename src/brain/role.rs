@@ -16,16 +16,20 @@ pub enum Role {
     AttackerMain,
     /// The pusher of the dynamic push.
     AttackerAssist,
+    /// A team player: its role (keeper, defenders, attackers) assigned every tick by the team
+    /// play (DESIGN §11).
+    Team,
 }
 
 impl Role {
-    pub const NAMES: [&'static str; 6] = [
+    pub const NAMES: [&'static str; 7] = [
         "idle",
         "goto",
         "drive",
         "kick",
         "attacker_main",
         "attacker_assist",
+        "team",
     ];
 
     pub fn name(&self) -> &'static str {
@@ -36,6 +40,7 @@ impl Role {
             Role::Kick { .. } => "kick",
             Role::AttackerMain => "attacker_main",
             Role::AttackerAssist => "attacker_assist",
+            Role::Team => "team",
         }
     }
 }

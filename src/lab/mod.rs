@@ -2,6 +2,9 @@
 //! faster than real time, judged from the world's ground truth, summed up with Wilson intervals.
 
 mod eval;
+mod game;
+mod game_tally;
+mod match_eval;
 mod match_tally;
 mod outcome;
 mod plot;
@@ -10,6 +13,9 @@ mod wilson;
 mod worldmodel_error;
 
 pub use eval::{evaluate, EvalOptions, EvalReport};
+pub use game::{flow, play_game, play_game_watched, GameOptions, GameReport, Sent};
+pub use game_tally::{GameTally, RobotFigures, TeamFigures};
+pub use match_eval::{evaluate_matches, MatchEvalOptions, MatchEvalReport, SideSummary};
 pub use match_tally::{push_roles, Decision, MatchTally, TallyReport};
 pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;

@@ -3,9 +3,20 @@
 //! → STOP, THROWIN / CORNER / GOALKICK, START; halves of a configurable length, then END_GAME.
 //! Pure: fed the ball and robot positions with the time, it returns the changes to apply.
 //! Team A attacks the +y goal.
+//!
+//! For a whole game (`AutoRef::for_game`) it also does what the referee's hands do: it places
+//! the ball for every restart (the kick-off spot, the throw-in on the line where the ball left,
+//! the goal-area corner for a goal kick, the corner, the spot of a foul), starts a restart only
+//! once the other team keeps its distance (3 m, 1 m at a dropped ball) and the taker is at the
+//! ball, or after `SET_PIECE_MAX_S` at the latest; gives a dropped ball when a restart is not
+//! taken within `RESTART_TAKE_S` or play is stuck (the ball still for `STUCK_S`); and
+//! whistles the one foul the sim sees unambiguously: dribbling the ball more than 3 m (MSL
+//! rules), a free kick to the other team where the dribble ended. Contact fouls (pushing,
+//! charging) and the keeper's area rules are not judged.
 
 use dynpush_proto::refbox::Command;
 use dynpush_proto::Team;
+use serde::Serialize;
 
 use super::game::Change;
 use crate::field::{Field, GoalSide};
@@ -13,6 +24,21 @@ use crate::geom::Vec2;
 
 /// Time between a set piece and its START, and before the first kick-off.
 pub const SET_PIECE_S: f64 = 2.0;
+/// A whole game's restart starts by this long after it was given, ready or not.
+pub const SET_PIECE_MAX_S: f64 = 10.0;
+/// A restart not taken (the ball not moved) this long after START becomes a dropped ball.
+pub const RESTART_TAKE_S: f64 = 7.0;
+/// Open play with the ball this still for this long is stuck: a dropped ball.
+pub const STUCK_S: f64 = 15.0;
+/// MSL: no robot dribbles the ball farther than this.
+pub const DRIBBLE_MAX_M: f64 = 3.0;
+/// Distances at restarts: the other team from the ball; a dropped ball, everyone.
+pub const RESTART_DISTANCE_M: f64 = 3.0;
+pub const DROP_BALL_DISTANCE_M: f64 = 1.0;
+/// The MSL ball's radius (DESIGN §4): a ball is out or in the goal when wholly over the line.
+const BALL_RADIUS_M: f64 = 0.11;
+/// The ball has been played once it moved this far from where it was placed.
+const MOVED_M: f64 = 0.3;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Stage {
@@ -28,6 +54,50 @@ enum Stage {
     Over,
 }
 
+/// One look at the world: the ball, every robot, and what the sim knows of who has the ball.
+#[derive(Debug, Clone, Copy)]
+pub struct Look<'a> {
+    pub t_s: f64,
+    pub ball: Vec2,
+    pub robots: &'a [(Team, Vec2)],
+    /// Index into `robots` of the robot whose handler holds the ball.
+    pub holder: Option<usize>,
+    /// The team that touched the ball last (contacts, kicks, the handler), when the sim knows.
+    pub last_touch: Option<Team>,
+}
+
+/// The referee's decision at one look: the changes, and where to put the ball.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Whistle {
+    pub changes: Vec<Change>,
+    pub place_ball: Option<Vec2>,
+}
+
+/// What the referee had to step in for, over a game.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct AutoRefStats {
+    pub goals: u32,
+    pub outs: u32,
+    /// Restarts started late because the distances were not kept (or the taker not there).
+    pub restart_waits: u32,
+    /// Restarts started at `SET_PIECE_MAX_S` with the distances still not kept.
+    pub restarts_forced: u32,
+    /// Restarts not taken in time.
+    pub restarts_late: u32,
+    pub stuck_drop_balls: u32,
+    pub dribble_fouls: u32,
+}
+
+/// The restart waiting for its START: who takes it, how far the others keep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pending {
+    taker: Option<Team>,
+    distance_m: f64,
+    /// Where the ball is put and held until START (a robot driving through the spot does not
+    /// carry it off: the referee puts it back).
+    spot: Vec2,
+}
+
 #[derive(Debug, Clone)]
 pub struct AutoRef {
     field: Field,
@@ -37,6 +107,16 @@ pub struct AutoRef {
     half_started_s: f64,
     /// The ball was in a goal at the last look: a goal counts on entering, once.
     ball_in_goal: bool,
+    /// A whole game: place the ball, wait for the distances, drop balls, dribble fouls.
+    game: bool,
+    pending: Option<Pending>,
+    /// A restart was started at `t`, with the ball at `at`: taken once it moves.
+    started: Option<(f64, Vec2)>,
+    /// Where and when the ball last moved (for the stuck rule).
+    still_since: (f64, Vec2),
+    /// The holder and where it took the ball.
+    dribble: Option<(usize, Vec2)>,
+    pub stats: AutoRefStats,
 }
 
 fn cmd(c: Command) -> Change {
@@ -52,6 +132,20 @@ impl AutoRef {
             second_half: false,
             half_started_s: 0.0,
             ball_in_goal: false,
+            game: false,
+            pending: None,
+            started: None,
+            still_since: (0.0, Vec2::ZERO),
+            dribble: None,
+            stats: AutoRefStats::default(),
+        }
+    }
+
+    /// The referee of a whole game: the ball placed for every restart, distances, drop balls.
+    pub fn for_game(field: Field, half_s: f64) -> Self {
+        AutoRef {
+            game: true,
+            ..Self::new(field, half_s)
         }
     }
 
@@ -59,9 +153,11 @@ impl AutoRef {
         if b.x.abs() > self.field.goal_width_m / 2.0 {
             return None;
         }
-        if b.y > self.field.half_length() {
+        // A whole game judges the whole ball over the line, as the world's rules do.
+        let over = self.field.half_length() + if self.game { BALL_RADIUS_M } else { 0.0 };
+        if b.y > over {
             Some(GoalSide::PlusY)
-        } else if b.y < -self.field.half_length() {
+        } else if b.y < -over {
             Some(GoalSide::MinusY)
         } else {
             None
@@ -71,82 +167,262 @@ impl AutoRef {
     /// One look at the world at `t_s`: the ball, and every robot's team and position (the nearest
     /// robot stands in for the last to touch the ball).
     pub fn observe(&mut self, t_s: f64, ball: Vec2, robots: &[(Team, Vec2)]) -> Vec<Change> {
-        let last_touch = robots
+        self.look(&Look {
+            t_s,
+            ball,
+            robots,
+            holder: None,
+            last_touch: None,
+        })
+        .changes
+    }
+
+    /// A set piece given now: the stage, the restart's distances, and the ball's spot.
+    fn give(&mut self, t_s: f64, kind: Command, taker: Option<Team>, spot: Vec2) -> Whistle {
+        self.stage = Stage::SetPiece { since_s: t_s };
+        self.pending = Some(Pending {
+            taker,
+            distance_m: if kind == Command::DropBall {
+                DROP_BALL_DISTANCE_M
+            } else {
+                RESTART_DISTANCE_M
+            },
+            spot,
+        });
+        self.started = None;
+        self.dribble = None;
+        let restart = match taker {
+            Some(t) => Change::team(kind, t),
+            None => cmd(kind),
+        };
+        Whistle {
+            changes: vec![restart],
+            place_ball: self.game.then_some(spot),
+        }
+    }
+
+    /// Ready for START: the other team (everyone, at a dropped ball) keeps its distance and a
+    /// taker stands at the ball.
+    fn ready(&self, l: &Look) -> bool {
+        let Some(p) = self.pending else {
+            return true;
+        };
+        let kept = l
+            .robots
             .iter()
-            .min_by(|a, b| a.1.distance(ball).total_cmp(&b.1.distance(ball)))
-            .map(|r| r.0);
+            .filter(|(team, _)| Some(*team) != p.taker)
+            .all(|(_, pos)| pos.distance(l.ball) >= p.distance_m - 0.05);
+        let taker_there = p.taker.is_none_or(|t| {
+            l.robots
+                .iter()
+                .any(|(team, pos)| *team == t && pos.distance(l.ball) < 1.3)
+        });
+        kept && taker_there
+    }
+
+    /// Where a throw-in is taken: on the side line where the ball left, kept a metre from the
+    /// goal lines.
+    fn throw_in_spot(&self, b: Vec2) -> Vec2 {
+        let hw = self.field.half_width();
+        let hl = self.field.half_length();
+        Vec2::new(b.x.signum() * (hw - 0.25), b.y.clamp(-hl + 1.0, hl - 1.0))
+    }
+
+    fn corner_spot(&self, b: Vec2) -> Vec2 {
+        Vec2::new(
+            b.x.signum() * (self.field.half_width() - 0.25),
+            b.y.signum() * (self.field.half_length() - 0.25),
+        )
+    }
+
+    /// The goal-area corner on the side the ball went out (MSL: goal kicks from the goal
+    /// area's corner, 0.75 m out, at the goal area's edge).
+    fn goal_kick_spot(&self, b: Vec2) -> Vec2 {
+        Vec2::new(
+            b.x.signum().max(-1.0) * (self.field.goal_width_m / 2.0 + 0.75),
+            b.y.signum() * (self.field.half_length() - 0.75),
+        )
+    }
+
+    /// A free kick or a dropped ball where play was, a metre inside the lines.
+    fn inside_spot(&self, b: Vec2) -> Vec2 {
+        let hw = self.field.half_width() - 1.0;
+        let hl = self.field.half_length() - 1.0;
+        Vec2::new(b.x.clamp(-hw, hw), b.y.clamp(-hl, hl))
+    }
+
+    pub fn look(&mut self, l: &Look) -> Whistle {
+        let (t_s, ball) = (l.t_s, l.ball);
+        let last_touch = l.last_touch.or_else(|| {
+            l.robots
+                .iter()
+                .min_by(|a, b| a.1.distance(ball).total_cmp(&b.1.distance(ball)))
+                .map(|r| r.0)
+        });
         let in_goal = self.goal_side(ball);
         let entered_goal = in_goal.is_some() && !self.ball_in_goal;
         self.ball_in_goal = in_goal.is_some();
+        if ball.distance(self.still_since.1) > 0.5 {
+            self.still_since = (t_s, ball);
+        }
+        let centre = Vec2::ZERO;
+        let stop = |mut w: Whistle| {
+            w.changes.insert(0, cmd(Command::Stop));
+            w
+        };
+        if self.game
+            && matches!(self.stage, Stage::SetPiece { .. })
+            && t_s - self.half_started_s >= self.half_s
+        {
+            // A restart given as the half's time ran out is not taken.
+            return self.end_half(t_s);
+        }
         match self.stage {
             Stage::BeforeGame if t_s >= 1.0 => {
-                self.stage = Stage::SetPiece { since_s: t_s };
                 self.half_started_s = t_s;
-                vec![
-                    cmd(Command::FirstHalf),
-                    Change::team(Command::Kickoff, Team::A),
-                ]
+                let mut w = self.give(t_s, Command::Kickoff, Some(Team::A), centre);
+                w.changes.insert(0, cmd(Command::FirstHalf));
+                w
             }
             Stage::SetPiece { since_s } if t_s - since_s >= SET_PIECE_S => {
+                if self.game {
+                    let ready = self.ready(l);
+                    let waited = t_s - since_s;
+                    if !ready && waited < SET_PIECE_MAX_S {
+                        return self.hold_ball();
+                    }
+                    if !ready {
+                        self.stats.restarts_forced += 1;
+                    } else if waited > SET_PIECE_S + 0.05 {
+                        self.stats.restart_waits += 1;
+                    }
+                }
                 self.stage = Stage::Playing;
-                vec![cmd(Command::Start)]
+                self.pending = None;
+                self.started = Some((t_s, ball));
+                self.still_since = (t_s, ball);
+                Whistle {
+                    changes: vec![cmd(Command::Start)],
+                    place_ball: None,
+                }
             }
             Stage::HalfTime { since_s } if t_s - since_s >= SET_PIECE_S => {
                 self.second_half = true;
                 self.half_started_s = t_s;
-                self.stage = Stage::SetPiece { since_s: t_s };
-                vec![
-                    cmd(Command::SecondHalf),
-                    Change::team(Command::Kickoff, Team::B),
-                ]
+                let mut w = self.give(t_s, Command::Kickoff, Some(Team::B), centre);
+                w.changes.insert(0, cmd(Command::SecondHalf));
+                w
             }
-            Stage::Playing => {
-                if t_s - self.half_started_s >= self.half_s {
-                    if self.second_half {
-                        self.stage = Stage::Over;
-                        return vec![cmd(Command::Stop), cmd(Command::EndGame)];
-                    }
-                    self.stage = Stage::HalfTime { since_s: t_s };
-                    return vec![cmd(Command::Stop), cmd(Command::HalfTime)];
-                }
-                if entered_goal {
-                    let scorer = match in_goal {
-                        Some(GoalSide::PlusY) => Team::A,
-                        _ => Team::B,
-                    };
-                    self.stage = Stage::SetPiece { since_s: t_s };
-                    return vec![
-                        cmd(Command::Stop),
-                        Change::team(Command::Goal, scorer),
-                        Change::team(Command::Kickoff, scorer.other()),
-                    ];
-                }
-                if in_goal.is_some() {
-                    return Vec::new();
-                }
-                let out_side = ball.x.abs() > self.field.half_width();
-                let out_end = ball.y.abs() > self.field.half_length();
-                if !(out_side || out_end) {
-                    return Vec::new();
-                }
-                let toucher = last_touch.unwrap_or(Team::A);
-                let restart = if out_side {
-                    Change::team(Command::Throwin, toucher.other())
-                } else {
-                    // Over the goal line: the defender of that end restarts when an attacker
-                    // touched last (goal kick), the attacker when a defender did (corner).
-                    let defender = if ball.y > 0.0 { Team::B } else { Team::A };
-                    if toucher == defender {
-                        Change::team(Command::Corner, defender.other())
-                    } else {
-                        Change::team(Command::Goalkick, defender)
-                    }
-                };
-                self.stage = Stage::SetPiece { since_s: t_s };
-                vec![cmd(Command::Stop), restart]
-            }
-            _ => Vec::new(),
+            Stage::Playing => self.playing(l, last_touch, in_goal, entered_goal, stop),
+            Stage::SetPiece { .. } => self.hold_ball(),
+            _ => Whistle::default(),
         }
+    }
+
+    /// The half's time is up: half time, or the end of the game.
+    fn end_half(&mut self, t_s: f64) -> Whistle {
+        self.pending = None;
+        self.started = None;
+        let end = if self.second_half {
+            self.stage = Stage::Over;
+            Command::EndGame
+        } else {
+            self.stage = Stage::HalfTime { since_s: t_s };
+            Command::HalfTime
+        };
+        Whistle {
+            changes: vec![cmd(Command::Stop), cmd(end)],
+            place_ball: None,
+        }
+    }
+
+    /// Until START the ball stays on its spot.
+    fn hold_ball(&self) -> Whistle {
+        Whistle {
+            changes: Vec::new(),
+            place_ball: self.pending.filter(|_| self.game).map(|p| p.spot),
+        }
+    }
+
+    fn playing(
+        &mut self,
+        l: &Look,
+        last_touch: Option<Team>,
+        in_goal: Option<GoalSide>,
+        entered_goal: bool,
+        stop: impl Fn(Whistle) -> Whistle,
+    ) -> Whistle {
+        let (t_s, ball) = (l.t_s, l.ball);
+        if t_s - self.half_started_s >= self.half_s {
+            return self.end_half(t_s);
+        }
+        if entered_goal {
+            let scorer = match in_goal {
+                Some(GoalSide::PlusY) => Team::A,
+                _ => Team::B,
+            };
+            self.stats.goals += 1;
+            let mut w = self.give(t_s, Command::Kickoff, Some(scorer.other()), Vec2::ZERO);
+            w.changes.insert(0, Change::team(Command::Goal, scorer));
+            return stop(w);
+        }
+        if in_goal.is_some() {
+            return Whistle::default();
+        }
+        let r = if self.game { BALL_RADIUS_M } else { 0.0 };
+        let out_side = ball.x.abs() > self.field.half_width() + r;
+        let out_end = ball.y.abs() > self.field.half_length() + r;
+        if out_side || out_end {
+            self.stats.outs += 1;
+            let toucher = last_touch.unwrap_or(Team::A);
+            let w = if out_side {
+                let spot = self.throw_in_spot(ball);
+                self.give(t_s, Command::Throwin, Some(toucher.other()), spot)
+            } else {
+                // Over the goal line: the defender of that end restarts when an attacker
+                // touched last (goal kick), the attacker when a defender did (corner).
+                let defender = if ball.y > 0.0 { Team::B } else { Team::A };
+                if toucher == defender {
+                    let spot = self.corner_spot(ball);
+                    self.give(t_s, Command::Corner, Some(defender.other()), spot)
+                } else {
+                    let spot = self.goal_kick_spot(ball);
+                    self.give(t_s, Command::Goalkick, Some(defender), spot)
+                }
+            };
+            return stop(w);
+        }
+        if !self.game {
+            return Whistle::default();
+        }
+        // A restart is over once the ball moved; not taken in time, it is dropped.
+        if let Some((t0, at)) = self.started {
+            if ball.distance(at) > MOVED_M {
+                self.started = None;
+            } else if t_s - t0 >= RESTART_TAKE_S {
+                self.stats.restarts_late += 1;
+                let spot = self.inside_spot(ball);
+                return stop(self.give(t_s, Command::DropBall, None, spot));
+            }
+        }
+        if t_s - self.still_since.0 >= STUCK_S {
+            self.stats.stuck_drop_balls += 1;
+            let spot = self.inside_spot(ball);
+            return stop(self.give(t_s, Command::DropBall, None, spot));
+        }
+        match (l.holder, self.dribble) {
+            (Some(h), Some((d, from))) if h == d => {
+                if ball.distance(from) > DRIBBLE_MAX_M {
+                    self.stats.dribble_fouls += 1;
+                    let offender = l.robots[h].0;
+                    let spot = self.inside_spot(ball);
+                    return stop(self.give(t_s, Command::Freekick, Some(offender.other()), spot));
+                }
+            }
+            (Some(h), _) => self.dribble = Some((h, ball)),
+            (None, _) => self.dribble = None,
+        }
+        Whistle::default()
     }
 }
 
@@ -226,5 +502,71 @@ mod tests {
         // Same line, B (defender) nearest: corner A.
         let b_near = [(Team::B, Vec2::new(3.0, 8.8))];
         assert_eq!(names(&r.observe(13.0, end, &b_near)), ["STOP", "CORNER A"]);
+    }
+
+    fn look<'a>(
+        t_s: f64,
+        ball: Vec2,
+        robots: &'a [(Team, Vec2)],
+        holder: Option<usize>,
+    ) -> Look<'a> {
+        Look {
+            t_s,
+            ball,
+            robots,
+            holder,
+            last_touch: None,
+        }
+    }
+
+    #[test]
+    fn a_game_places_the_ball_and_starts_when_the_distances_are_kept() {
+        let mut r = AutoRef::for_game(Field::MSL2014, 600.0);
+        let c = Vec2::ZERO;
+        let near = [
+            (Team::A, Vec2::new(0.0, -0.8)),
+            (Team::B, Vec2::new(0.0, 1.0)),
+        ];
+        let w = r.look(&look(1.0, Vec2::new(3.0, 3.0), &near, None));
+        assert_eq!(names(&w.changes), ["FIRST_HALF", "KICKOFF A"]);
+        assert_eq!(w.place_ball, Some(c));
+        // B stands 1 m from the ball: no START, and the ball is held on its spot.
+        let w = r.look(&look(4.0, Vec2::new(0.3, 0.0), &near, None));
+        assert!(w.changes.is_empty());
+        assert_eq!(w.place_ball, Some(c));
+        let clear = [
+            (Team::A, Vec2::new(0.0, -0.8)),
+            (Team::B, Vec2::new(0.0, 3.2)),
+        ];
+        let w = r.look(&look(5.0, c, &clear, None));
+        assert_eq!(names(&w.changes), ["START"]);
+        assert_eq!(r.stats.restart_waits, 1);
+        // Not taken within the limit: a dropped ball where it lies.
+        let w = r.look(&look(5.0 + RESTART_TAKE_S, c, &clear, None));
+        assert_eq!(names(&w.changes), ["STOP", "DROP_BALL"]);
+        assert_eq!(r.stats.restarts_late, 1);
+    }
+
+    #[test]
+    fn dribbling_past_three_metres_is_a_free_kick_for_the_other_team() {
+        let mut r = AutoRef::for_game(Field::MSL2014, 600.0);
+        let far = [
+            (Team::A, Vec2::new(0.0, -0.8)),
+            (Team::B, Vec2::new(0.0, 4.0)),
+        ];
+        r.look(&look(1.0, Vec2::ZERO, &far, None));
+        r.look(&look(3.0, Vec2::ZERO, &far, None));
+        let mut t = 3.5;
+        let mut last = Vec::new();
+        for k in 0..=40 {
+            let b = Vec2::new(0.0, 0.1 * k as f64);
+            last = r.look(&look(t, b, &far, Some(0))).changes;
+            t += 0.1;
+            if !last.is_empty() {
+                break;
+            }
+        }
+        assert_eq!(names(&last), ["STOP", "FREEKICK B"]);
+        assert_eq!(r.stats.dribble_fouls, 1);
     }
 }

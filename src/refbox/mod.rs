@@ -10,7 +10,10 @@ mod game;
 mod script;
 mod teams;
 
-pub use autoref::{AutoRef, SET_PIECE_S};
+pub use autoref::{
+    AutoRef, AutoRefStats, Look, Whistle, DRIBBLE_MAX_M, RESTART_TAKE_S, SET_PIECE_MAX_S,
+    SET_PIECE_S, STUCK_S,
+};
 pub use base_station::{repair_pick, worldstate, BaseStation};
 pub use connections::{Connection, Connections, Refusal, MAX_CONNECTIONS};
 pub use game::{apply, Change, GameState, Out, Part, Phase, Rejected, REPAIR_PENALTY_MS};

@@ -51,6 +51,7 @@ pub enum RoleSpec {
     Kick { target: Spec<2>, speed_mps: Spec<1> },
     AttackerMain,
     AttackerAssist,
+    Team,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -196,6 +197,7 @@ impl ScenarioFile {
                     },
                     RoleSpec::AttackerMain => Role::AttackerMain,
                     RoleSpec::AttackerAssist => Role::AttackerAssist,
+                    RoleSpec::Team => Role::Team,
                 };
                 RobotSetup {
                     team: r.team,

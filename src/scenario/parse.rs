@@ -443,6 +443,7 @@ fn robot(cx: &Ctx, t: &Table, path: &str, field: &Field) -> Result<RobotEntry, S
         "idle" => (RoleSpec::Idle, &[]),
         "attacker_main" => (RoleSpec::AttackerMain, &[]),
         "attacker_assist" => (RoleSpec::AttackerAssist, &[]),
+        "team" => (RoleSpec::Team, &[]),
         "goto" => (
             RoleSpec::Goto {
                 target: cx.spec::<3>(need("target")?, &key("target"))?,

@@ -12,6 +12,7 @@ use super::team_channel::TeamChannel;
 use crate::brain::{Brain, BrainInput, BrainOutput, Inbox};
 use crate::bus::Faults;
 use crate::clock::Micros;
+use crate::config::TeamSetup;
 use crate::play::Planner;
 use crate::scenario::Scenario;
 use crate::sensors::{InFlight, SensorFrame, Sensors};
@@ -22,6 +23,8 @@ use crate::world::{Event, Obstacle, RobotSpec, World, DT_US};
 pub struct RunOptions {
     pub planner: Planner,
     pub faults: Faults,
+    /// Per team (A, B), what it plays; `None`: `planner` for everyone, the push skill on.
+    pub teams: Option<[TeamSetup; 2]>,
 }
 
 impl Default for RunOptions {
@@ -29,6 +32,7 @@ impl Default for RunOptions {
         RunOptions {
             planner: Planner::Dynpush,
             faults: Faults::default(),
+            teams: None,
         }
     }
 }
@@ -100,7 +104,18 @@ impl Lockstep {
         let brains = scn
             .robots
             .iter()
-            .map(|r| Brain::new(scn.brain_config(r, opts.planner), r.role.clone()))
+            .map(|r| {
+                let setup = opts.teams.map_or(
+                    TeamSetup {
+                        planner: opts.planner,
+                        push_skill: true,
+                    },
+                    |t| t[usize::from(r.team == dynpush_proto::Team::B)],
+                );
+                let mut cfg = scn.brain_config(r, setup.planner);
+                cfg.play.team.push_skill = setup.push_skill;
+                Brain::new(cfg, r.role.clone())
+            })
             .collect();
         let n = scn.robots.len();
         let members = scn.robots.iter().map(|r| (r.team, r.id)).collect();

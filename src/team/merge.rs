@@ -70,6 +70,18 @@ pub fn fuse_balls(estimates: &[BallEstimate], now: Micros) -> Option<BallEstimat
     })
 }
 
+/// A share's ball as an estimate at the sender's stamp.
+fn shared_ball(s: &TeamShare) -> Option<BallEstimate> {
+    s.ball.as_ref().map(|b| BallEstimate {
+        pos: Vec2::new(b.pos[0], b.pos[1]),
+        vel: Vec2::new(b.vel[0], b.vel[1]),
+        decel_mps2: b.decel_mps2,
+        pos_sigma_m: b.pos_sigma_m,
+        vel_sigma_mps: b.vel_sigma_mps,
+        t_us: s.t_us,
+    })
+}
+
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct MateView {
     pub id: RobotId,
@@ -168,6 +180,16 @@ impl TeamWorld {
         merge_obstacles(&tracks, &robots, now)
     }
 
+    /// The teammates' shared balls fused at `now` (the robot's own left out).
+    pub fn mates_ball(&self, now: Micros) -> Option<BallEstimate> {
+        let balls: Vec<BallEstimate> = self
+            .fresh_mates(now)
+            .filter(|(_, s, _)| now.saturating_sub(s.t_us) <= BALL_EXPIRE_US)
+            .filter_map(|(_, s, _)| shared_ball(s))
+            .collect();
+        fuse_balls(&balls, now)
+    }
+
     pub fn view(&self, own: &OwnPicture, now: Micros) -> TeamWorldView {
         let fresh = |t: Micros, limit: Micros| now.saturating_sub(t) <= limit;
         let mut balls: Vec<BallEstimate> = own
@@ -177,18 +199,8 @@ impl TeamWorld {
             .collect();
         let mut mates = Vec::new();
         for (id, s, heard) in self.fresh_mates(now) {
-            if let Some(b) = &s.ball {
-                // A held ball is known to its holder far better than its σ says to others.
-                if fresh(s.t_us, BALL_EXPIRE_US) {
-                    balls.push(BallEstimate {
-                        pos: Vec2::new(b.pos[0], b.pos[1]),
-                        vel: Vec2::new(b.vel[0], b.vel[1]),
-                        decel_mps2: b.decel_mps2,
-                        pos_sigma_m: b.pos_sigma_m,
-                        vel_sigma_mps: b.vel_sigma_mps,
-                        t_us: s.t_us,
-                    });
-                }
+            if fresh(s.t_us, BALL_EXPIRE_US) {
+                balls.extend(shared_ball(s));
             }
             let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
             mates.push(MateView {

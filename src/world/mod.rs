@@ -96,6 +96,17 @@ impl World {
         self.a_roll_mps2
     }
 
+    /// The referee puts the ball down for a restart: still, free, in play. A robot holding it
+    /// lets go (its handler cannot keep a ball the referee takes away).
+    pub fn place_ball(&mut self, pos: Vec2) {
+        self.ball = Ball {
+            pos,
+            vel: Vec2::ZERO,
+            held_by: None,
+            in_play: true,
+        };
+    }
+
     /// Queues a robot's command; it acts after the actuation delay.
     pub fn set_command(&mut self, robot: usize, cmd: RobotCommand) {
         let delay_us = (self.params.robot.actuation_delay_ms * 1000.0).round() as Micros;

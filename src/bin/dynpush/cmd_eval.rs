@@ -1,4 +1,5 @@
-//! `dynpush eval`: the lab's batch evaluation of a push scenario.
+//! `dynpush eval`: the lab's batch evaluation of a push scenario, or (`--match`) of whole
+//! refereed 5v5 games between two team setups.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -6,7 +7,9 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use dynpush::bus::Faults;
+use dynpush::config::TeamSetup;
 use dynpush::lab::{evaluate, write_svg, EvalOptions};
+use dynpush::lab::{evaluate_matches, GameOptions, MatchEvalOptions};
 use dynpush::play::Planner;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::RunOptions;
@@ -17,8 +20,27 @@ use crate::UsageError;
 #[derive(Args)]
 pub struct EvalArgs {
     /// Scenario file (TOML) with an attacker_assist (and usually an attacker_main).
-    #[arg(long)]
-    scenario: PathBuf,
+    #[arg(
+        long,
+        required_unless_present = "match_file",
+        conflicts_with = "match_file"
+    )]
+    scenario: Option<PathBuf>,
+    /// A match scenario (robots in the `team` role): play whole refereed games instead.
+    #[arg(long = "match", value_name = "FILE")]
+    match_file: Option<PathBuf>,
+    /// Games to play with --match.
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    matches: u64,
+    /// Length of each half, sim seconds (--match).
+    #[arg(long, default_value_t = 300.0)]
+    half_s: f64,
+    /// What team A plays (--match): dynpush, report2014, report2013, report2014-fixed, nopush.
+    #[arg(long, default_value = "dynpush")]
+    planner_a: TeamSetup,
+    /// What team B plays (--match).
+    #[arg(long, default_value = "dynpush")]
+    planner_b: TeamSetup,
     /// Number of randomized trials.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     trials: u64,
@@ -41,8 +63,80 @@ pub struct EvalArgs {
     plot: Option<PathBuf>,
 }
 
+fn threads(a: &EvalArgs) -> usize {
+    a.threads.map_or_else(
+        || std::thread::available_parallelism().map_or(1, |n| n.get()),
+        |t| t as usize,
+    )
+}
+
+fn run_matches(a: &EvalArgs, path: &std::path::Path) -> anyhow::Result<ExitCode> {
+    let file = ScenarioFile::load(path)?;
+    if !file
+        .robots
+        .iter()
+        .any(|r| r.role == dynpush::scenario::RoleSpec::Team)
+    {
+        return Err(UsageError(format!(
+            "{}: a match needs robots in the `team` role",
+            path.display()
+        ))
+        .into());
+    }
+    if !(a.half_s > 0.0 && a.half_s <= 3600.0) {
+        return Err(UsageError(format!("--half-s must lie in (0, 3600], got {}", a.half_s)).into());
+    }
+    let opts = MatchEvalOptions {
+        matches: a.matches,
+        seed: a.seed.unwrap_or(file.seed),
+        game: GameOptions {
+            half_s: a.half_s,
+            teams: [a.planner_a, a.planner_b],
+            faults: a.faults.faults(Faults::default()),
+        },
+        threads: threads(a),
+    };
+    let r = evaluate_matches(&file, &opts);
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{} matches of 2 × {} s, A {} vs B {}: goals {}–{} ({:.2}–{:.2} a match), wins {}/{}/{} (A/draw/B)",
+        r.matches, r.half_s, r.a.setup, r.b.setup, r.a.goals, r.b.goals, r.a.goals_per_match,
+        r.b.goals_per_match, r.wins_a, r.draws, r.wins_b
+    );
+    println!(
+        "goal difference A−B {:+.2} a match (95 % {:+.2} … {:+.2})",
+        r.goal_difference, r.goal_difference_ci95[0], r.goal_difference_ci95[1]
+    );
+    for (name, s) in [("A", &r.a), ("B", &r.b)] {
+        println!(
+            "{name} {}: shots {}, passes {}/{}, pushes {}/{} scored, possession {:.0} %, set pieces {}, role conflicts {:.2}/min ({:.1} % of play)",
+            s.setup, s.shots, s.passes_completed, s.passes_tried, s.pushes_scored, s.pushes_tried,
+            100.0 * s.possession_share, s.set_pieces, s.role_conflicts_per_min, 100.0 * s.conflict_share
+        );
+    }
+    println!(
+        "referee: {} stuck games, {} stuck drop balls, {} late restarts, {} forced starts, {} dribble fouls, {} rejected",
+        r.stuck, r.stuck_drop_balls, r.restarts_late, r.restarts_forced, r.dribble_fouls, r.rejected
+    );
+    println!(
+        "{:.0} sim s in {:.1} s wall on {} threads: {:.1}× real time per core",
+        r.sim_time_s, r.wall_time_s, r.threads, r.realtime_per_core
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
 pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
-    let file = ScenarioFile::load(&a.scenario)?;
+    if let Some(m) = &a.match_file {
+        return run_matches(&a, &m.clone());
+    }
+    let scenario = a
+        .scenario
+        .clone()
+        .expect("clap requires --scenario without --match");
+    let file = ScenarioFile::load(&scenario)?;
     if !file
         .robots
         .iter()
@@ -50,7 +144,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
     {
         return Err(UsageError(format!(
             "{}: the lab needs a robot with role attacker_assist",
-            a.scenario.display()
+            scenario.display()
         ))
         .into());
     }
@@ -60,11 +154,9 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
         run: RunOptions {
             planner: a.planner,
             faults: a.faults.faults(Faults::default()),
+            teams: None,
         },
-        threads: a.threads.map_or_else(
-            || std::thread::available_parallelism().map_or(1, |n| n.get()),
-            |t| t as usize,
-        ),
+        threads: threads(&a),
         record: if a.plot.is_some() { 20 } else { 0 },
         progress: true,
     };
@@ -107,7 +199,7 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
                 println!(
                     "replay the first ({}): dynpush sim --headless --scenario {} --planner {} --seed {}",
                     f.failure,
-                    a.scenario.display(),
+                    scenario.display(),
                     report.planner,
                     f.seed
                 );

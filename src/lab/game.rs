@@ -1,0 +1,197 @@
+//! A whole refereed game in lockstep (issue 12): two teams of brains, the world, and the
+//! automatic referee through the MSL game state machine, on one logical clock. The same
+//! brains, referee and rules the processes of `dynpush match --format 5v5` run; headless, many
+//! in parallel, deterministic per seed.
+
+use std::time::Instant;
+
+use dynpush_proto::refbox::{Command, RefereeFrame};
+use dynpush_proto::Team;
+use serde::Serialize;
+
+use super::game_tally::{GameTally, RobotFigures, TeamFigures, SAMPLE_S};
+use crate::config::TeamSetup;
+use crate::geom::Vec2;
+use crate::refbox::{apply, AutoRef, AutoRefStats, Change, GameState, Look, Phase};
+use crate::scenario::Scenario;
+use crate::sim::{Lockstep, RunOptions};
+use crate::world::DT_US;
+
+/// The referee looks at the world this often (the emulator's rate on ground truth).
+const LOOK_EVERY_STEPS: u64 = 10;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GameOptions {
+    pub half_s: f64,
+    pub teams: [TeamSetup; 2],
+    pub faults: crate::bus::Faults,
+}
+
+/// One referee command as sent, with its sim time.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Sent {
+    pub t_s: f64,
+    pub command: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub team: Option<Team>,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct GameReport {
+    pub seed: u64,
+    pub teams: [TeamSetup; 2],
+    /// Goals of A and B, as the referee counted them.
+    pub score: [u32; 2],
+    pub figures: [TeamFigures; 2],
+    pub robots: Vec<RobotFigures>,
+    pub referee: AutoRefStats,
+    /// The referee's commands, in order.
+    pub commands: Vec<Sent>,
+    /// END_GAME was reached (a game that did not is stuck).
+    pub ended: bool,
+    pub sim_time_s: f64,
+    pub running_s: f64,
+    pub wall_time_s: f64,
+    /// Commands the game state machine refused (a referee bug if ever non-zero).
+    pub rejected: u32,
+}
+
+impl GameReport {
+    pub fn goal_difference(&self) -> i64 {
+        i64::from(self.score[0]) - i64::from(self.score[1])
+    }
+}
+
+/// Plays the game to END_GAME (or to a hard cap of two halves plus ten minutes of stoppages).
+pub fn play_game(scn: &Scenario, o: &GameOptions) -> GameReport {
+    play_game_watched(scn, o, |_, _| {})
+}
+
+/// `play_game`, with `watch` called after every step (a trace, a viewer).
+pub fn play_game_watched(
+    scn: &Scenario,
+    o: &GameOptions,
+    mut watch: impl FnMut(&Lockstep, &GameState),
+) -> GameReport {
+    let started = Instant::now();
+    let mut ls = Lockstep::with_options(
+        scn,
+        &RunOptions {
+            planner: o.teams[0].planner,
+            faults: o.faults,
+            teams: Some(o.teams),
+        },
+    );
+    for b in &mut ls.brains {
+        b.wait_for_start();
+    }
+    let mut referee = AutoRef::for_game(scn.field, o.half_s);
+    let mut game = GameState::default();
+    let mut tally = GameTally::new(&ls.world);
+    let mut commands = Vec::new();
+    let mut rejected = 0;
+    let cap_steps = ((2.0 * o.half_s + 600.0) * 1e6 / DT_US as f64) as u64;
+    let sample_every = (SAMPLE_S * 1e6 / DT_US as f64).round() as u64;
+    for step in 0..cap_steps {
+        let events = ls.step().to_vec();
+        let t_s = ls.now_us() as f64 * 1e-6;
+        tally.on_step(&ls.world, &ls.brains, &events, t_s);
+        if step % sample_every == 0 && game.phase == Phase::Running {
+            tally.sample(&ls.world, &ls.brains, SAMPLE_S);
+        }
+        watch(&ls, &game);
+        if step % LOOK_EVERY_STEPS != 0 {
+            continue;
+        }
+        let robots: Vec<(Team, Vec2)> = ls
+            .world
+            .robots
+            .iter()
+            .map(|r| (r.team, r.pose.pos))
+            .collect();
+        let whistle = referee.look(&Look {
+            t_s,
+            ball: ls.world.ball.pos,
+            robots: &robots,
+            holder: ls.world.ball.held_by,
+            last_touch: tally.last_touch,
+        });
+        if let Some(p) = whistle.place_ball {
+            ls.world.place_ball(p);
+        }
+        for change in &whistle.changes {
+            let (next, outs) = match apply(&game, change) {
+                Ok(x) => x,
+                Err(_) => {
+                    rejected += 1;
+                    continue;
+                }
+            };
+            game = next;
+            if let Change::Command {
+                command,
+                team: Some(t),
+                ..
+            } = change
+            {
+                if crate::strategy::SetPiece::from_command(*command).is_some() {
+                    tally.set_piece(*t);
+                }
+            }
+            for out in outs {
+                commands.push(Sent {
+                    t_s,
+                    command: out.command.wire(),
+                    team: out.target,
+                });
+                ls.referee(|b| RefereeFrame {
+                    command: out.command,
+                    for_us: out.target.is_none_or(|t| t == b.config().team),
+                    robot_id: out.robot,
+                });
+            }
+        }
+        if game.phase == Phase::EndGame {
+            break;
+        }
+    }
+    let robots = tally.finish();
+    // The referee's count is the score (a goal the world saw as the ball left the field in a
+    // stoppage does not count).
+    for (k, f) in tally.teams.iter_mut().enumerate() {
+        f.goals = game.score[k];
+    }
+    GameReport {
+        seed: scn.seed,
+        teams: o.teams,
+        score: game.score,
+        figures: tally.teams.clone(),
+        robots,
+        referee: referee.stats,
+        ended: game.phase == Phase::EndGame,
+        sim_time_s: ls.now_us() as f64 * 1e-6,
+        running_s: tally.running_s,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        rejected,
+        commands,
+    }
+}
+
+/// Whether a command of the referee's flow (the parts of the game) was sent.
+pub fn flow(report: &GameReport) -> Vec<&str> {
+    report
+        .commands
+        .iter()
+        .map(|c| c.command.as_str())
+        .filter(|c| {
+            [
+                Command::FirstHalf,
+                Command::HalfTime,
+                Command::SecondHalf,
+                Command::EndGame,
+            ]
+            .iter()
+            .any(|k| k.wire() == *c)
+        })
+        .collect()
+}

@@ -1,0 +1,239 @@
+//! The figures of a whole game (issue 12), counted from the world's ground truth and the
+//! brains' own states, the same way in the lab and in a match: per team goals, shots, passes
+//! tried and completed, pushes tried and scored, possession, set pieces taken, role conflicts;
+//! per robot the share of time in each role.
+
+use std::collections::BTreeMap;
+
+use dynpush_proto::Team;
+use serde::Serialize;
+
+use crate::brain::Brain;
+use crate::strategy::{BallSkill, TeamRole};
+use crate::world::{Event, EventKind, World};
+
+/// A push counts as scored when its team's goal comes this soon after the depth pass.
+const PUSH_GOAL_WINDOW_S: f64 = 8.0;
+/// Roles and conflicts are sampled this often (sim seconds).
+pub const SAMPLE_S: f64 = 0.1;
+
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct TeamFigures {
+    pub goals: u32,
+    pub shots: u32,
+    pub passes_tried: u32,
+    pub passes_completed: u32,
+    pub pushes_tried: u32,
+    pub pushes_scored: u32,
+    /// Seconds of running play with the ball held, or last held, by this team.
+    pub possession_s: f64,
+    pub possession_share: f64,
+    pub set_pieces: u32,
+    /// Times the team fell into a role conflict: two ball players, or none while the ball
+    /// is free and play is on.
+    pub role_conflicts: u32,
+    /// Seconds spent in such a conflict (sampled every 100 ms): two or more ball players, and
+    /// none while the ball was free.
+    pub conflict_s: f64,
+    pub double_ball_player_s: f64,
+    pub no_ball_player_s: f64,
+}
+
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RobotFigures {
+    pub name: String,
+    /// Share of running play in each role.
+    pub roles: BTreeMap<&'static str, f64>,
+}
+
+#[derive(Debug, Clone)]
+pub struct GameTally {
+    pub teams: [TeamFigures; 2],
+    role_s: Vec<[f64; 6]>,
+    names: Vec<String>,
+    teams_of: Vec<Team>,
+    last_holder: Option<usize>,
+    last_possessor: Option<Team>,
+    open_pass: Option<(Team, usize)>,
+    open_push: Option<(Team, f64)>,
+    in_conflict: [bool; 2],
+    pub running_s: f64,
+    /// The team that touched the ball last (kick, contact, handler).
+    pub last_touch: Option<Team>,
+}
+
+fn ti(t: Team) -> usize {
+    usize::from(t == Team::B)
+}
+
+impl GameTally {
+    pub fn new(world: &World) -> Self {
+        GameTally {
+            teams: Default::default(),
+            role_s: vec![[0.0; 6]; world.robots.len()],
+            names: world.robots.iter().map(|r| r.name()).collect(),
+            teams_of: world.robots.iter().map(|r| r.team).collect(),
+            last_holder: None,
+            last_possessor: None,
+            open_pass: None,
+            open_push: None,
+            in_conflict: [false; 2],
+            running_s: 0.0,
+            last_touch: None,
+        }
+    }
+
+    fn index_of(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| n == name)
+    }
+
+    /// The events of one step, with the brains as they were when they decided it.
+    pub fn on_step(&mut self, world: &World, brains: &[Brain], events: &[Event], t_s: f64) {
+        for e in events {
+            let who = e.robot.as_deref().and_then(|n| self.index_of(n));
+            match e.kind {
+                EventKind::Kick => {
+                    let Some(i) = who else { continue };
+                    let team = self.teams_of[i];
+                    self.last_touch = Some(team);
+                    let b = &brains[i];
+                    if b.push_side() == Some(TeamRole::AttackerMain) {
+                        self.teams[ti(team)].pushes_tried += 1;
+                        self.open_push = Some((team, t_s));
+                        self.open_pass = None;
+                        continue;
+                    }
+                    let skill = b
+                        .team_play()
+                        .and_then(|tp| tp.ball_play.last_kick)
+                        .map(|(s, _)| s);
+                    match skill {
+                        Some(BallSkill::Pass) => {
+                            self.teams[ti(team)].passes_tried += 1;
+                            self.open_pass = Some((team, i));
+                        }
+                        _ => {
+                            self.teams[ti(team)].shots += 1;
+                            self.open_pass = None;
+                        }
+                    }
+                }
+                EventKind::Contact => {
+                    if let Some(i) = who {
+                        self.last_touch = Some(self.teams_of[i]);
+                    }
+                }
+                EventKind::Goal => {
+                    let Some(team) = e.team else { continue };
+                    self.teams[ti(team)].goals += 1;
+                    if let Some((pt, t0)) = self.open_push {
+                        if pt == team && t_s - t0 <= PUSH_GOAL_WINDOW_S {
+                            self.teams[ti(team)].pushes_scored += 1;
+                        }
+                    }
+                    self.open_push = None;
+                    self.open_pass = None;
+                }
+                EventKind::Out => {
+                    self.open_pass = None;
+                    self.open_push = None;
+                }
+            }
+        }
+        if self
+            .open_push
+            .is_some_and(|(_, t0)| t_s - t0 > PUSH_GOAL_WINDOW_S)
+        {
+            self.open_push = None;
+        }
+        let holder = world.ball.held_by;
+        if holder != self.last_holder {
+            if let Some(h) = holder {
+                let team = self.teams_of[h];
+                self.last_touch = Some(team);
+                self.last_possessor = Some(team);
+                if let Some((pt, kicker)) = self.open_pass.take() {
+                    if pt == team && kicker != h {
+                        self.teams[ti(team)].passes_completed += 1;
+                    }
+                }
+            }
+            self.last_holder = holder;
+        }
+    }
+
+    /// A set piece given to `team`.
+    pub fn set_piece(&mut self, team: Team) {
+        self.teams[ti(team)].set_pieces += 1;
+    }
+
+    /// One sample of running play, `dt_s` long: possession, roles, conflicts.
+    pub fn sample(&mut self, world: &World, brains: &[Brain], dt_s: f64) {
+        self.running_s += dt_s;
+        if let Some(t) = self.last_possessor {
+            self.teams[ti(t)].possession_s += dt_s;
+        }
+        let mut ball_players = [0u32; 2];
+        for (i, b) in brains.iter().enumerate() {
+            let slot = match b.team_play().and_then(|tp| tp.role) {
+                Some(r) => r.index(),
+                None => 5,
+            };
+            self.role_s[i][slot] += dt_s;
+            if b.team_play().and_then(|tp| tp.role) == Some(TeamRole::AttackerMain) {
+                ball_players[ti(self.teams_of[i])] += 1;
+            }
+        }
+        let holder_team = world.ball.held_by.map(|h| self.teams_of[h]);
+        for t in [Team::A, Team::B] {
+            let k = ti(t);
+            let has_team = brains
+                .iter()
+                .zip(&self.teams_of)
+                .any(|(b, bt)| *bt == t && b.team_play().is_some());
+            let free = world.ball.in_play && holder_team.is_none_or(|h| h == t);
+            let conflict = has_team && (ball_players[k] > 1 || (ball_players[k] == 0 && free));
+            if conflict {
+                self.teams[k].conflict_s += dt_s;
+                if ball_players[k] > 1 {
+                    self.teams[k].double_ball_player_s += dt_s;
+                } else {
+                    self.teams[k].no_ball_player_s += dt_s;
+                }
+                if !self.in_conflict[k] {
+                    self.teams[k].role_conflicts += 1;
+                }
+            }
+            self.in_conflict[k] = conflict;
+        }
+    }
+
+    pub fn finish(&mut self) -> Vec<RobotFigures> {
+        let total: f64 = self.teams.iter().map(|t| t.possession_s).sum();
+        for t in &mut self.teams {
+            t.possession_share = if total > 0.0 {
+                t.possession_s / total
+            } else {
+                0.0
+            };
+        }
+        self.names
+            .iter()
+            .zip(&self.role_s)
+            .map(|(name, s)| {
+                let all: f64 = s.iter().sum();
+                let mut roles = BTreeMap::new();
+                for (k, secs) in s.iter().enumerate() {
+                    if *secs > 0.0 {
+                        let n = TeamRole::ALL.get(k).map_or("-", |r| r.name());
+                        roles.insert(n, secs / all.max(1e-9));
+                    }
+                }
+                RobotFigures {
+                    name: name.clone(),
+                    roles,
+                }
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,169 @@
+//! Many headless games of one pairing (`dynpush eval --match`): goals for and against, the goal
+//! difference with its 95 % interval, and the team figures summed, over games played in
+//! parallel and deterministic per seed (game k's seed comes from the run's seed and k alone).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use serde::Serialize;
+
+use super::game::{play_game, GameOptions, GameReport};
+use super::game_tally::TeamFigures;
+use super::trial::trial_seed;
+use crate::config::TeamSetup;
+use crate::scenario::ScenarioFile;
+
+#[derive(Debug, Clone, Copy)]
+pub struct MatchEvalOptions {
+    pub matches: u64,
+    pub seed: u64,
+    pub game: GameOptions,
+    pub threads: usize,
+}
+
+/// The summed figures of one side over every game.
+#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+pub struct SideSummary {
+    pub setup: String,
+    pub goals: u32,
+    pub goals_per_match: f64,
+    pub shots: u32,
+    pub passes_tried: u32,
+    pub passes_completed: u32,
+    pub pushes_tried: u32,
+    pub pushes_scored: u32,
+    pub possession_share: f64,
+    pub set_pieces: u32,
+    pub role_conflicts: u32,
+    pub role_conflicts_per_min: f64,
+    pub conflict_share: f64,
+}
+
+#[derive(Debug, Clone, Serialize)]
+pub struct MatchEvalReport {
+    pub scenario: String,
+    pub matches: u64,
+    pub half_s: f64,
+    pub seed: u64,
+    pub loss: f64,
+    pub a: SideSummary,
+    pub b: SideSummary,
+    pub wins_a: u32,
+    pub draws: u32,
+    pub wins_b: u32,
+    /// A's goals minus B's, mean over games, and its 95 % interval (normal approximation).
+    pub goal_difference: f64,
+    pub goal_difference_ci95: [f64; 2],
+    /// Games that did not reach END_GAME.
+    pub stuck: u32,
+    pub stuck_drop_balls: u32,
+    pub restarts_late: u32,
+    pub restarts_forced: u32,
+    pub dribble_fouls: u32,
+    pub rejected: u32,
+    pub sim_time_s: f64,
+    pub wall_time_s: f64,
+    pub threads: usize,
+    /// Simulated seconds per wall second per thread.
+    pub realtime_per_core: f64,
+    pub games: Vec<GameReport>,
+}
+
+fn side(setup: TeamSetup, games: &[GameReport], k: usize) -> SideSummary {
+    let mut f = TeamFigures::default();
+    let mut running = 0.0;
+    let mut poss = 0.0;
+    for g in games {
+        let t = &g.figures[k];
+        f.goals += t.goals;
+        f.shots += t.shots;
+        f.passes_tried += t.passes_tried;
+        f.passes_completed += t.passes_completed;
+        f.pushes_tried += t.pushes_tried;
+        f.pushes_scored += t.pushes_scored;
+        f.set_pieces += t.set_pieces;
+        f.role_conflicts += t.role_conflicts;
+        f.conflict_s += t.conflict_s;
+        poss += t.possession_share;
+        running += g.running_s;
+    }
+    let n = games.len().max(1) as f64;
+    SideSummary {
+        setup: setup.name().to_string(),
+        goals: games.iter().map(|g| g.score[k]).sum(),
+        goals_per_match: games.iter().map(|g| f64::from(g.score[k])).sum::<f64>() / n,
+        shots: f.shots,
+        passes_tried: f.passes_tried,
+        passes_completed: f.passes_completed,
+        pushes_tried: f.pushes_tried,
+        pushes_scored: f.pushes_scored,
+        possession_share: poss / n,
+        set_pieces: f.set_pieces,
+        role_conflicts: f.role_conflicts,
+        role_conflicts_per_min: f64::from(f.role_conflicts) / (running / 60.0).max(1e-9),
+        conflict_share: f.conflict_s / running.max(1e-9),
+    }
+}
+
+pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalReport {
+    let started = Instant::now();
+    let next = AtomicUsize::new(0);
+    let games: Mutex<Vec<(u64, GameReport)>> = Mutex::new(Vec::new());
+    let threads = o.threads.max(1).min(o.matches.max(1) as usize);
+    std::thread::scope(|s| {
+        for _ in 0..threads {
+            s.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed) as u64;
+                if i >= o.matches {
+                    break;
+                }
+                let scn = file.resolve(trial_seed(o.seed, i));
+                let g = play_game(&scn, &o.game);
+                games
+                    .lock()
+                    .expect("no worker panics holding the lock")
+                    .push((i, g));
+            });
+        }
+    });
+    let mut games = games.into_inner().expect("workers finished");
+    games.sort_by_key(|(i, _)| *i);
+    let games: Vec<GameReport> = games.into_iter().map(|(_, g)| g).collect();
+    let n = games.len().max(1) as f64;
+    let diffs: Vec<f64> = games.iter().map(|g| g.goal_difference() as f64).collect();
+    let mean = diffs.iter().sum::<f64>() / n;
+    let var = if games.len() > 1 {
+        diffs.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    let half = 1.96 * (var / n).sqrt();
+    let wall = started.elapsed().as_secs_f64();
+    let sim: f64 = games.iter().map(|g| g.sim_time_s).sum();
+    MatchEvalReport {
+        scenario: file.name.clone(),
+        matches: o.matches,
+        half_s: o.game.half_s,
+        seed: o.seed,
+        loss: o.game.faults.loss,
+        a: side(o.game.teams[0], &games, 0),
+        b: side(o.game.teams[1], &games, 1),
+        wins_a: games.iter().filter(|g| g.score[0] > g.score[1]).count() as u32,
+        draws: games.iter().filter(|g| g.score[0] == g.score[1]).count() as u32,
+        wins_b: games.iter().filter(|g| g.score[0] < g.score[1]).count() as u32,
+        goal_difference: mean,
+        goal_difference_ci95: [mean - half, mean + half],
+        stuck: games.iter().filter(|g| !g.ended).count() as u32,
+        stuck_drop_balls: games.iter().map(|g| g.referee.stuck_drop_balls).sum(),
+        restarts_late: games.iter().map(|g| g.referee.restarts_late).sum(),
+        restarts_forced: games.iter().map(|g| g.referee.restarts_forced).sum(),
+        dribble_fouls: games.iter().map(|g| g.referee.dribble_fouls).sum(),
+        rejected: games.iter().map(|g| g.rejected).sum(),
+        sim_time_s: sim,
+        wall_time_s: wall,
+        threads,
+        realtime_per_core: sim / (wall * threads as f64).max(1e-9),
+        games,
+    }
+}

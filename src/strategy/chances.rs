@@ -1,0 +1,166 @@
+//! How likely a shot or a pass is to work, from the merged picture (report §2.2.2.1: the skill
+//! selector weighs each skill's success chance). A lane is open when no obstacle comes within its
+//! radius plus the ball's plus a margin that grows with the distance (the kicker's direction
+//! error, σ ≈ 1.5°, is about 2.6 cm a metre; the margin covers two σ and a robot's step aside).
+
+use crate::field::{Field, GoalSide};
+use crate::geom::{segment_distance, Circle, Vec2};
+
+/// Margin of a lane: fixed part and per metre of length.
+const LANE_MARGIN_M: f64 = 0.08;
+const LANE_MARGIN_PER_M: f64 = 0.06;
+/// Aim points tried across the goal mouth.
+const AIM_POINTS: usize = 11;
+/// Shots from farther than this do not go in often enough (the keeper has time to move).
+pub const SHOT_RANGE_M: f64 = 7.5;
+
+/// Clearance of the lane from `a` to `b`: the smallest gap (m) between the ball's swept path and
+/// an obstacle, less the lane's margin. Positive: open.
+pub fn lane_clearance(a: Vec2, b: Vec2, obstacles: &[Circle], ball_radius_m: f64) -> f64 {
+    let len = a.distance(b);
+    let margin = LANE_MARGIN_M + LANE_MARGIN_PER_M * len;
+    obstacles
+        .iter()
+        // An obstacle behind the kicker or past the target is not in the lane.
+        .filter(|o| {
+            let d = b - a;
+            let t = (o.centre - a).dot(d) / d.norm_sq().max(1e-9);
+            (-0.05..=1.05).contains(&t)
+        })
+        .map(|o| segment_distance(o.centre, a, b) - o.radius_m - ball_radius_m - margin)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// A shot's best aim point and its chance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShotAim {
+    pub aim: Vec2,
+    /// Share of the mouth that is open, times the range factor, in [0, 1].
+    pub chance: f64,
+}
+
+/// The middle of the widest open run of aim points across the mouth of the goal at `side`.
+pub fn shot_aim(
+    field: &Field,
+    side: GoalSide,
+    from: Vec2,
+    obstacles: &[Circle],
+    ball_radius_m: f64,
+) -> Option<ShotAim> {
+    let [p0, p1] = field.posts(side);
+    let inset = field.post_radius_m + ball_radius_m + 0.1;
+    let (a, b) = if p0.x < p1.x { (p0, p1) } else { (p1, p0) };
+    let a = a + Vec2::new(inset, 0.0);
+    let b = b - Vec2::new(inset, 0.0);
+    let pts: Vec<Vec2> = (0..AIM_POINTS)
+        .map(|k| a + (b - a) * (k as f64 / (AIM_POINTS - 1) as f64))
+        .collect();
+    let open: Vec<bool> = pts
+        .iter()
+        .map(|p| lane_clearance(from, *p, obstacles, ball_radius_m) > 0.0)
+        .collect();
+    let (mut best, mut run_start, mut best_len) = (None, 0usize, 0usize);
+    for k in 0..=AIM_POINTS {
+        if open.get(k).copied().unwrap_or(false) {
+            continue;
+        }
+        let len = k - run_start;
+        if len > best_len {
+            best_len = len;
+            best = Some((run_start + k - 1) as f64 / 2.0);
+        }
+        run_start = k + 1;
+    }
+    let mid = best?;
+    let aim = a + (b - a) * (mid / (AIM_POINTS - 1) as f64);
+    let dist = from.distance(aim);
+    let range = ((SHOT_RANGE_M - dist) / (SHOT_RANGE_M - 2.0)).clamp(0.0, 1.0);
+    let open_share = best_len as f64 / AIM_POINTS as f64;
+    Some(ShotAim {
+        aim,
+        chance: (0.3 + 0.7 * open_share) * range,
+    })
+}
+
+/// A pass to a teammate and its chance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PassOption {
+    pub to_id: u8,
+    pub target: Vec2,
+    pub chance: f64,
+}
+
+/// The best pass: an open lane, a receiver no opponent stands next to, the length a pass can be
+/// controlled over, and a gain toward the attacked goal (`attack_dir`, unit).
+pub fn best_pass(
+    from: Vec2,
+    mates: &[(u8, Vec2)],
+    obstacles: &[Circle],
+    ball_radius_m: f64,
+    attack_dir: Vec2,
+) -> Option<PassOption> {
+    mates
+        .iter()
+        .filter_map(|&(id, p)| {
+            let len = from.distance(p);
+            if !(1.5..=9.0).contains(&len) {
+                return None;
+            }
+            let lane = lane_clearance(from, p, obstacles, ball_radius_m);
+            if lane <= 0.0 {
+                return None;
+            }
+            let marked = obstacles
+                .iter()
+                .map(|o| o.centre.distance(p) - o.radius_m)
+                .fold(f64::INFINITY, f64::min);
+            let free = ((marked - 0.3) / 1.2).clamp(0.0, 1.0);
+            let gain = ((p - from).dot(attack_dir) / 6.0).clamp(-1.0, 1.0);
+            let length = 1.0 - ((len - 5.0) / 6.0).clamp(0.0, 0.5);
+            let chance = (0.35 + 0.3 * gain + 0.35 * (lane / 0.5).min(1.0)) * free * length;
+            (chance > 0.0).then_some(PassOption {
+                to_id: id,
+                target: p,
+                chance: chance.clamp(0.0, 1.0),
+            })
+        })
+        .max_by(|a, b| a.chance.total_cmp(&b.chance).then(b.to_id.cmp(&a.to_id)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot(x: f64, y: f64) -> Circle {
+        Circle {
+            centre: Vec2::new(x, y),
+            radius_m: 0.26,
+        }
+    }
+
+    #[test]
+    fn the_shot_goes_past_the_keeper_to_the_open_side() {
+        let f = Field::MSL2014;
+        let from = Vec2::new(0.0, 4.0);
+        let keeper = robot(-0.5, 8.6);
+        let aim = shot_aim(&f, GoalSide::PlusY, from, &[keeper], 0.11).unwrap();
+        assert!(aim.aim.x > 0.2, "{aim:?}");
+        let open = shot_aim(&f, GoalSide::PlusY, from, &[], 0.11).unwrap();
+        assert!(open.chance > aim.chance);
+        assert!(open.aim.x.abs() < 1e-9);
+        // Walled off: no shot at all.
+        let wall: Vec<Circle> = (-2..=2).map(|k| robot(k as f64 * 0.45, 7.0)).collect();
+        assert!(shot_aim(&f, GoalSide::PlusY, from, &wall, 0.11).is_none());
+    }
+
+    #[test]
+    fn the_pass_goes_to_the_open_mate() {
+        let from = Vec2::new(0.0, 0.0);
+        let mates = [(2, Vec2::new(0.0, 4.0)), (3, Vec2::new(3.0, 3.0))];
+        let blocker = robot(0.0, 2.0);
+        let p = best_pass(from, &mates, &[blocker], 0.11, Vec2::new(0.0, 1.0)).unwrap();
+        assert_eq!(p.to_id, 3);
+        let marker = robot(3.3, 3.2);
+        assert!(best_pass(from, &mates, &[blocker, marker], 0.11, Vec2::new(0.0, 1.0)).is_none());
+    }
+}

@@ -1,0 +1,450 @@
+//! One robot's part in the team (DESIGN §11): assign the team's roles from this robot's picture,
+//! then act its own — keeper, defenders and attacker assist by position (mu-fields), the ball
+//! player by its skill selector — in open play and at every restart, for and against.
+//!
+//! The decision runs at three rates, each as often as its inputs change enough to matter: the
+//! ball player and the keeper every tick (the ball moves), the role assignment every 20 ms,
+//! the mu-field positions every 100 ms (a share period: the picture of the others changes at
+//! that rate) or when the role changes.
+
+use dynpush_proto::RobotId;
+use serde::Serialize;
+
+use super::ball_play::{BallContext, BallPlay};
+use super::formation::{anchors, outside, Situation, RESTART_DISTANCE_M};
+use super::keeper::keeper_target;
+use super::positioning::{position_target, PositionField, PositionPlan};
+use super::restart::{Restart, SetPiece};
+use super::role_assignment::{Member, RoleAssigner};
+use super::{TeamFrame, TeamRole};
+use crate::clock::Micros;
+use crate::config::BrainConfig;
+use crate::field::GoalSide;
+use crate::fusion::BallEstimate;
+use crate::geom::{Circle, FieldVel, Pose2, Vec2};
+use crate::motion::MotionLimits;
+use crate::play::{PlayOutput, PushState};
+
+const ASSIGN_PERIOD_US: Micros = 20_000;
+const POSITION_PERIOD_US: Micros = 100_000;
+/// An opponent this close to the ball (centre to ball edge) is on it.
+const ON_BALL_M: f64 = 0.45;
+/// The taker waits this far behind the ball until START (it may not touch it before).
+const TAKER_BACK_M: f64 = 0.65;
+
+/// A teammate as this robot hears it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MateInfo {
+    pub id: RobotId,
+    pub pos: Vec2,
+    pub vel: Vec2,
+    pub holds_ball: bool,
+    pub role: Option<TeamRole>,
+    pub push_state: Option<PushState>,
+    pub push_attempt: u16,
+}
+
+/// Everything the team play sees in one tick.
+#[derive(Debug, Clone)]
+pub struct TeamPlayInput<'a> {
+    pub now: Micros,
+    pub cfg: &'a BrainConfig,
+    pub pose: Pose2,
+    pub vel: FieldVel,
+    /// The ball as the team knows it (own sighting, else the teammates').
+    pub ball: Option<BallEstimate>,
+    pub held: bool,
+    /// The merged obstacles: the opponents.
+    pub obstacles: &'a [Circle],
+    pub mates: &'a [MateInfo],
+    /// The referee lets play go on (START); false while it stands the game (a stoppage,
+    /// a restart being prepared).
+    pub play_on: bool,
+    pub restart: Option<Restart>,
+    /// This robot's side of a push in progress, when it plays one.
+    pub pushing: Option<TeamRole>,
+}
+
+/// What the brain should do this tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum TeamAction {
+    Act(PlayOutput),
+    /// Stand still (the referee stopped play, no restart to prepare).
+    Halt,
+    /// Begin (or go on with) the push as the passer.
+    Passer,
+    /// Join the push the ball player started, as the pusher, at its attempt.
+    Pusher {
+        attempt: u16,
+    },
+}
+
+/// What a person (and the lab) sees of the team play.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TeamPlayStatus {
+    pub role: &'static str,
+    pub skill: &'static str,
+    pub target: Option<[f64; 2]>,
+}
+
+#[derive(Debug, Clone, Default)]
+pub struct TeamPlay {
+    assigner: RoleAssigner,
+    pub role: Option<TeamRole>,
+    pub ball_play: BallPlay,
+    next_assign_us: Micros,
+    plan: Option<(TeamRole, Micros, PositionPlan)>,
+    target: Option<Vec2>,
+}
+
+impl TeamPlay {
+    pub fn status(&self) -> TeamPlayStatus {
+        TeamPlayStatus {
+            role: self.role.map_or("-", TeamRole::name),
+            skill: if self.role == Some(TeamRole::AttackerMain) {
+                self.ball_play.skill_name()
+            } else {
+                "-"
+            },
+            target: self.target.map(Vec2::to_array),
+        }
+    }
+
+    /// The coarse mu-field grid of the last position plan (for a heat map).
+    pub fn position_plan(&self) -> Option<&PositionPlan> {
+        self.plan.as_ref().map(|(_, _, p)| p)
+    }
+
+    /// The team's roles as this robot assigned them.
+    pub fn assignment(&self) -> &[(RobotId, TeamRole)] {
+        self.assigner.current()
+    }
+
+    pub fn tick(&mut self, c: &TeamPlayInput) -> TeamAction {
+        let frame = TeamFrame::of(c.cfg.team);
+        let field = c.cfg.field;
+        let ball_pos = c.ball.map(|b| b.pos);
+        let restart = c.restart.filter(|r| !r.taken(c.now, ball_pos));
+        let opponent_on_ball = c.ball.is_some_and(|b| {
+            b.vel.norm() < 1.5
+                && c.obstacles
+                    .iter()
+                    .any(|o| o.centre.distance(b.pos) < o.radius_m + ON_BALL_M)
+        });
+        let mate_holds = c.mates.iter().any(|m| m.holds_ball);
+        let situation = match restart {
+            Some(r) if r.ours => Situation::OurRestart(r.kind),
+            Some(r) => Situation::TheirRestart(r.kind),
+            None => {
+                let in_their_half = ball_pos.is_some_and(|b| frame.to_team(b).y > 0.0);
+                if c.held || mate_holds || (!opponent_on_ball && in_their_half) {
+                    Situation::Attack
+                } else {
+                    Situation::Defend
+                }
+            }
+        };
+        let spots = anchors(frame, &field, situation, ball_pos.unwrap_or(Vec2::ZERO));
+
+        if c.now >= self.next_assign_us || self.role.is_none() {
+            self.next_assign_us = c.now + ASSIGN_PERIOD_US;
+            let mut members: Vec<Member> = c
+                .mates
+                .iter()
+                .map(|m| Member {
+                    id: m.id,
+                    pos: m.pos,
+                    vel: m.vel,
+                    holds_ball: m.holds_ball,
+                    pushing_as: m
+                        .push_state
+                        .filter(|s| (PushState::Ready..=PushState::Push).contains(s))
+                        .and(m.role)
+                        .filter(|r| matches!(r, TeamRole::AttackerMain | TeamRole::AttackerAssist)),
+                    claims: m.role,
+                })
+                .collect();
+            members.push(Member {
+                id: c.cfg.id,
+                pos: c.pose.pos,
+                vel: c.vel.v_mps,
+                holds_ball: c.held,
+                pushing_as: c.pushing,
+                claims: self.role,
+            });
+            let lim = MotionLimits::from_robot(&c.cfg.robot);
+            // A ball an opponent holds is pressed by the nearest robot: its path is its spot.
+            self.assigner.assign(
+                c.cfg.id,
+                &members,
+                c.cfg.play.team.keeper_id,
+                c.ball.as_ref(),
+                &spots,
+                &lim,
+            );
+            let role = self.assigner.role_of(c.cfg.id);
+            if role != self.role {
+                if self.role == Some(TeamRole::AttackerMain) {
+                    self.ball_play.reset();
+                }
+                self.role = role;
+                self.plan = None;
+            }
+        }
+        let Some(role) = self.role else {
+            return TeamAction::Halt;
+        };
+        if let Some(side) = c.pushing {
+            if side == role {
+                return match side {
+                    TeamRole::AttackerMain => TeamAction::Passer,
+                    _ => TeamAction::Pusher { attempt: 0 },
+                };
+            }
+        }
+        let stopped = !c.play_on;
+        if stopped && restart.is_none_or(|r| r.started_us.is_some()) {
+            // STOP, half time, the end: stand where we are.
+            return TeamAction::Halt;
+        }
+        let ball_free_play = !stopped;
+        let attack_goal = if frame.to_team(Vec2::new(0.0, 1.0)).y > 0.0 {
+            GoalSide::PlusY
+        } else {
+            GoalSide::MinusY
+        };
+        let own_goal = frame.to_field(Vec2::new(0.0, -field.half_length()));
+        let mates_pos: Vec<Vec2> = c.mates.iter().map(|m| m.pos).collect();
+        let keep_off = match situation {
+            Situation::TheirRestart(SetPiece::DropBall)
+            | Situation::OurRestart(SetPiece::DropBall)
+                if stopped =>
+            {
+                1.0 + 0.3
+            }
+            Situation::TheirRestart(_) => RESTART_DISTANCE_M + 0.3,
+            _ => 0.0,
+        };
+        let v_max = c.cfg.robot.v_max_mps;
+        let face_ball = |pos: Vec2| {
+            ball_pos
+                .and_then(|b| (b - pos).normalized())
+                .map_or(c.pose.heading_rad, Vec2::angle)
+        };
+
+        match role {
+            TeamRole::Keeper => {
+                let in_box = ball_pos.is_some_and(|b| {
+                    let t = frame.to_team(b);
+                    t.y < -field.half_length() + 2.0 && t.x.abs() < field.goal_width_m / 2.0 + 0.8
+                });
+                let slow = c.ball.is_some_and(|b| b.vel.norm() < 0.6);
+                if ball_free_play && (c.held || (in_box && slow && !opponent_on_ball)) {
+                    return TeamAction::Act(self.ball(c, attack_goal, own_goal, true, false, 0.0));
+                }
+                let t = keeper_target(frame, &field, c.ball.as_ref());
+                self.target = Some(t.pos);
+                TeamAction::Act(PlayOutput::goto(t, v_max, false))
+            }
+            TeamRole::AttackerMain => {
+                if ball_free_play {
+                    let must_pass = restart.is_some_and(|r| r.ours);
+                    let push_chance = if must_pass || !c.cfg.play.team.push_skill {
+                        0.0
+                    } else {
+                        push_chance(c, frame, role)
+                    };
+                    let out = self.ball(
+                        c,
+                        attack_goal,
+                        own_goal,
+                        must_pass,
+                        opponent_on_ball,
+                        push_chance,
+                    );
+                    if self.ball_play.skill == Some(super::BallSkill::Push) {
+                        return TeamAction::Passer;
+                    }
+                    return TeamAction::Act(out);
+                }
+                // Getting ready for the restart: ours, behind the ball facing the receiver;
+                // theirs, goal side of the ball at the distance.
+                let Some(b) = ball_pos else {
+                    return TeamAction::Halt;
+                };
+                let pose = match situation {
+                    Situation::OurRestart(_) => {
+                        let receiver = c
+                            .mates
+                            .iter()
+                            .find(|m| m.role == Some(TeamRole::AttackerAssist))
+                            .map_or(spots[1], |m| m.pos);
+                        let dir = (receiver - b).normalized().unwrap_or(Vec2::new(0.0, 1.0));
+                        Pose2 {
+                            pos: b - dir * (c.cfg.robot.face_distance_m + TAKER_BACK_M),
+                            heading_rad: dir.angle(),
+                        }
+                    }
+                    _ => {
+                        let away = (own_goal - b).normalized().unwrap_or(Vec2::new(0.0, -1.0));
+                        let pos = b + away * keep_off.max(1.3);
+                        Pose2 {
+                            pos,
+                            heading_rad: face_ball(pos),
+                        }
+                    }
+                };
+                self.target = Some(pose.pos);
+                TeamAction::Act(PlayOutput::goto(pose, v_max * 0.8, false))
+            }
+            TeamRole::AttackerAssist
+                if ball_free_play && c.cfg.play.team.push_skill && c.pushing.is_none() =>
+            {
+                // The ball player started a push: join it.
+                if let Some(m) = c.mates.iter().find(|m| {
+                    m.role == Some(TeamRole::AttackerMain)
+                        && m.push_state.is_some_and(|s| {
+                            (PushState::Ready..=PushState::WaitForPass).contains(&s)
+                        })
+                }) {
+                    return TeamAction::Pusher {
+                        attempt: m.push_attempt,
+                    };
+                }
+                TeamAction::Act(
+                    self.position(c, frame, role, &spots, &mates_pos, keep_off, face_ball),
+                )
+            }
+            _ => TeamAction::Act(
+                self.position(c, frame, role, &spots, &mates_pos, keep_off, face_ball),
+            ),
+        }
+    }
+
+    fn ball(
+        &mut self,
+        c: &TeamPlayInput,
+        attack_goal: GoalSide,
+        own_goal: Vec2,
+        must_pass: bool,
+        opponent_on_ball: bool,
+        push_chance: f64,
+    ) -> PlayOutput {
+        let keeper = c.cfg.play.team.keeper_id;
+        let receivers: Vec<(u8, Vec2)> = c
+            .mates
+            .iter()
+            .filter(|m| Some(m.id) != keeper)
+            .map(|m| (m.id, m.pos))
+            .collect();
+        let bc = BallContext {
+            now: c.now,
+            cfg: c.cfg,
+            params: &c.cfg.play.team,
+            pose: c.pose,
+            vel: c.vel,
+            ball: c.ball,
+            held: c.held,
+            obstacles: c.obstacles,
+            receivers: &receivers,
+            attack_goal,
+            own_goal,
+            opponent_on_ball,
+            push_chance,
+            must_pass,
+        };
+        let d = self.ball_play.tick(&bc);
+        self.target = Some(match d.out.motion {
+            crate::play::Motion::Goto { target, .. } => target.pos,
+            _ => c.pose.pos,
+        });
+        d.out
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn position(
+        &mut self,
+        c: &TeamPlayInput,
+        frame: TeamFrame,
+        role: TeamRole,
+        spots: &[Vec2; 3],
+        mates: &[Vec2],
+        keep_off: f64,
+        face_ball: impl Fn(Vec2) -> f64,
+    ) -> PlayOutput {
+        let slot = TeamRole::FIELD_ORDER
+            .iter()
+            .position(|r| *r == role)
+            .unwrap_or(0);
+        let due = self
+            .plan
+            .as_ref()
+            .is_none_or(|(r, t, _)| *r != role || c.now >= t + POSITION_PERIOD_US);
+        if due {
+            let ball = c.ball.map_or(Vec2::ZERO, |b| b.pos);
+            let pf = PositionField {
+                role,
+                frame,
+                field: c.cfg.field,
+                ball,
+                anchor: if keep_off > 0.0 {
+                    outside(spots[slot], ball, keep_off)
+                } else {
+                    spots[slot]
+                },
+                opponents: c.obstacles,
+                mates,
+                ball_radius_m: c.cfg.ball_radius_m,
+                keep_off_ball_m: keep_off,
+            };
+            self.plan = Some((role, c.now, position_target(&pf)));
+        }
+        let target = self.plan.as_ref().map_or(spots[slot], |(_, _, p)| p.target);
+        self.target = Some(target);
+        PlayOutput::goto(
+            Pose2 {
+                pos: target,
+                heading_rad: face_ball(target),
+            },
+            c.cfg.robot.v_max_mps,
+            false,
+        )
+    }
+}
+
+/// The chance a depth pass + dynamic push works from here (the lab's drills: 89–99 % with the
+/// passer in its own half or midfield and the pusher ahead, fewer with opponents near): the
+/// ball in the passer's region, the assist ahead in the attacking third and free, no opponent
+/// pressing the ball.
+fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
+    let Some(b) = c.ball else {
+        return 0.0;
+    };
+    let hl = c.cfg.field.half_length();
+    let bt = frame.to_team(b.pos);
+    if !(-hl * 0.6..=hl * 0.25).contains(&bt.y) || bt.x.abs() > c.cfg.field.half_width() - 1.0 {
+        return 0.0;
+    }
+    let Some(assist) = c
+        .mates
+        .iter()
+        .find(|m| m.role == Some(TeamRole::AttackerAssist))
+    else {
+        return 0.0;
+    };
+    let at = frame.to_team(assist.pos);
+    if at.y < hl * 0.2 || at.y - bt.y < 3.0 {
+        return 0.0;
+    }
+    let pressed = c
+        .obstacles
+        .iter()
+        .map(|o| o.centre.distance(b.pos) - o.radius_m)
+        .fold(f64::INFINITY, f64::min);
+    let marked = c
+        .obstacles
+        .iter()
+        .map(|o| o.centre.distance(assist.pos) - o.radius_m)
+        .fold(f64::INFINITY, f64::min);
+    0.85 * ((pressed - 0.3) / 1.2).clamp(0.0, 1.0) * ((marked - 0.4) / 1.0).clamp(0.0, 1.0)
+}

@@ -1,0 +1,85 @@
+//! Whole refereed 5v5 games in lockstep (issue 12): the team play of every robot, the automatic
+//! referee through the MSL game states, the sim placing the ball for each restart.
+
+use dynpush::lab::{flow, play_game, GameOptions, GameReport};
+use dynpush::scenario::ScenarioFile;
+
+fn game(half_s: f64, seed: u64) -> GameReport {
+    let p =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/scenarios/match-5v5.toml");
+    let file = ScenarioFile::load(&p).unwrap();
+    play_game(
+        &file.resolve(seed),
+        &GameOptions {
+            half_s,
+            teams: Default::default(),
+            faults: Default::default(),
+        },
+    )
+}
+
+#[test]
+fn a_whole_game_runs_through_both_halves_with_every_role_played() {
+    let r = game(20.0, 1);
+    assert!(r.ended, "the game did not reach END_GAME: {:?}", r.commands);
+    assert_eq!(
+        flow(&r),
+        ["FIRST_HALF", "HALF_TIME", "SECOND_HALF", "END_GAME"]
+    );
+    assert_eq!(r.rejected, 0, "the game state machine refused a command");
+    // The score is the referee's GOAL commands.
+    for (k, team) in ["A", "B"].iter().enumerate() {
+        let goals = r
+            .commands
+            .iter()
+            .filter(|c| {
+                c.command == "GOAL" && c.team.map(|t| t.to_string()).as_deref() == Some(team)
+            })
+            .count() as u32;
+        assert_eq!(r.score[k], goals, "{team}");
+    }
+    // Robot 1 keeps goal all game; the others change roles as the ball moves.
+    for robot in &r.robots {
+        let share: f64 = robot.roles.values().sum();
+        assert!((share - 1.0).abs() < 1e-6, "{robot:?}");
+        if robot.name.ends_with('1') {
+            assert_eq!(robot.roles.get("keeper"), Some(&1.0), "{robot:?}");
+        } else {
+            assert!(!robot.roles.contains_key("keeper"), "{robot:?}");
+        }
+    }
+    for side in ["A", "B"] {
+        let roles: std::collections::BTreeSet<&str> = r
+            .robots
+            .iter()
+            .filter(|x| x.name.starts_with(side))
+            .flat_map(|x| x.roles.keys().copied())
+            .collect();
+        assert_eq!(roles.len(), 5, "team {side} played {roles:?}");
+    }
+    // The ball is played: kicks, and restarts given to both sides.
+    let kicks: u32 = r
+        .figures
+        .iter()
+        .map(|f| f.shots + f.passes_tried + f.pushes_tried)
+        .sum();
+    assert!(kicks > 0, "{:?}", r.figures);
+    // The team agrees on its ball player nearly always, though every robot decides alone.
+    for f in &r.figures {
+        assert!(
+            f.conflict_s < 0.1 * r.running_s,
+            "{f:?} in {} s of play",
+            r.running_s
+        );
+    }
+}
+
+#[test]
+fn the_same_seed_plays_the_same_game() {
+    let a = game(8.0, 7);
+    let b = game(8.0, 7);
+    assert_eq!(a.commands, b.commands);
+    assert_eq!(a.score, b.score);
+    assert_eq!(a.figures, b.figures);
+    assert_eq!(a.robots, b.robots);
+}
