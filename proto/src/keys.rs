@@ -20,6 +20,11 @@ pub fn sim_world() -> String {
     format!("{PREFIX}/sim/world")
 }
 
+/// The referee's ball placements for restarts (RefBox emulator → sim).
+pub fn sim_place() -> String {
+    format!("{PREFIX}/sim/place")
+}
+
 pub fn team_share(team: Team, id: RobotId) -> String {
     format!("{PREFIX}/team/{team}/{id}/share")
 }

@@ -30,7 +30,7 @@ pub trait Plausible {
     fn check(&self, stamp_us: u64) -> Result<(), Implausible>;
 }
 
-fn bad(kind: &'static str, field: &'static str) -> Implausible {
+pub(crate) fn bad(kind: &'static str, field: &'static str) -> Implausible {
     Implausible { kind, field }
 }
 

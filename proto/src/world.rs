@@ -10,6 +10,22 @@ pub struct WorldSnapshot {
     pub ball: BallState,
     pub robots: Vec<RobotState>,
     pub obstacles: Vec<ObstacleState>,
+    /// Index into `robots` of the robot whose handler holds the ball (the referee needs it for
+    /// the dribbling rule).
+    pub ball_holder: Option<u16>,
+}
+
+/// The referee puts the ball down for a restart (RefBox emulator → sim, `dynpush/sim/place`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BallPlacement {
+    pub x_m: f64,
+    pub y_m: f64,
+}
+
+impl crate::plausible::Plausible for BallPlacement {
+    fn check(&self, _stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
+        crate::plausible::position("place.ball", self.x_m, self.y_m)
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -55,6 +71,12 @@ impl crate::plausible::Plausible for WorldSnapshot {
         for o in &self.obstacles {
             position("world.obstacles", o.x_m, o.y_m)?;
             finite("world.obstacles.radius_m", o.radius_m)?;
+        }
+        if self
+            .ball_holder
+            .is_some_and(|h| usize::from(h) >= self.robots.len())
+        {
+            return Err(crate::plausible::bad("no_such_robot", "world.ball_holder"));
         }
         Ok(())
     }

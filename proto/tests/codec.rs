@@ -30,7 +30,7 @@ fn command() -> Envelope<RobotCommand> {
 fn robot_command_golden_bytes() {
     let bytes = encode(&command());
     let expected: Vec<u8> = [
-        &[2u8, 0][..],                      // version 2, u16 LE
+        &[3u8, 0][..],                      // version 3, u16 LE
         &[0, 0, 0, 0],                      // Team::A, variant index u32 LE
         &[2],                               // robot 2
         &[7, 0, 0, 0],                      // seq 7, u32 LE
@@ -98,6 +98,7 @@ fn roundtrip_all_message_kinds() {
         2,
         3,
         WorldSnapshot {
+            ball_holder: None,
             t_us: 5,
             ball: BallState {
                 x_m: 0.0,

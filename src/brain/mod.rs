@@ -31,6 +31,9 @@ use crate::play::{
 use crate::strategy::{MateInfo, Restart, SetPiece, TeamAction, TeamPlay, TeamPlayInput, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 
+/// A passer in a game that has not agreed a pass this long after choosing the push declines.
+const PUSH_DECLINE_US: Micros = 3_000_000;
+
 /// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
 const SIGNAL_US: Micros = 3_000_000;
 
@@ -93,6 +96,15 @@ pub struct Brain {
     push_side: Option<TeamRole>,
     /// Pushes this robot started as the passer (the next one's attempt number).
     push_attempts: u16,
+    /// When this robot's side of the running push began.
+    push_started_us: Micros,
+    /// Where the running push sends the ball: in a game the open side of the goal as the
+    /// passer saw it from the pusher's spot (a keeper stands in the middle), shared to the
+    /// pusher in the push share.
+    push_aim: Option<Vec2>,
+    /// Pushes this robot gave up as the passer before the pass: no clear depth pass found in
+    /// time (the report's check after the mu-field, §3.5.1, declining).
+    pub push_declines: u32,
 }
 
 impl Brain {
@@ -114,6 +126,9 @@ impl Brain {
             restart: None,
             push_side: None,
             push_attempts: 0,
+            push_started_us: 0,
+            push_declines: 0,
+            push_aim: None,
             role,
             cfg,
         }
@@ -215,6 +230,9 @@ impl Brain {
 
     /// Where pushes go: the scenario's `push_target`, else the centre of the attacked goal.
     pub fn push_target(&self) -> Vec2 {
+        if let Some(aim) = self.push_aim.filter(|_| self.push_side.is_some()) {
+            return aim;
+        }
         self.cfg.play.push_target.unwrap_or_else(|| {
             let side = if self.cfg.team == Team::A {
                 GoalSide::PlusY
@@ -550,12 +568,23 @@ impl Brain {
 
     /// Whether this robot's side of the push is over: the passer done or aborted; the pusher
     /// done, aborted, or left waiting by a ball player that gave the push up.
-    fn push_over(&self, now: Micros) -> bool {
+    fn push_over(&mut self, now: Micros) -> bool {
         match self.push_side {
-            Some(TeamRole::AttackerMain) => self
-                .passer
-                .as_ref()
-                .is_none_or(|p| matches!(p.hs.state, PushState::Done | PushState::Abort)),
+            Some(TeamRole::AttackerMain) => {
+                let Some(p) = &mut self.passer else {
+                    return true;
+                };
+                // In a game the ball cannot wait: no pass on within the budget, decline and
+                // let the skill selector choose again (a drill waits the handshake's budget).
+                if matches!(p.hs.state, PushState::Ready | PushState::DriveToPosition)
+                    && now.saturating_sub(self.push_started_us) > PUSH_DECLINE_US
+                {
+                    p.hs.abort(now, "declined");
+                    self.push_declines += 1;
+                    return true;
+                }
+                matches!(p.hs.state, PushState::Done | PushState::Abort)
+            }
             Some(_) => {
                 let Some(p) = &self.pusher else {
                     return true;
@@ -578,12 +607,15 @@ impl Brain {
     fn team_decide(&mut self, now: Micros, obstacles: &[Circle]) -> PlayOutput {
         let pose = self.fusion.pose(now);
         let vel = self.fusion.velocity();
-        if self.push_over(now) {
+        let was_pushing = self.push_side.is_some();
+        if self.push_over(now) || self.referee != RefereeMode::Play {
+            // A push does not survive the referee stopping play either.
             self.push_side = None;
         }
-        if self.referee != RefereeMode::Play {
-            // A push does not survive the referee stopping play.
-            self.push_side = None;
+        if was_pushing && self.push_side.is_none() {
+            if let Some(tp) = &mut self.team_play {
+                tp.push_ended(now);
+            }
         }
         let mates = self.mate_infos(now);
         let input = TeamPlayInput {
@@ -612,6 +644,25 @@ impl Brain {
                     hs.attempt = self.push_attempts;
                     self.passer = Some(Passer::new(hs));
                     self.push_side = Some(TeamRole::AttackerMain);
+                    self.push_started_us = now;
+                    let side = if self.cfg.team == Team::A {
+                        GoalSide::PlusY
+                    } else {
+                        GoalSide::MinusY
+                    };
+                    self.push_aim = mates
+                        .iter()
+                        .find(|m| m.role == Some(TeamRole::AttackerAssist))
+                        .and_then(|m| {
+                            crate::strategy::shot_aim(
+                                &self.cfg.field,
+                                side,
+                                m.pos,
+                                obstacles,
+                                self.cfg.ball_radius_m,
+                            )
+                        })
+                        .map(|a| a.aim);
                 }
                 self.play(now, pose, vel, obstacles)
             }
@@ -621,6 +672,12 @@ impl Brain {
                     hs.attempt = attempt;
                     self.pusher = Some(Pusher::new(hs));
                     self.push_side = Some(TeamRole::AttackerAssist);
+                    self.push_started_us = now;
+                    self.push_aim = self
+                        .team
+                        .fresh_mates(now)
+                        .find(|(_, s, _)| s.role == RoleTag::AttackerMain)
+                        .map(|(_, s, _)| Vec2::new(s.push.push_target[0], s.push.push_target[1]));
                 }
                 self.play(now, pose, vel, obstacles)
             }
@@ -688,7 +745,9 @@ impl Brain {
             .map(|t| {
                 ObstacleShare::new(
                     t.pos.to_array(),
-                    t.vel.to_array(),
+                    t.vel
+                        .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
+                        .to_array(),
                     t.pos_sigma_m,
                     t.radius_m,
                     now.saturating_sub(t.seen_us) as f64 * 1e-6,
@@ -709,12 +768,18 @@ impl Brain {
             t_us: now,
             pose: pose.to_array(),
             vel: self.fusion.velocity().v_mps.to_array(),
+            // Kept inside what receivers accept (`Plausible`): a filter's transient (a speed
+            // spike at a bounce, a deceleration estimate below zero) must not cost the whole
+            // share.
             ball: self.ball(now).map(|b| BallShare {
                 pos: b.pos.to_array(),
-                vel: b.vel.to_array(),
-                pos_sigma_m: b.pos_sigma_m,
-                vel_sigma_mps: b.vel_sigma_mps,
-                decel_mps2: b.decel_mps2,
+                vel: b
+                    .vel
+                    .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
+                    .to_array(),
+                pos_sigma_m: b.pos_sigma_m.min(dynpush_proto::plausible::MAX_SIGMA),
+                vel_sigma_mps: b.vel_sigma_mps.min(dynpush_proto::plausible::MAX_SIGMA),
+                decel_mps2: b.decel_mps2.clamp(0.0, 10.0),
                 held: self.fusion.ball_held,
             }),
             role: match (&self.role, &self.team_play) {

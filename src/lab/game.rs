@@ -161,6 +161,10 @@ pub fn play_game_watched(
     for (k, f) in tally.teams.iter_mut().enumerate() {
         f.goals = game.score[k];
     }
+    for b in &ls.brains {
+        let k = usize::from(b.config().team == Team::B);
+        tally.teams[k].pushes_declined += b.push_declines;
+    }
     GameReport {
         seed: scn.seed,
         teams: o.teams,

@@ -25,6 +25,8 @@ pub struct TeamFigures {
     pub passes_completed: u32,
     pub pushes_tried: u32,
     pub pushes_scored: u32,
+    /// Pushes the passer declined (no clear depth pass in time), not counted as tried.
+    pub pushes_declined: u32,
     /// Seconds of running play with the ball held, or last held, by this team.
     pub possession_s: f64,
     pub possession_share: f64,

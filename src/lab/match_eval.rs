@@ -33,6 +33,7 @@ pub struct SideSummary {
     pub passes_completed: u32,
     pub pushes_tried: u32,
     pub pushes_scored: u32,
+    pub pushes_declined: u32,
     pub possession_share: f64,
     pub set_pieces: u32,
     pub role_conflicts: u32,
@@ -82,6 +83,7 @@ fn side(setup: TeamSetup, games: &[GameReport], k: usize) -> SideSummary {
         f.passes_completed += t.passes_completed;
         f.pushes_tried += t.pushes_tried;
         f.pushes_scored += t.pushes_scored;
+        f.pushes_declined += t.pushes_declined;
         f.set_pieces += t.set_pieces;
         f.role_conflicts += t.role_conflicts;
         f.conflict_s += t.conflict_s;
@@ -98,6 +100,7 @@ fn side(setup: TeamSetup, games: &[GameReport], k: usize) -> SideSummary {
         passes_completed: f.passes_completed,
         pushes_tried: f.pushes_tried,
         pushes_scored: f.pushes_scored,
+        pushes_declined: f.pushes_declined,
         possession_share: poss / n,
         set_pieces: f.set_pieces,
         role_conflicts: f.role_conflicts,

@@ -61,8 +61,9 @@ pub fn anchors(frame: TeamFrame, field: &Field, s: Situation, ball_field: Vec2) 
         Situation::Attack | Situation::OurRestart(SetPiece::FreeKick | SetPiece::DropBall) => [
             // Defender main: on the ball–goal line, well behind the ball.
             own_goal + (b - own_goal) * 0.4,
-            // Attacker assist: ahead of the ball, the far side, toward their goal.
-            Vec2::new(far * 0.25 * hw, (b.y + 4.0).clamp(0.5, hl - 2.5)),
+            // Attacker assist: well ahead of the ball, the far side, in their half: where a
+            // depth pass can find it (report §3.5).
+            Vec2::new(far * 0.3 * hw, (b.y + 5.0).clamp(2.0, hl - 2.5)),
             Vec2::new(-far * 0.35 * hw, (b.y - 3.5).clamp(-hl + 2.0, 1.0)),
         ],
         Situation::Defend | Situation::TheirRestart(SetPiece::FreeKick | SetPiece::DropBall) => {

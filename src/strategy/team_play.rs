@@ -95,7 +95,13 @@ pub struct TeamPlay {
     next_assign_us: Micros,
     plan: Option<(TeamRole, Micros, PositionPlan)>,
     target: Option<Vec2>,
+    /// After a push ends (done, declined, aborted) the ball player does not choose it again
+    /// before this.
+    no_push_until_us: Micros,
 }
+
+/// How long after a push the ball player does not try another.
+const PUSH_COOLDOWN_US: Micros = 5_000_000;
 
 impl TeamPlay {
     pub fn status(&self) -> TeamPlayStatus {
@@ -118,6 +124,12 @@ impl TeamPlay {
     /// The team's roles as this robot assigned them.
     pub fn assignment(&self) -> &[(RobotId, TeamRole)] {
         self.assigner.current()
+    }
+
+    /// This robot's side of a push ended.
+    pub fn push_ended(&mut self, now: Micros) {
+        self.no_push_until_us = now + PUSH_COOLDOWN_US;
+        self.ball_play.reset();
     }
 
     pub fn tick(&mut self, c: &TeamPlayInput) -> TeamAction {
@@ -249,7 +261,10 @@ impl TeamPlay {
             TeamRole::AttackerMain => {
                 if ball_free_play {
                     let must_pass = restart.is_some_and(|r| r.ours);
-                    let push_chance = if must_pass || !c.cfg.play.team.push_skill {
+                    let push_chance = if must_pass
+                        || !c.cfg.play.team.push_skill
+                        || c.now < self.no_push_until_us
+                    {
                         0.0
                     } else {
                         push_chance(c, frame, role)
@@ -413,16 +428,18 @@ impl TeamPlay {
 }
 
 /// The chance a depth pass + dynamic push works from here (the lab's drills: 89–99 % with the
-/// passer in its own half or midfield and the pusher ahead, fewer with opponents near): the
-/// ball in the passer's region, the assist ahead in the attacking third and free, no opponent
-/// pressing the ball.
+/// passer in its own half or midfield, the pusher ahead, opponents about): the ball in the
+/// passer's region, the assist ahead in the attacking half with an open lane from the ball
+/// toward it (the depth pass goes past it, toward the goal) and no opponent at its side. An
+/// opponent pressing the passer does not stop the push: the passer's own lane check (§3.5.1)
+/// finds a pass around it or declines, and the selector then picks another skill.
 fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
     let Some(b) = c.ball else {
         return 0.0;
     };
     let hl = c.cfg.field.half_length();
     let bt = frame.to_team(b.pos);
-    if !(-hl * 0.6..=hl * 0.25).contains(&bt.y) || bt.x.abs() > c.cfg.field.half_width() - 1.0 {
+    if !(-hl * 0.7..=hl * 0.25).contains(&bt.y) || bt.x.abs() > c.cfg.field.half_width() - 1.0 {
         return 0.0;
     }
     let Some(assist) = c
@@ -433,18 +450,32 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
         return 0.0;
     };
     let at = frame.to_team(assist.pos);
-    if at.y < hl * 0.2 || at.y - bt.y < 3.0 {
+    if at.y < 0.5 || at.y - bt.y < 3.0 {
         return 0.0;
     }
-    let pressed = c
-        .obstacles
-        .iter()
-        .map(|o| o.centre.distance(b.pos) - o.radius_m)
-        .fold(f64::INFINITY, f64::min);
+    let lane = super::chances::lane_clearance(b.pos, assist.pos, c.obstacles, c.cfg.ball_radius_m);
     let marked = c
         .obstacles
         .iter()
         .map(|o| o.centre.distance(assist.pos) - o.radius_m)
         .fold(f64::INFINITY, f64::min);
-    0.85 * ((pressed - 0.3) / 1.2).clamp(0.0, 1.0) * ((marked - 0.4) / 1.0).clamp(0.0, 1.0)
+    // The pushed ball needs an open part of the goal as seen from about where the push is
+    // made (the keeper stands in the middle of it).
+    let side = if frame.to_team(Vec2::new(0.0, 1.0)).y > 0.0 {
+        GoalSide::PlusY
+    } else {
+        GoalSide::MinusY
+    };
+    let Some(aim) = super::chances::shot_aim(
+        &c.cfg.field,
+        side,
+        assist.pos,
+        c.obstacles,
+        c.cfg.ball_radius_m,
+    ) else {
+        return 0.0;
+    };
+    0.9 * (0.5 + 0.5 * (lane / 0.4).clamp(0.0, 1.0))
+        * ((marked - 0.4) / 1.0).clamp(0.0, 1.0)
+        * (0.4 + 0.6 * aim.chance)
 }

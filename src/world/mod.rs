@@ -185,6 +185,7 @@ impl World {
     /// Ground truth, as the sim server publishes it and the report prints it.
     pub fn snapshot(&self) -> WorldSnapshot {
         WorldSnapshot {
+            ball_holder: self.ball.held_by.map(|h| h as u16),
             t_us: self.t_us,
             ball: BallState {
                 x_m: self.ball.pos.x,

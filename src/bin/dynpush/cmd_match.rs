@@ -23,11 +23,34 @@ use serde_json::{json, Value};
 use crate::shell::args::{self, FaultArgs};
 use crate::shell::multicast::TeamBus;
 
+/// What kind of match: a drill of the push play, or a whole refereed game.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// The scenario's robots and roles, one play, refereed (the default scenario: the push).
+    Drill,
+    /// Five against five for two halves, the referee placing the ball for every restart.
+    #[value(name = "5v5")]
+    FiveVsFive,
+}
+
 #[derive(Args, Debug)]
 pub struct MatchArgs {
-    /// Scenario to play.
-    #[arg(long, default_value = "deploy/scenarios/push-no-obstacles.toml")]
-    scenario: PathBuf,
+    /// Scenario to play (default: the push drill, or with --format 5v5 the 5v5 match file).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// A drill, or a whole 5v5 game (two halves of --half-s, ten robot daemons, two base
+    /// stations, the referee placing the ball).
+    #[arg(long, value_enum, default_value = "drill")]
+    format: Format,
+    /// Length of each half with --format 5v5, sim seconds.
+    #[arg(long, default_value_t = 60.0, value_parser = args::duration_s)]
+    half_s: f64,
+    /// What team A plays with --format 5v5: a planner's name or `nopush`.
+    #[arg(long, default_value = "dynpush")]
+    planner_a: dynpush::config::TeamSetup,
+    /// What team B plays with --format 5v5.
+    #[arg(long, default_value = "dynpush")]
+    planner_b: dynpush::config::TeamSetup,
     /// Simulated seconds to play (default: the scenario's duration_s).
     #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
@@ -81,6 +104,8 @@ pub struct MatchArgs {
 /// Simulated time before the automatic referee's first START (FIRST_HALF 1 s after the first base
 /// station connects, START 2 s later, plus the processes' start-up).
 const REFEREE_LEAD_S: f64 = 6.0;
+/// A whole game's stoppages (restarts, half time) on top of its two halves, at most.
+const GAME_STOPPAGES_S: f64 = 90.0;
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
@@ -223,9 +248,10 @@ fn rt_dir() -> std::path::PathBuf {
 fn start_referee(p: &Plan, dir: &std::path::Path) -> anyhow::Result<Vec<Proc>> {
     let (scn, sim_endpoint) = (&p.scn, p.endpoint.as_str());
     let port = free_port()?;
-    let log = dir.join(format!("dynpush-match-{}-refbox.jsonl", std::process::id()));
+    let _ = dir;
+    let log = p.refbox_log.clone();
     let (ready_tx, ready_rx) = mpsc::channel();
-    let refbox_args: Vec<String> = vec![
+    let mut refbox_args: Vec<String> = vec![
         "refbox".into(),
         "--auto".into(),
         "--field".into(),
@@ -241,6 +267,9 @@ fn start_referee(p: &Plan, dir: &std::path::Path) -> anyhow::Result<Vec<Proc>> {
         "--listen".into(),
         "tcp/127.0.0.1:0".into(),
     ];
+    if let Some(half_s) = p.game_half_s {
+        refbox_args.extend(["--game".into(), "--half-s".into(), half_s.to_string()]);
+    }
     let mut procs = vec![spawn("refbox", &refbox_args, Some(ready_tx))?];
     ready_rx
         .recv_timeout(Duration::from_secs(30))
@@ -325,6 +354,11 @@ struct Plan {
     /// Robots in their own network namespaces (`--netns`): the prefix of their names.
     netns: Option<String>,
     host_addr: std::net::Ipv4Addr,
+    /// The RefBox emulator's log (its commands, one JSON per line).
+    refbox_log: PathBuf,
+    /// A whole game (`--format 5v5`): the half's length; the teams' setups.
+    game_half_s: Option<f64>,
+    teams: [dynpush::config::TeamSetup; 2],
 }
 
 impl Plan {
@@ -354,7 +388,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
             )
         })
     };
-    watch(&mut m, plan.duration_s);
+    watch(&mut m, &plan);
     bare_stop.store(true, Ordering::Relaxed);
     let interrupted = INTERRUPTED.load(Ordering::SeqCst);
     stop_all(&mut m);
@@ -377,14 +411,40 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
 
 fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
     let faults = a.faults.faults(dynpush::bus::Faults::default());
-    let file = ScenarioFile::load(&a.scenario)?;
+    let scenario = a.scenario.clone().unwrap_or_else(|| {
+        PathBuf::from(match a.format {
+            Format::Drill => "deploy/scenarios/push-no-obstacles.toml",
+            Format::FiveVsFive => "deploy/scenarios/match-5v5.toml",
+        })
+    });
+    let file = ScenarioFile::load(&scenario)?;
+    if a.format == Format::FiveVsFive {
+        if a.no_referee {
+            return Err(crate::UsageError("a 5v5 game needs its referee".into()).into());
+        }
+        if !file
+            .robots
+            .iter()
+            .all(|r| r.role == dynpush::scenario::RoleSpec::Team)
+        {
+            return Err(crate::UsageError(format!(
+                "{}: a 5v5 game needs every robot in the `team` role",
+                scenario.display()
+            ))
+            .into());
+        }
+    }
     let seed = a.seed.unwrap_or(file.seed);
     let scn = file.resolve(seed);
-    let duration_s = a.duration.unwrap_or(scn.duration_s);
+    let duration_s = match a.format {
+        Format::Drill => a.duration.unwrap_or(scn.duration_s),
+        Format::FiveVsFive => a.duration.unwrap_or(2.0 * a.half_s + GAME_STOPPAGES_S),
+    };
     let port = if a.port == 0 { free_port()? } else { a.port };
     Ok(Plan {
         scn,
-        scenario: a.scenario.display().to_string(),
+        scenario: scenario.display().to_string(),
+        refbox_log: rt_dir().join(format!("dynpush-match-{}-refbox.jsonl", std::process::id())),
         seed,
         duration_s,
         endpoint: format!("tcp/{}:{port}", a.host_addr),
@@ -396,6 +456,16 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
         delay_ms: faults.delay_us as f64 / 1000.0,
         netns: a.netns.clone(),
         host_addr: a.host_addr,
+        game_half_s: (a.format == Format::FiveVsFive).then_some(a.half_s),
+        teams: match a.format {
+            Format::Drill => {
+                [dynpush::config::TeamSetup {
+                    planner: a.planner,
+                    push_skill: true,
+                }; 2]
+            }
+            Format::FiveVsFive => [a.planner_a, a.planner_b],
+        },
         team_net: [dynpush::proto::Team::A, dynpush::proto::Team::B]
             .into_iter()
             .map(|t| -> anyhow::Result<_> {
@@ -434,7 +504,7 @@ fn sim_args(a: &MatchArgs, p: &Plan) -> Vec<String> {
         (p.duration_s + if a.no_referee { 0.0 } else { REFEREE_LEAD_S }).to_string(),
         "--json".into(),
     ];
-    if !a.full {
+    if !a.full && p.game_half_s.is_none() {
         // Long enough after the goal for the referee's restart (KICKOFF, then START).
         let after = if a.no_referee { 1.0 } else { 2.5 };
         args.extend(["--end-when-decided".into(), after.to_string()]);
@@ -455,7 +525,10 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
         "--seed".into(),
         p.seed.to_string(),
         "--planner".into(),
-        a.planner.name().into(),
+        p.teams[usize::from(r.team == dynpush::proto::Team::B)]
+            .planner
+            .name()
+            .into(),
         "--loss".into(),
         p.loss.to_string(),
         "--delay-ms".into(),
@@ -481,6 +554,9 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
     }
     if !a.no_referee {
         args.push("--wait-for-start".into());
+    }
+    if !p.teams[usize::from(r.team == dynpush::proto::Team::B)].push_skill {
+        args.push("--no-push".into());
     }
     args
 }
@@ -529,12 +605,23 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
     Ok(m)
 }
 
-/// Until the sim ends the match, a robot dies, the deadline passes or the user interrupts.
-fn watch(m: &mut Match, duration_s: f64) {
-    let deadline = Instant::now() + Duration::from_secs_f64(duration_s + REFEREE_LEAD_S + 30.0);
+/// Until the sim ends the match (or, in a whole game, the referee's END_GAME), a robot dies,
+/// the deadline passes or the user interrupts.
+fn watch(m: &mut Match, p: &Plan) {
+    let deadline = Instant::now() + Duration::from_secs_f64(p.duration_s + REFEREE_LEAD_S + 30.0);
+    let mut next_log_look = Instant::now();
     while m.failure.is_none() && !INTERRUPTED.load(Ordering::SeqCst) {
         if matches!(m.sim.child.try_wait(), Ok(Some(_))) {
             break;
+        }
+        if p.game_half_s.is_some() && Instant::now() >= next_log_look {
+            next_log_look = Instant::now() + Duration::from_millis(250);
+            let log = std::fs::read_to_string(&p.refbox_log).unwrap_or_default();
+            if log.contains("\"END_GAME\"") {
+                // A second for the last worldstates and statuses, then stop.
+                std::thread::sleep(Duration::from_secs(1));
+                break;
+            }
         }
         if let Some(r) = m
             .robots
@@ -612,6 +699,9 @@ fn summarize(
     };
     json!({
         "scenario": p.scn.name,
+        "format": match a.format { Format::Drill => "drill", Format::FiveVsFive => "5v5" },
+        "teams": {"A": p.teams[0].name(), "B": p.teams[1].name()},
+        "half_s": p.game_half_s,
         "seed": p.seed,
         "planner": a.planner.name(),
         "loss": p.loss,

@@ -65,6 +65,10 @@ pub struct RefboxArgs {
     /// Length of a half for the automatic referee, s.
     #[arg(long, default_value_t = 600.0, value_parser = args::duration_s)]
     half_s: f64,
+    /// With --auto: referee a whole game (the ball placed in the sim for every restart and
+    /// held there until START, the restart distances, dropped balls, the dribbling foul).
+    #[arg(long, requires = "auto")]
+    game: bool,
     #[command(flatten)]
     zenoh: crate::shell::ZenohArgs,
 }
@@ -386,9 +390,18 @@ async fn auto_referee(
         })
         .await
         .map_err(crate::shell::zerr)?;
-    let mut auto = dynpush::refbox::AutoRef::new(field, a.half_s);
+    let mut auto = if a.game {
+        dynpush::refbox::AutoRef::for_game(field, a.half_s)
+    } else {
+        dynpush::refbox::AutoRef::new(field, a.half_s)
+    };
+    let place_pub = session
+        .declare_publisher(dynpush::proto::keys::sim_place())
+        .await
+        .map_err(crate::shell::zerr)?;
     tokio::spawn(async move {
         let mut t0: Option<u64> = None;
+        let mut seq = 0u32;
         while let Some(w) = rx.recv().await {
             // The game starts once a team is there to play it.
             if t0.is_none() && lock(&referee).conns.is_empty() {
@@ -400,9 +413,21 @@ async fn auto_referee(
                 .iter()
                 .map(|r| (r.team, Vec2::new(r.x_m, r.y_m)))
                 .collect();
-            let changes = auto.observe(t_s, Vec2::new(w.ball.x_m, w.ball.y_m), &robots);
+            let whistle = auto.look(&dynpush::refbox::Look {
+                t_s,
+                ball: Vec2::new(w.ball.x_m, w.ball.y_m),
+                robots: &robots,
+                holder: w.ball_holder.map(usize::from),
+                last_touch: None,
+            });
+            if let Some(p) = whistle.place_ball {
+                seq = seq.wrapping_add(1);
+                let body = dynpush::proto::world::BallPlacement { x_m: p.x, y_m: p.y };
+                let env = dynpush::proto::Envelope::new(Team::A, 0, seq, w.t_us, body);
+                let _ = place_pub.put(dynpush::proto::encode(&env)).await;
+            }
             let mut r = lock(&referee);
-            for c in changes {
+            for c in whistle.changes {
                 let _ = r.change(&c);
             }
         }

@@ -60,6 +60,9 @@ pub struct RobotArgs {
     seed: Option<u64>,
     #[arg(long, value_enum)]
     planner: Option<Planner>,
+    /// A robot in the `team` role plays without the depth pass + push (the lab's `nopush`).
+    #[arg(long)]
+    no_push: bool,
     /// Team-bus share rate, Hz.
     #[arg(long, value_parser = args::share_hz)]
     share_hz: Option<f64>,
@@ -141,6 +144,7 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
     })?;
     let mut cfg = scn.brain_config(setup, planner);
     cfg.play.share_period_us = s_to_micros(1.0 / share_hz);
+    cfg.play.team.push_skill = !a.no_push;
     let share_period_us = cfg.play.share_period_us;
     let mut brain = Brain::new(cfg, setup.role.clone());
     if a.wait_for_start {

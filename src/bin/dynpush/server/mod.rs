@@ -66,6 +66,9 @@ struct Inbox {
     watchdogs: Vec<Watchdog>,
     commands: Vec<u64>,
     rejects: Rejects,
+    /// The referee's latest ball placement, taken at the next step.
+    placement: Option<dynpush::geom::Vec2>,
+    placements: u64,
 }
 
 pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
@@ -77,7 +80,30 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         watchdogs: vec![Watchdog::default(); members.len()],
         commands: vec![0; members.len()],
         rejects: Rejects::default(),
+        placement: None,
+        placements: 0,
     }));
+    // The RefBox emulator's placements for restarts (a whole game's automatic referee).
+    let place_sub = {
+        let inbox = inbox.clone();
+        session
+            .declare_subscriber(keys::sim_place())
+            .callback(move |s| {
+                let Ok(mut ib) = inbox.lock() else { return };
+                match decode::<dynpush::proto::world::BallPlacement>(
+                    &s.payload().to_bytes(),
+                    Expect::default(),
+                ) {
+                    Ok(env) => {
+                        ib.placement = Some(dynpush::geom::Vec2::new(env.body.x_m, env.body.y_m));
+                        ib.placements += 1;
+                    }
+                    Err(e) => ib.rejects.count(&e),
+                }
+            })
+            .await
+            .map_err(zerr)?
+    };
     let cmd_sub = {
         let (inbox, members) = (inbox.clone(), members.clone());
         session
@@ -219,6 +245,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
     status_task.abort();
     publisher.abort();
     drop(cmd_sub);
+    drop(place_sub);
     let _ = session.close().await;
     let ib = inbox
         .lock()
@@ -235,6 +262,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         "world_loop": loop_stats,
         "rejected": ib.rejects.total(),
         "halts": ib.watchdogs.iter().map(|w| w.halts).collect::<Vec<_>>(),
+        "ball_placements": ib.placements,
     }))
 }
 
@@ -270,6 +298,9 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
         let now_wall = clock.now_us();
         let t = world.now_us();
         if let Ok(mut ib) = w.inbox.lock() {
+            if let Some(p) = ib.placement.take() {
+                world.place_ball(p);
+            }
             for (i, wd) in ib.watchdogs.iter_mut().enumerate() {
                 let cmd = wd.command(now_wall);
                 if cmd.vx_mps != 0.0 || cmd.vy_mps != 0.0 || cmd.omega_radps != 0.0 {
