@@ -11,6 +11,7 @@ pub mod field;
 pub mod fusion;
 pub mod geom;
 pub mod lab;
+pub mod lanes;
 pub mod motion;
 pub mod motion_loop;
 pub mod mu;

@@ -35,6 +35,8 @@ pub struct MotionSnapshot {
     pub signalling: bool,
     /// The team's merged worldmodel as this robot's brain holds it.
     pub team_world: Option<TeamWorldView>,
+    /// Share of the run in each role (sampled at every snapshot; a team player's roles change).
+    pub roles: std::collections::BTreeMap<&'static str, f64>,
 }
 
 /// Where the loop's outputs go. Implementations must not block: the daemon's uses a
@@ -56,6 +58,7 @@ pub fn run_motion_loop<P: PaceClock>(
 ) -> LoopStats {
     let mut inbox = Inbox::default();
     let mut stats = LoopStats::default();
+    let mut role_samples: std::collections::BTreeMap<&'static str, u64> = Default::default();
     while !stop.load(Ordering::Relaxed) {
         pacer.wait();
         let now = clock.now_us();
@@ -74,7 +77,14 @@ pub fn run_motion_loop<P: PaceClock>(
             } else {
                 LoopStats { ticks, ..stats }
             };
-            sink.snapshot(snapshot(brain, now, out.cmd, stats));
+            *role_samples.entry(brain.role_now()).or_default() += 1;
+            let mut snap = snapshot(brain, now, out.cmd, stats);
+            let all: u64 = role_samples.values().sum();
+            snap.roles = role_samples
+                .iter()
+                .map(|(r, n)| (*r, *n as f64 / all as f64))
+                .collect();
+            sink.snapshot(snap);
         }
     }
     pacer.stats()
@@ -98,5 +108,6 @@ fn snapshot(
         referee_mode: Some(brain.referee_mode()),
         signalling: brain.signalling(now),
         team_world: Some(brain.team_view(now)),
+        roles: Default::default(),
     }
 }

@@ -1,6 +1,7 @@
 //! The docker-compose deployment (`deploy/docker/`): a refereed match with every process in its
 //! own container on a private bridge network (the team on its multicast group, masquerading off),
-//! from an image built FROM scratch here.
+//! from an image built FROM scratch here; and a whole 5v5 game (`compose-5v5.yml`), each team
+//! on its own team network.
 //!
 //! Needs a Docker engine and docker-compose. Without them the test says so and passes, unless
 //! `DYNPUSH_REQUIRE_DOCKER=1` (set by `.ci/run` whenever `docker info` answers) makes it fail.
@@ -63,30 +64,93 @@ fn build_image(root: &Path) {
     );
 }
 
-#[test]
-fn a_refereed_match_in_containers_scores() {
+/// The repository with the image built, or `None` (the test is skipped) without docker.
+fn docker_ready() -> Option<PathBuf> {
     if !docker_available() {
         assert!(
             std::env::var("DYNPUSH_REQUIRE_DOCKER").as_deref() != Ok("1"),
             "DYNPUSH_REQUIRE_DOCKER=1 but docker or docker-compose does not answer"
         );
         eprintln!("skipped: no docker engine or docker-compose here");
-        return;
+        return None;
     }
     let root = repo();
     build_image(&root);
+    Some(root)
+}
+
+impl Project {
+    /// `compose up` until `service` exits (it ends the match), in the background.
+    fn up(&self, service: &str, env: &[(&str, &str)]) -> Up {
+        let log = std::env::temp_dir().join(format!("{}-up.log", self.name));
+        let child = self
+            .compose()
+            .args([
+                "up",
+                "--abort-on-container-exit",
+                "--exit-code-from",
+                service,
+            ])
+            .envs(env.iter().copied())
+            .stdout(Stdio::null())
+            .stderr(std::fs::File::create(&log).unwrap())
+            .spawn()
+            .unwrap();
+        Up { child, log }
+    }
+
+    fn logs(&self, service: &str) -> String {
+        let out = self
+            .compose()
+            .args(["logs", "--no-color", "--no-log-prefix", service])
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+}
+
+/// A running `compose up` and where its output goes.
+struct Up {
+    child: std::process::Child,
+    log: PathBuf,
+}
+
+impl Up {
+    /// Its exit and output, once it ends within `bound` (a broken deployment fails here
+    /// instead of hanging).
+    fn wait(mut self, bound: Duration) -> (std::process::ExitStatus, String) {
+        let deadline = Instant::now() + bound;
+        let status = loop {
+            if let Some(s) = self.child.try_wait().unwrap() {
+                break s;
+            }
+            if Instant::now() > deadline {
+                let _ = self.child.kill();
+                let _ = self.child.wait();
+                panic!("the compose match did not end within {bound:?}");
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        };
+        let text = std::fs::read_to_string(&self.log).unwrap_or_default();
+        let _ = std::fs::remove_file(&self.log);
+        (status, text)
+    }
+}
+
+/// The two compose projects use the same subnets and the same image: one at a time.
+static DOCKER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+#[test]
+fn a_refereed_match_in_containers_scores() {
+    let _one_at_a_time = DOCKER.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(root) = docker_ready() else {
+        return;
+    };
     let project = Project {
         name: format!("dynpush-test-{}", std::process::id()),
         file: root.join("deploy/docker/compose.yml"),
     };
-    let up_log = std::env::temp_dir().join(format!("{}-up.log", project.name));
-    let mut up = project
-        .compose()
-        .args(["up", "--abort-on-container-exit", "--exit-code-from", "sim"])
-        .stdout(Stdio::null())
-        .stderr(std::fs::File::create(&up_log).unwrap())
-        .spawn()
-        .unwrap();
+    let up = project.up("sim", &[]);
     // The match ends by itself 2.5 s after the push is decided (18 s at most); the bound is for
     // a broken deployment, which then fails here instead of hanging.
     // While it plays: a 30 % drop of robot A2's team datagrams in its container, from the
@@ -103,29 +167,9 @@ fn a_refereed_match_in_containers_scores() {
         String::from_utf8_lossy(&drop.stderr)
     );
     let shares = common::zenoh_cli().map(|cli| read_shares(&cli));
-    let deadline = Instant::now() + Duration::from_secs(120);
-    let status = loop {
-        if let Some(s) = up.try_wait().unwrap() {
-            break s;
-        }
-        if Instant::now() > deadline {
-            let _ = up.kill();
-            let _ = up.wait();
-            panic!("the compose match did not end within 120 s");
-        }
-        std::thread::sleep(Duration::from_millis(200));
-    };
-    let logs = |service: &str| {
-        let out = project
-            .compose()
-            .args(["logs", "--no-color", "--no-log-prefix", service])
-            .output()
-            .unwrap();
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let (status, up_text) = up.wait(Duration::from_secs(120));
+    let logs = |service: &str| project.logs(service);
     let sim_log = logs("sim");
-    let up_text = std::fs::read_to_string(&up_log).unwrap_or_default();
-    let _ = std::fs::remove_file(&up_log);
     assert!(
         status.success(),
         "compose up / sim exited with {status}:\n{up_text}\n{sim_log}"
@@ -214,4 +258,89 @@ fn read_shares(cli: &Path) -> String {
         std::thread::sleep(Duration::from_millis(200));
     }
     got
+}
+
+#[test]
+fn a_5v5_game_in_containers_runs_both_halves_to_its_end() {
+    let _one_at_a_time = DOCKER.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(root) = docker_ready() else {
+        return;
+    };
+    let project = Project {
+        name: format!("dynpush-test-5v5-{}", std::process::id()),
+        file: root.join("deploy/docker/compose-5v5.yml"),
+    };
+    // Two halves of 15 s and their stoppages; the bound is for a broken deployment.
+    let (status, up_text) = project
+        .up("refbox", &[("HALF_S", "15")])
+        .wait(Duration::from_secs(240));
+    let logs = |service: &str| project.logs(service);
+    let last_json = |service: &str| -> serde_json::Value {
+        let log = logs(service);
+        log.lines()
+            .rev()
+            .find_map(|l| serde_json::from_str(l).ok())
+            .unwrap_or_else(|| panic!("no JSON from {service}:\n{log}"))
+    };
+    assert!(
+        status.success(),
+        "compose up / refbox exited with {status}:\n{up_text}"
+    );
+    // The emulator logs every message as a JSON line too: its summary is the last with a phase.
+    let refbox_log = logs("refbox");
+    let referee: serde_json::Value = refbox_log
+        .lines()
+        .rev()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|v| v.get("phase").is_some())
+        .unwrap_or_else(|| panic!("no summary from the refbox:\n{refbox_log}"));
+    assert_eq!(referee["phase"], "EndGame", "{referee}");
+    let cmds: Vec<String> = serde_json::from_value(referee["commands"].clone()).unwrap();
+    let flow = common::game_flow(&cmds);
+    assert_eq!(
+        flow,
+        ["FIRST_HALF", "HALF_TIME", "SECOND_HALF", "END_GAME"],
+        "{cmds:?}"
+    );
+    let score = referee["score"].as_array().expect("a final score");
+    let goals = cmds.iter().filter(|c| c.starts_with("GOAL")).count() as u64;
+    assert_eq!(
+        score.iter().filter_map(|g| g.as_u64()).sum::<u64>(),
+        goals,
+        "{referee}"
+    );
+    let refused = referee["rejected"]
+        .as_object()
+        .expect("the refbox's counts");
+    assert!(
+        refused.values().all(|n| n.as_u64() == Some(0)),
+        "{refused:?}"
+    );
+    // Both base stations were known by their addresses and relayed the game.
+    for bs in ["basestation-a", "basestation-b"] {
+        assert!(logs(bs).contains("END_GAME"), "{bs} never relayed END_GAME");
+    }
+    // Every robot's motion loop ran the game, and each heard its four teammates on its own
+    // team's group, nothing rejected.
+    for team in ["a", "b"] {
+        for id in 1..=5 {
+            let robot = format!("robot-{team}{id}");
+            let last = last_json(&robot);
+            let (motion, bus) = (&last["motion"], &last["bus"]);
+            assert!(motion["ticks"].as_u64() > Some(20_000), "{robot}: {motion}");
+            assert!(bus["received"].as_u64() > Some(100), "{robot}: {bus}");
+            assert_eq!(bus["rejected"].as_u64(), Some(0), "{robot}: {bus}");
+            // Heard from all four teammates during the game (at the end some may be gone
+            // already: compose stops everyone at once).
+            assert_eq!(
+                bus["peers"].as_array().map(Vec::len),
+                Some(4),
+                "{robot}: {bus}"
+            );
+        }
+    }
+    println!(
+        "compose 5v5: score {score:?}, {} referee commands",
+        cmds.len()
+    );
 }

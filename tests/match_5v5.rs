@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, in_private_netns, pid_alive};
+use common::{bin, game_flow, in_private_netns, pid_alive};
 use serde_json::Value;
 
 #[test]
@@ -33,11 +33,7 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
     assert_eq!(v["format"], "5v5", "{v}");
     assert_eq!(v["teams"]["B"], "nopush", "{v}");
     let cmds: Vec<String> = serde_json::from_value(v["referee"]["commands"].clone()).unwrap();
-    let flow: Vec<&str> = cmds
-        .iter()
-        .map(String::as_str)
-        .filter(|c| ["FIRST_HALF", "HALF_TIME", "SECOND_HALF", "END_GAME"].contains(c))
-        .collect();
+    let flow = game_flow(&cmds);
     assert_eq!(
         flow,
         ["FIRST_HALF", "HALF_TIME", "SECOND_HALF", "END_GAME"],
@@ -69,6 +65,29 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
         assert!(r["bus"]["received"].as_u64().unwrap() > 100, "{r}");
         assert_eq!(r["bus"]["rejected"].as_u64(), Some(0), "{r}");
         assert_eq!(r["role"], "team", "{r}");
+    }
+    // What the team channel said of the roles (each base station), and the ball (the sim).
+    for team in ["A", "B"] {
+        let roles = &v["role_agreement"][team];
+        assert!(roles["play_s"].as_f64().unwrap() > 5.0, "{team}: {roles}");
+        let conflict_s = roles["double_ball_player_s"].as_f64().unwrap()
+            + roles["no_ball_player_s"].as_f64().unwrap();
+        assert!(
+            conflict_s < 0.25 * roles["play_s"].as_f64().unwrap(),
+            "{team}: {roles}"
+        );
+        assert!(v["ball"][team]["possession_share"].is_f64(), "{v}");
+    }
+    for r in robots {
+        let roles = r["roles"].as_object().expect("roles held");
+        let share: f64 = roles.values().filter_map(Value::as_f64).sum();
+        assert!((share - 1.0).abs() < 1e-6, "{r}");
+        if r["name"].as_str().unwrap().ends_with('1') {
+            // Robot 1 keeps goal from its first assignment on ("-" before it is localised).
+            let keeper = roles.get("keeper").and_then(Value::as_f64).unwrap_or(0.0);
+            assert!(keeper > 0.98, "{r}");
+            assert!(roles.keys().all(|k| k == "keeper" || k == "-"), "{r}");
+        }
     }
     for c in v["children"].as_array().unwrap() {
         let pid = c["pid"].as_u64().unwrap() as u32;

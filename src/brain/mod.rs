@@ -63,6 +63,8 @@ pub struct BrainStatus {
     pub ball_held: bool,
     pub obstacles: usize,
     pub aborts: u32,
+    /// Pushes declined as the passer (team play).
+    pub push_declines: u32,
     /// The team play's role and skill (a robot in the `team` role).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub team: Option<crate::strategy::TeamPlayStatus>,
@@ -496,7 +498,6 @@ impl Brain {
         obstacles: &[Circle],
     ) -> PlayOutput {
         let ball = self.ball(now);
-        let push_target = self.push_target();
         let Some(partner_tag) = self.partner_tag() else {
             return PlayOutput::stop(false);
         };
@@ -507,6 +508,14 @@ impl Brain {
             .fresh_mates(now)
             .find(|(_, s, _)| s.role == partner_tag)
             .map(|(_, s, heard)| (s, heard));
+        let game = self.team_play.is_some();
+        if game && !as_passer {
+            // The pusher pushes where the passer's plan says.
+            if let Some((s, _)) = partner {
+                self.push_aim = Some(Vec2::new(s.push.push_target[0], s.push.push_target[1]));
+            }
+        }
+        let push_target = self.push_target();
         let ctx = PlayContext {
             now,
             brain: &self.cfg,
@@ -517,6 +526,7 @@ impl Brain {
             obstacles,
             partner,
             push_target,
+            aim_open_goal: game,
         };
         let out = match (as_passer, &mut self.passer, &mut self.pusher) {
             (true, Some(p), _) => p.tick(&ctx),
@@ -828,6 +838,7 @@ impl Brain {
             ball_held: self.fusion.ball_held,
             obstacles: self.obstacles(now).len(),
             aborts: hs.map_or(0, |h| h.aborts),
+            push_declines: self.push_declines,
             team: self.team_play.as_ref().map(TeamPlay::status),
         }
     }

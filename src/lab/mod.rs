@@ -1,6 +1,7 @@
 //! The lab (report chapter 4): many randomized trials of a push scenario, run in lockstep far
 //! faster than real time, judged from the world's ground truth, summed up with Wilson intervals.
 
+mod ball_tally;
 mod eval;
 mod game;
 mod game_tally;
@@ -12,6 +13,7 @@ mod trial;
 mod wilson;
 mod worldmodel_error;
 
+pub use ball_tally::{BallTally, TeamBallFigures};
 pub use eval::{evaluate, EvalOptions, EvalReport};
 pub use game::{flow, play_game, play_game_watched, GameOptions, GameReport, Sent};
 pub use game_tally::{GameTally, RobotFigures, TeamFigures};

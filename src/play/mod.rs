@@ -78,4 +78,8 @@ pub struct PlayContext<'a> {
     /// The partner's latest share and when it arrived.
     pub partner: Option<(&'a TeamShare, Micros)>,
     pub push_target: Vec2,
+    /// In a game: each depth-pass candidate pushes toward the open part of the goal as seen
+    /// from its intercept (a keeper and defenders stand in the goal's middle), not
+    /// `push_target`; the pusher follows the passer's shared choice.
+    pub aim_open_goal: bool,
 }

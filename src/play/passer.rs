@@ -9,7 +9,9 @@ use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
+use crate::field::GoalSide;
 use crate::geom::{segment_distance, wrap_angle, Pose2, Vec2};
+use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
 use crate::push::arrival::{speed_after, start_speed_for};
 use crate::push::depth_pass::{best_spots, lane_clear, DepthPassInput};
@@ -23,6 +25,8 @@ pub struct PassPlan {
     pub value: f64,
     /// For `dynpush`, the pusher's plan the passer checked the lanes of.
     pub pusher_plan: Option<PushPlan>,
+    /// Where the push sends the ball.
+    pub push_target: Vec2,
 }
 
 /// Heading error within which the passer kicks ...
@@ -77,7 +81,14 @@ impl Passer {
             intercept: self.plan.as_ref().map(|p| p.intercept.to_array()),
             arrival_speed_mps: self.plan.as_ref().map_or(0.0, |p| p.arrival_mps),
             kick: self.kick,
-            ..PushShare::new(self.hs.state as u8, self.hs.attempt, target.to_array())
+            ..PushShare::new(
+                self.hs.state as u8,
+                self.hs.attempt,
+                self.plan
+                    .as_ref()
+                    .map_or(target, |p| p.push_target)
+                    .to_array(),
+            )
         }
     }
 
@@ -288,7 +299,7 @@ impl Passer {
         let spot_free = ctx.obstacles.iter().all(|o| {
             segment_distance(o.centre, pp.wait_pose.pos, impact) > body + o.radius_m + 0.1
         });
-        spot_free && lane_clear(plan.intercept, ctx.push_target, ctx.obstacles, r + 0.1)
+        spot_free && lane_clear(plan.intercept, plan.push_target, ctx.obstacles, r + 0.1)
     }
 
     fn search(&mut self, ctx: &PlayContext, pusher: Vec2) -> Option<PassPlan> {
@@ -314,6 +325,25 @@ impl Passer {
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;
         for peak in &top {
+            let target = if ctx.aim_open_goal {
+                let side = if ctx.push_target.y > 0.0 {
+                    GoalSide::PlusY
+                } else {
+                    GoalSide::MinusY
+                };
+                match shot_aim(
+                    &ctx.brain.field,
+                    side,
+                    peak.pos,
+                    ctx.obstacles,
+                    ctx.brain.ball_radius_m,
+                ) {
+                    Some(a) => a.aim,
+                    None => continue,
+                }
+            } else {
+                ctx.push_target
+            };
             let arrival = match ctx.brain.play.planner {
                 Planner::Dynpush => ctx.brain.play.dynpush_arrival_mps,
                 _ => {
@@ -339,7 +369,7 @@ impl Passer {
                         ball,
                         peak.pos,
                         arrival,
-                        ctx.push_target,
+                        target,
                         heading,
                         PASS_RUN_UP,
                     ) {
@@ -354,6 +384,7 @@ impl Passer {
                 arrival_mps: arrival,
                 value: peak.value,
                 pusher_plan,
+                push_target: target,
             };
             if self.lanes_clear(ctx, &plan) {
                 found = Some(plan);

@@ -17,6 +17,25 @@ pub struct BaseStation {
     target: Option<String>,
     /// The team's shares, merged (DESIGN §5).
     pub team: TeamWorld,
+    /// Whether the team agrees on its ball player, as heard on the team channel.
+    pub agreement: RoleAgreement,
+}
+
+/// How often the team's shares disagree about the ball player (issue 12's role conflicts, as
+/// the base station hears them): two claiming it, or none while play is on. Sampled at the
+/// worldstate rate; a share is up to a period old, so a handover shows as a sample or two.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct RoleAgreement {
+    /// Seconds of play sampled.
+    pub play_s: f64,
+    /// Times the team fell into a conflict.
+    pub conflicts: u32,
+    pub double_ball_player_s: f64,
+    pub no_ball_player_s: f64,
+    #[serde(skip)]
+    in_conflict: bool,
+    #[serde(skip)]
+    play_on: bool,
 }
 
 impl BaseStation {
@@ -36,6 +55,16 @@ impl BaseStation {
             return None;
         }
         let for_us = msg.target_team.is_empty() || Some(&msg.target_team) == self.target.as_ref();
+        match msg.command {
+            Command::Start => self.agreement.play_on = true,
+            Command::Stop
+            | Command::HalfTime
+            | Command::EndGame
+            | Command::GameOver
+            | Command::Reset
+            | Command::Park => self.agreement.play_on = false,
+            _ => {}
+        }
         let robot_id = match (msg.command, msg.robot_id, for_us) {
             // REPAIR names no robot on the wire: the team sends out one of its own.
             (Command::Repair, None, true) => repair_pick(&self.team, now),
@@ -46,6 +75,32 @@ impl BaseStation {
             for_us,
             robot_id,
         })
+    }
+
+    /// One look at the team's claims, `dt_s` after the last (only team players count: robots
+    /// whose shares carry one of the five roles).
+    pub fn sample_roles(&mut self, now: Micros, dt_s: f64) {
+        let roles: Vec<RoleTag> = self.team.fresh_mates(now).map(|(_, s, _)| s.role).collect();
+        let a = &mut self.agreement;
+        if !a.play_on || roles.iter().all(|r| *r == RoleTag::Other) {
+            a.in_conflict = false;
+            return;
+        }
+        a.play_s += dt_s;
+        let ball_players = roles
+            .iter()
+            .filter(|r| **r == RoleTag::AttackerMain)
+            .count();
+        let conflict = ball_players != 1;
+        if ball_players > 1 {
+            a.double_ball_player_s += dt_s;
+        } else if ball_players == 0 {
+            a.no_ball_player_s += dt_s;
+        }
+        if conflict && !a.in_conflict {
+            a.conflicts += 1;
+        }
+        a.in_conflict = conflict;
     }
 
     /// The MSL worldstate of the team now.
@@ -248,5 +303,34 @@ mod tests {
         assert!((ws.obstacles[0].position[0] - 1.0005).abs() < 1e-9);
         assert!((ws.obstacles[0].confidence - 0.5).abs() < 0.01);
         assert!(b.worldstate("dynpush", 10_000_000).robots.is_empty());
+    }
+
+    #[test]
+    fn the_team_channel_shows_when_the_team_disagrees_on_its_ball_player() {
+        let mut b = BaseStation::default();
+        b.team.hear(2, &share(RoleTag::AttackerMain), 0);
+        b.team.hear(3, &share(RoleTag::DefenderMain), 0);
+        // Before START nothing counts.
+        b.sample_roles(0, 0.1);
+        assert_eq!(b.agreement.play_s, 0.0);
+        b.on_message(&msg(Command::Start, "", None), 0);
+        b.sample_roles(0, 0.1);
+        assert_eq!(b.agreement.conflicts, 0);
+        // Robot 3 claims the ball too: one conflict, however long it lasts.
+        b.team.hear(3, &share(RoleTag::AttackerMain), 0);
+        b.sample_roles(0, 0.1);
+        b.sample_roles(0, 0.1);
+        assert_eq!(b.agreement.conflicts, 1);
+        assert!((b.agreement.double_ball_player_s - 0.2).abs() < 1e-9);
+        // Settled, then nobody: a second one.
+        b.team.hear(3, &share(RoleTag::DefenderMain), 0);
+        b.sample_roles(0, 0.1);
+        assert_eq!(b.agreement.conflicts, 1);
+        b.team.hear(2, &share(RoleTag::DefenderAssist), 0);
+        b.team.hear(3, &share(RoleTag::AttackerAssist), 0);
+        b.sample_roles(0, 0.1);
+        assert_eq!(b.agreement.conflicts, 2);
+        assert!((b.agreement.no_ball_player_s - 0.1).abs() < 1e-9);
+        assert!((b.agreement.play_s - 0.5).abs() < 1e-9);
     }
 }

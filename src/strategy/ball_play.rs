@@ -6,13 +6,13 @@
 
 use serde::Serialize;
 
-use super::chances::{best_pass, lane_clearance, shot_aim};
 use super::role_assignment::intercept;
 use crate::clock::Micros;
 use crate::config::{BrainConfig, TeamPlayParams};
 use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
+use crate::lanes::{best_pass, lane_clearance, shot_aim};
 use crate::motion::MotionLimits;
 use crate::play::{fetch_ball, KickPhase, KickSkill, PlayOutput};
 use crate::push::arrival::start_speed_for;

@@ -8,7 +8,6 @@
 //! dribble and depth pass + dynamic push (report §2.2.2.1). Pure: no clock but `now`, no I/O.
 
 mod ball_play;
-mod chances;
 mod formation;
 mod keeper;
 mod positioning;
@@ -18,8 +17,8 @@ mod team_frame;
 mod team_play;
 mod team_role;
 
+pub use crate::lanes::{best_pass, lane_clearance, shot_aim, PassOption, ShotAim};
 pub use ball_play::{BallContext, BallDecision, BallPlay, BallSkill, DRIBBLE_LIMIT_M};
-pub use chances::{best_pass, shot_aim, PassOption, ShotAim};
 pub use formation::{anchors, outside, Anchors, Situation, RESTART_DISTANCE_M};
 pub use keeper::keeper_target;
 pub use positioning::{position_target, PositionField, PositionPlan};

@@ -9,10 +9,10 @@
 //! - defender assist: goal side of the most dangerous free opponent (nearest our goal, not the
 //!   one at the ball), else its anchor.
 
-use super::chances::lane_clearance;
 use super::{TeamFrame, TeamRole};
 use crate::field::Field;
 use crate::geom::{segment_distance, Circle, Vec2};
+use crate::lanes::lane_clearance;
 use crate::mu::{MuField, MuGrid, Shape};
 
 const COARSE_HALF_M: f64 = 3.0;

@@ -453,7 +453,7 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
     if at.y < 0.5 || at.y - bt.y < 3.0 {
         return 0.0;
     }
-    let lane = super::chances::lane_clearance(b.pos, assist.pos, c.obstacles, c.cfg.ball_radius_m);
+    let lane = crate::lanes::lane_clearance(b.pos, assist.pos, c.obstacles, c.cfg.ball_radius_m);
     let marked = c
         .obstacles
         .iter()
@@ -466,7 +466,7 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
     } else {
         GoalSide::MinusY
     };
-    let Some(aim) = super::chances::shot_aim(
+    let Some(aim) = crate::lanes::shot_aim(
         &c.cfg.field,
         side,
         assist.pos,
@@ -477,5 +477,5 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
     };
     0.9 * (0.5 + 0.5 * (lane / 0.4).clamp(0.0, 1.0))
         * ((marked - 0.4) / 1.0).clamp(0.0, 1.0)
-        * (0.4 + 0.6 * aim.chance)
+        * (0.4 + 0.6 * aim.open_share)
 }

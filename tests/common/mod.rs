@@ -199,3 +199,11 @@ pub fn share_of(got: &str, id: u8) -> Option<serde_json::Value> {
         .find(|l| l.starts_with(&format!("dynpush/team/A/{id}/share ")))?;
     Some(serde_json::from_str(line.split_once(' ')?.1).expect("a share as JSON"))
 }
+
+/// The parts of a game among a referee's commands, in order.
+pub fn game_flow(cmds: &[String]) -> Vec<&str> {
+    cmds.iter()
+        .map(String::as_str)
+        .filter(|c| ["FIRST_HALF", "HALF_TIME", "SECOND_HALF", "END_GAME"].contains(c))
+        .collect()
+}

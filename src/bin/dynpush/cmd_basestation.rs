@@ -57,18 +57,27 @@ pub fn run(a: BasestationArgs) -> anyhow::Result<ExitCode> {
                 None => std::future::pending().await,
             }
         };
-        tokio::select! {
-            r = station(&a) => r,
+        let state = Arc::new(Mutex::new(BaseStation::default()));
+        let r = tokio::select! {
+            r = station(&a, state.clone()) => r,
             _ = shutdown_signal() => Ok(ExitCode::SUCCESS),
             _ = duration => Ok(ExitCode::SUCCESS),
-        }
+        };
+        // Last line: what the team channel said about the team's roles.
+        println!(
+            "{}",
+            json!({"basestation": a.team.as_str(), "roles": lock(&state).agreement})
+        );
+        r
     })
 }
 
-async fn station(a: &BasestationArgs) -> anyhow::Result<ExitCode> {
+async fn station(
+    a: &BasestationArgs,
+    station: Arc<Mutex<BaseStation>>,
+) -> anyhow::Result<ExitCode> {
     let session = a.zenoh.open().await?;
     let clock = TeamClock;
-    let station = Arc::new(Mutex::new(BaseStation::default()));
     // The team's shares: on the team's multicast group (joined like a robot's), or zenoh.
     let _shares = match a.team_net.team_bus {
         TeamBus::Zenoh => {
@@ -153,6 +162,7 @@ async fn station(a: &BasestationArgs) -> anyhow::Result<ExitCode> {
                     }
                 }
                 _ = tick.tick() => {
+                    lock(&station).sample_roles(clock.now_us(), 1.0 / a.worldstate_hz);
                     let ws = lock(&station).worldstate(&a.name, clock.now_us());
                     let mut bytes = serde_json::to_vec(&ws).context("worldstate JSON")?;
                     bytes.push(0);

@@ -676,6 +676,8 @@ fn summarize(
             json!({
                 "name": r.name,
                 "role": j["role"],
+                "roles": j["roles"],
+                "push_declines": j["brain"]["push_declines"],
                 "motion": j["motion"],
                 "bus": j["bus"],
                 "aborts": j["brain"]["aborts"],
@@ -721,6 +723,13 @@ fn summarize(
         "interrupted": interrupted,
         "robots": robot_reports,
         "score": referee["score"],
+        "ball": sim_summary["ball"],
+        "role_agreement": m
+            .referee
+            .iter()
+            .filter(|p| p.name.starts_with("basestation-"))
+            .filter_map(|p| last_json(p).map(|j| (p.name.trim_start_matches("basestation-").to_string(), j["roles"].clone())))
+            .collect::<serde_json::Map<String, Value>>(),
         "referee": {
             "commands": referee["commands"],
             "phase": referee["phase"],

@@ -69,6 +69,10 @@ pub struct RefboxArgs {
     /// held there until START, the restart distances, dropped balls, the dribbling foul).
     #[arg(long, requires = "auto")]
     game: bool,
+    /// Exit (printing the summary) a second after the game's END_GAME: a compose match ends
+    /// with its referee.
+    #[arg(long)]
+    exit_after_game: bool,
     #[command(flatten)]
     zenoh: crate::shell::ZenohArgs,
 }
@@ -350,14 +354,34 @@ async fn serve(
             }
         });
     }
-    match a.duration {
-        Some(s) => {
-            tokio::select! {
-                _ = shutdown_signal() => {}
-                _ = tokio::time::sleep(Duration::from_secs_f64(s.max(0.0))) => {}
+    let game_over = {
+        let referee = referee.clone();
+        let watch = a.exit_after_game;
+        async move {
+            if !watch {
+                return std::future::pending().await;
+            }
+            let mut tick = tokio::time::interval(Duration::from_millis(100));
+            loop {
+                tick.tick().await;
+                if lock(&referee).game.phase == dynpush::refbox::Phase::EndGame {
+                    // The END_GAME frames reach the base stations first.
+                    tokio::time::sleep(Duration::from_secs(1)).await;
+                    return;
+                }
             }
         }
-        None => shutdown_signal().await,
+    };
+    let lasts = async {
+        match a.duration {
+            Some(s) => tokio::time::sleep(Duration::from_secs_f64(s.max(0.0))).await,
+            None => std::future::pending().await,
+        }
+    };
+    tokio::select! {
+        _ = shutdown_signal() => {}
+        _ = lasts => {}
+        _ = game_over => {}
     }
     let r = lock(&referee);
     println!(

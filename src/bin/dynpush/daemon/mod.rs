@@ -684,6 +684,7 @@ fn status_json(
         "last_cmd": [snap.last_cmd.vx_mps, snap.last_cmd.vy_mps, snap.last_cmd.omega_radps],
         "team_world": snap.team_world,
         "motion": snap.loop_stats,
+        "roles": snap.roles,
         "bus": report,
         "t_us": TeamClock.now_us(),
     })

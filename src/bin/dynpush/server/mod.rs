@@ -239,9 +239,10 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         _ = done => {}
     }
     stop.store(true, Ordering::Relaxed);
-    let (tally, loop_stats, sim_time_s) = tokio::task::spawn_blocking(move || world_thread.join())
-        .await?
-        .map_err(|_| anyhow::anyhow!("the world thread panicked"))?;
+    let (tally, ball, loop_stats, sim_time_s) =
+        tokio::task::spawn_blocking(move || world_thread.join())
+            .await?
+            .map_err(|_| anyhow::anyhow!("the world thread panicked"))?;
     status_task.abort();
     publisher.abort();
     drop(cmd_sub);
@@ -263,6 +264,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         "rejected": ib.rejects.total(),
         "halts": ib.watchdogs.iter().map(|w| w.halts).collect::<Vec<_>>(),
         "ball_placements": ib.placements,
+        "ball": {"A": ball[0], "B": ball[1]},
     }))
 }
 
@@ -280,12 +282,20 @@ struct WorldLoop {
 
 /// The world at 1 kHz. World time runs from the team clock's reading at start, so sensor stamps
 /// are team time, which every robot's brain also runs on.
-fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
+fn world_loop(
+    w: WorldLoop,
+) -> (
+    TallyReport,
+    [dynpush::lab::TeamBallFigures; 2],
+    LoopStats,
+    f64,
+) {
     let clock = TeamClock;
     let mut world = build_world(&w.scn);
     let mut sensors = Sensors::new(&w.scn.params, w.members.len(), w.scn.seed);
     let mut in_flight = InFlight::default();
     let mut tally = MatchTally::new(&w.scn);
+    let mut ball_tally = dynpush::lab::BallTally::default();
     let mut seq = vec![0u32; w.members.len()];
     let mut world_seq = 0u32;
     let epoch: Micros = clock.now_us();
@@ -311,6 +321,8 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
         }
         let events = world.step();
         tally.observe(&events);
+        // The sim does not hear the referee: possession counts while the ball is in play.
+        ball_tally.observe(&world, &events, world.ball.in_play, 1e-3);
         sensors.sample(&world, &mut in_flight);
         // Frames due now go out in delivery order, stamped in team time.
         while let Some((_, d)) = in_flight.pop_due(t) {
@@ -382,5 +394,10 @@ fn world_loop(w: WorldLoop) -> (TallyReport, LoopStats, f64) {
     }
     let moving = world.ball.vel.norm() > 0.05 && world.ball.in_play;
     tally.finish(moving, world.now_us() as f64 * 1e-6);
-    (tally.report(), pacer.stats(), world.now_us() as f64 * 1e-6)
+    (
+        tally.report(),
+        ball_tally.report(),
+        pacer.stats(),
+        world.now_us() as f64 * 1e-6,
+    )
 }

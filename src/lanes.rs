@@ -1,5 +1,7 @@
-//! How likely a shot or a pass is to work, from the merged picture (report §2.2.2.1: the skill
-//! selector weighs each skill's success chance). A lane is open when no obstacle comes within its
+//! Where a kicked ball can go, and how likely a shot or a pass is to work, from the merged
+//! picture (report §2.2.2.1: the skill selector weighs each skill's success chance). Below both
+//! `play` (the push aims at the open part of the goal) and `strategy` (the ball player's
+//! skills), so neither imports the other for it. A lane is open when no obstacle comes within its
 //! radius plus the ball's plus a margin that grows with the distance (the kicker's direction
 //! error, σ ≈ 1.5°, is about 2.6 cm a metre; the margin covers two σ and a robot's step aside).
 
@@ -37,6 +39,8 @@ pub struct ShotAim {
     pub aim: Vec2,
     /// Share of the mouth that is open, times the range factor, in [0, 1].
     pub chance: f64,
+    /// Share of the mouth (its widest open run) that is open from here, whatever the range.
+    pub open_share: f64,
 }
 
 /// The middle of the widest open run of aim points across the mouth of the goal at `side`.
@@ -79,6 +83,7 @@ pub fn shot_aim(
     Some(ShotAim {
         aim,
         chance: (0.3 + 0.7 * open_share) * range,
+        open_share,
     })
 }
 
