@@ -5,6 +5,8 @@ mod inbox;
 mod kick_hold;
 mod referee_mode;
 mod role;
+mod share;
+mod team_decide;
 
 pub use crate::config::BrainConfig;
 pub use inbox::{BrainInput, Inbox};
@@ -14,9 +16,7 @@ pub use role::Role;
 
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
-use dynpush_proto::team::{
-    BallShare, ObstacleShare, PushShare, RoleTag, TeamShare, MAX_SHARED_OBSTACLES,
-};
+use dynpush_proto::team::{RoleTag, TeamShare};
 use dynpush_proto::{RobotId, Team};
 use serde::Serialize;
 
@@ -25,10 +25,8 @@ use crate::field::GoalSide;
 use crate::fusion::{BallEstimate, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
-use crate::play::{
-    Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, PushState, Pusher,
-};
-use crate::strategy::{MateInfo, Restart, SetPiece, TeamAction, TeamPlay, TeamPlayInput, TeamRole};
+use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
+use crate::strategy::{Restart, SetPiece, TeamPlay, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 
 /// A passer in a game that has not agreed a pass this long after choosing the push declines.
@@ -544,156 +542,6 @@ impl Brain {
         out
     }
 
-    /// The ball as the team knows it: this robot's own estimate fused with the teammates'
-    /// (every robot then assigns roles from nearly the same ball, and a ball hidden from us
-    /// behind an opponent is still known).
-    pub fn team_ball(&self, now: Micros) -> Option<BallEstimate> {
-        // A held ball is where the holder's mouth is: our own picture is exact then.
-        if self.fusion.ball_held {
-            return self.ball(now);
-        }
-        let mut balls: Vec<BallEstimate> = self.ball(now).into_iter().collect();
-        balls.extend(self.team.mates_ball(now));
-        crate::team::fuse_balls(&balls, now)
-    }
-
-    /// The teammates as the team play needs them.
-    fn mate_infos(&self, now: Micros) -> Vec<MateInfo> {
-        self.team
-            .fresh_mates(now)
-            .map(|(id, s, _)| {
-                let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
-                MateInfo {
-                    id,
-                    pos: Vec2::new(s.pose[0] + s.vel[0] * dt, s.pose[1] + s.vel[1] * dt),
-                    vel: Vec2::new(s.vel[0], s.vel[1]),
-                    holds_ball: s.ball.is_some_and(|b| b.held),
-                    role: TeamRole::from_tag(s.role),
-                    push_state: PushState::from_u8(s.push.state),
-                    push_attempt: s.push.attempt,
-                }
-            })
-            .collect()
-    }
-
-    /// Whether this robot's side of the push is over: the passer done or aborted; the pusher
-    /// done, aborted, or left waiting by a ball player that gave the push up.
-    fn push_over(&mut self, now: Micros) -> bool {
-        match self.push_side {
-            Some(TeamRole::AttackerMain) => {
-                let Some(p) = &mut self.passer else {
-                    return true;
-                };
-                // In a game the ball cannot wait: no pass on within the budget, decline and
-                // let the skill selector choose again (a drill waits the handshake's budget).
-                if matches!(p.hs.state, PushState::Ready | PushState::DriveToPosition)
-                    && now.saturating_sub(self.push_started_us) > PUSH_DECLINE_US
-                {
-                    p.hs.abort(now, "declined");
-                    self.push_declines += 1;
-                    return true;
-                }
-                matches!(p.hs.state, PushState::Done | PushState::Abort)
-            }
-            Some(_) => {
-                let Some(p) = &self.pusher else {
-                    return true;
-                };
-                if matches!(p.hs.state, PushState::Done | PushState::Abort) {
-                    return true;
-                }
-                let passer_on = self.team.fresh_mates(now).any(|(_, s, _)| {
-                    s.role == RoleTag::AttackerMain
-                        && PushState::from_u8(s.push.state)
-                            .is_some_and(|st| (PushState::Ready..=PushState::Push).contains(&st))
-                });
-                !passer_on && p.hs.state != PushState::Push
-            }
-            None => false,
-        }
-    }
-
-    /// One tick of the team play (a robot in the `team` role), the push play when one runs.
-    fn team_decide(&mut self, now: Micros, obstacles: &[Circle]) -> PlayOutput {
-        let pose = self.fusion.pose(now);
-        let vel = self.fusion.velocity();
-        let was_pushing = self.push_side.is_some();
-        if self.push_over(now) || self.referee != RefereeMode::Play {
-            // A push does not survive the referee stopping play either.
-            self.push_side = None;
-        }
-        if was_pushing && self.push_side.is_none() {
-            if let Some(tp) = &mut self.team_play {
-                tp.push_ended(now);
-            }
-        }
-        let mates = self.mate_infos(now);
-        let input = TeamPlayInput {
-            now,
-            cfg: &self.cfg,
-            pose,
-            vel,
-            ball: self.team_ball(now),
-            held: self.fusion.ball_held,
-            obstacles,
-            mates: &mates,
-            play_on: self.referee == RefereeMode::Play,
-            restart: self.restart,
-            pushing: self.push_side,
-        };
-        let Some(tp) = &mut self.team_play else {
-            return PlayOutput::stop(false);
-        };
-        match tp.tick(&input) {
-            TeamAction::Act(out) => out,
-            TeamAction::Halt => PlayOutput::stop(self.fusion.ball_held),
-            TeamAction::Passer => {
-                if self.push_side.is_none() {
-                    self.push_attempts = self.push_attempts.wrapping_add(1);
-                    let mut hs = Handshake::new(self.cfg.play.handshake);
-                    hs.attempt = self.push_attempts;
-                    self.passer = Some(Passer::new(hs));
-                    self.push_side = Some(TeamRole::AttackerMain);
-                    self.push_started_us = now;
-                    let side = if self.cfg.team == Team::A {
-                        GoalSide::PlusY
-                    } else {
-                        GoalSide::MinusY
-                    };
-                    self.push_aim = mates
-                        .iter()
-                        .find(|m| m.role == Some(TeamRole::AttackerAssist))
-                        .and_then(|m| {
-                            crate::strategy::shot_aim(
-                                &self.cfg.field,
-                                side,
-                                m.pos,
-                                obstacles,
-                                self.cfg.ball_radius_m,
-                            )
-                        })
-                        .map(|a| a.aim);
-                }
-                self.play(now, pose, vel, obstacles)
-            }
-            TeamAction::Pusher { attempt } => {
-                if self.push_side.is_none() {
-                    let mut hs = Handshake::new(self.cfg.play.handshake);
-                    hs.attempt = attempt;
-                    self.pusher = Some(Pusher::new(hs));
-                    self.push_side = Some(TeamRole::AttackerAssist);
-                    self.push_started_us = now;
-                    self.push_aim = self
-                        .team
-                        .fresh_mates(now)
-                        .find(|(_, s, _)| s.role == RoleTag::AttackerMain)
-                        .map(|(_, s, _)| Vec2::new(s.push.push_target[0], s.push.push_target[1]));
-                }
-                self.play(now, pose, vel, obstacles)
-            }
-        }
-    }
-
     /// This robot's own obstacle tracks, predicted to `now`.
     fn own_tracks(&self, now: Micros) -> Vec<TrackReport> {
         self.fusion
@@ -742,65 +590,6 @@ impl Brain {
                 radius_m: t.radius_m,
             })
             .collect()
-    }
-
-    /// What goes in the share: our own tracks (never the merge, which would count a teammate's
-    /// sighting twice when it comes back), teammates out, sharpest first.
-    fn shared_tracks(&self, now: Micros) -> Vec<ObstacleShare> {
-        let mut tracks = self.own_tracks_without_mates(now);
-        tracks.sort_by(|a, b| a.pos_sigma_m.total_cmp(&b.pos_sigma_m));
-        tracks
-            .iter()
-            .take(MAX_SHARED_OBSTACLES)
-            .map(|t| {
-                ObstacleShare::new(
-                    t.pos.to_array(),
-                    t.vel
-                        .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
-                        .to_array(),
-                    t.pos_sigma_m,
-                    t.radius_m,
-                    now.saturating_sub(t.seen_us) as f64 * 1e-6,
-                )
-            })
-            .collect()
-    }
-
-    fn share(&self, now: Micros) -> TeamShare {
-        let pose = self.fusion.pose(now);
-        let target = self.push_target();
-        let push = match (self.partner_tag(), &self.passer, &self.pusher) {
-            (Some(RoleTag::AttackerAssist), Some(p), _) => p.share(target),
-            (Some(RoleTag::AttackerMain), _, Some(p)) => p.share(target),
-            _ => PushShare::new(0, 0, target.to_array()),
-        };
-        TeamShare {
-            t_us: now,
-            pose: pose.to_array(),
-            vel: self.fusion.velocity().v_mps.to_array(),
-            // Kept inside what receivers accept (`Plausible`): a filter's transient (a speed
-            // spike at a bounce, a deceleration estimate below zero) must not cost the whole
-            // share.
-            ball: self.ball(now).map(|b| BallShare {
-                pos: b.pos.to_array(),
-                vel: b
-                    .vel
-                    .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
-                    .to_array(),
-                pos_sigma_m: b.pos_sigma_m.min(dynpush_proto::plausible::MAX_SIGMA),
-                vel_sigma_mps: b.vel_sigma_mps.min(dynpush_proto::plausible::MAX_SIGMA),
-                decel_mps2: b.decel_mps2.clamp(0.0, 10.0),
-                held: self.fusion.ball_held,
-            }),
-            role: match (&self.role, &self.team_play) {
-                (Role::AttackerMain, _) => RoleTag::AttackerMain,
-                (Role::AttackerAssist, _) => RoleTag::AttackerAssist,
-                (Role::Team, Some(tp)) => tp.role.map_or(RoleTag::Other, TeamRole::tag),
-                _ => RoleTag::Other,
-            },
-            push,
-            obstacles: self.shared_tracks(now),
-        }
     }
 
     /// The ball as this robot believes it is; a held ball sits in our own mouth.

@@ -1,0 +1,71 @@
+//! What this robot tells its team every share period (DESIGN §5, §8a): its pose, its ball
+//! (kept within what receivers accept), its role and push state, and its own obstacle tracks.
+
+use dynpush_proto::team::{
+    BallShare, ObstacleShare, PushShare, RoleTag, TeamShare, MAX_SHARED_OBSTACLES,
+};
+
+use super::{Brain, Role};
+use crate::clock::Micros;
+use crate::strategy::TeamRole;
+
+impl Brain {
+    /// What goes in the share: our own tracks (never the merge, which would count a teammate's
+    /// sighting twice when it comes back), teammates out, sharpest first.
+    pub(super) fn shared_tracks(&self, now: Micros) -> Vec<ObstacleShare> {
+        let mut tracks = self.own_tracks_without_mates(now);
+        tracks.sort_by(|a, b| a.pos_sigma_m.total_cmp(&b.pos_sigma_m));
+        tracks
+            .iter()
+            .take(MAX_SHARED_OBSTACLES)
+            .map(|t| {
+                ObstacleShare::new(
+                    t.pos.to_array(),
+                    t.vel
+                        .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
+                        .to_array(),
+                    t.pos_sigma_m,
+                    t.radius_m,
+                    now.saturating_sub(t.seen_us) as f64 * 1e-6,
+                )
+            })
+            .collect()
+    }
+
+    pub(super) fn share(&self, now: Micros) -> TeamShare {
+        let pose = self.fusion.pose(now);
+        let target = self.push_target();
+        let push = match (self.partner_tag(), &self.passer, &self.pusher) {
+            (Some(RoleTag::AttackerAssist), Some(p), _) => p.share(target),
+            (Some(RoleTag::AttackerMain), _, Some(p)) => p.share(target),
+            _ => PushShare::new(0, 0, target.to_array()),
+        };
+        TeamShare {
+            t_us: now,
+            pose: pose.to_array(),
+            vel: self.fusion.velocity().v_mps.to_array(),
+            // Kept inside what receivers accept (`Plausible`): a filter's transient (a speed
+            // spike at a bounce, a deceleration estimate below zero) must not cost the whole
+            // share.
+            ball: self.ball(now).map(|b| BallShare {
+                pos: b.pos.to_array(),
+                vel: b
+                    .vel
+                    .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
+                    .to_array(),
+                pos_sigma_m: b.pos_sigma_m.min(dynpush_proto::plausible::MAX_SIGMA),
+                vel_sigma_mps: b.vel_sigma_mps.min(dynpush_proto::plausible::MAX_SIGMA),
+                decel_mps2: b.decel_mps2.clamp(0.0, 10.0),
+                held: self.fusion.ball_held,
+            }),
+            role: match (&self.role, &self.team_play) {
+                (Role::AttackerMain, _) => RoleTag::AttackerMain,
+                (Role::AttackerAssist, _) => RoleTag::AttackerAssist,
+                (Role::Team, Some(tp)) => tp.role.map_or(RoleTag::Other, TeamRole::tag),
+                _ => RoleTag::Other,
+            },
+            push,
+            obstacles: self.shared_tracks(now),
+        }
+    }
+}
