@@ -17,16 +17,15 @@ pub use role::Role;
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
 use dynpush_proto::team::{RoleTag, TeamShare};
-use dynpush_proto::{RobotId, Team};
+use dynpush_proto::RobotId;
 use serde::Serialize;
 
 use crate::clock::Micros;
-use crate::field::GoalSide;
 use crate::fusion::{BallEstimate, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
-use crate::strategy::{Restart, SetPiece, TeamPlay, TeamRole};
+use crate::strategy::{Restart, SetPiece, TeamFrame, TeamPlay, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 
 /// A passer in a game that has not agreed a pass this long after choosing the push declines.
@@ -234,12 +233,9 @@ impl Brain {
             return aim;
         }
         self.cfg.play.push_target.unwrap_or_else(|| {
-            let side = if self.cfg.team == Team::A {
-                GoalSide::PlusY
-            } else {
-                GoalSide::MinusY
-            };
-            self.cfg.field.goal_centre(side)
+            self.cfg
+                .field
+                .goal_centre(TeamFrame::of(self.cfg.team).attacked_goal())
         })
     }
 

@@ -3,15 +3,13 @@
 //! may start — its passer or its pusher — and its end (done, declined, aborted).
 
 use dynpush_proto::team::RoleTag;
-use dynpush_proto::Team;
 
 use super::{Brain, RefereeMode, PUSH_DECLINE_US};
 use crate::clock::Micros;
-use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, Vec2};
 use crate::play::{Handshake, Passer, PlayOutput, PushState, Pusher};
-use crate::strategy::{MateInfo, TeamAction, TeamPlayInput, TeamRole};
+use crate::strategy::{MateInfo, TeamAction, TeamFrame, TeamPlayInput, TeamRole};
 
 impl Brain {
     /// The ball as the team knows it: this robot's own estimate fused with the teammates'
@@ -125,11 +123,7 @@ impl Brain {
                     self.passer = Some(Passer::new(hs));
                     self.push_side = Some(TeamRole::AttackerMain);
                     self.push_started_us = now;
-                    let side = if self.cfg.team == Team::A {
-                        GoalSide::PlusY
-                    } else {
-                        GoalSide::MinusY
-                    };
+                    let side = TeamFrame::of(self.cfg.team).attacked_goal();
                     self.push_aim = mates
                         .iter()
                         .find(|m| m.role == Some(TeamRole::AttackerAssist))

@@ -41,6 +41,25 @@ pub struct TeamFigures {
     pub no_ball_player_s: f64,
 }
 
+impl TeamFigures {
+    /// Sums another game's counts and seconds into these (the shares are the caller's).
+    pub fn add(&mut self, o: &TeamFigures) {
+        self.goals += o.goals;
+        self.shots += o.shots;
+        self.passes_tried += o.passes_tried;
+        self.passes_completed += o.passes_completed;
+        self.pushes_tried += o.pushes_tried;
+        self.pushes_scored += o.pushes_scored;
+        self.pushes_declined += o.pushes_declined;
+        self.possession_s += o.possession_s;
+        self.set_pieces += o.set_pieces;
+        self.role_conflicts += o.role_conflicts;
+        self.conflict_s += o.conflict_s;
+        self.double_ball_player_s += o.double_ball_player_s;
+        self.no_ball_player_s += o.no_ball_player_s;
+    }
+}
+
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct RobotFigures {
     pub name: String,

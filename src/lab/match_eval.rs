@@ -76,18 +76,8 @@ fn side(setup: TeamSetup, games: &[GameReport], k: usize) -> SideSummary {
     let mut running = 0.0;
     let mut poss = 0.0;
     for g in games {
-        let t = &g.figures[k];
-        f.goals += t.goals;
-        f.shots += t.shots;
-        f.passes_tried += t.passes_tried;
-        f.passes_completed += t.passes_completed;
-        f.pushes_tried += t.pushes_tried;
-        f.pushes_scored += t.pushes_scored;
-        f.pushes_declined += t.pushes_declined;
-        f.set_pieces += t.set_pieces;
-        f.role_conflicts += t.role_conflicts;
-        f.conflict_s += t.conflict_s;
-        poss += t.possession_share;
+        f.add(&g.figures[k]);
+        poss += g.figures[k].possession_share;
         running += g.running_s;
     }
     let n = games.len().max(1) as f64;

@@ -58,7 +58,7 @@ const ROLLING_MPS: f64 = 0.6;
 const PASS_ARRIVAL_MPS: f64 = 1.6;
 
 /// What the team play tells the ball player about the rest of the team this tick.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct BallContext<'a> {
     pub now: Micros,
     pub cfg: &'a BrainConfig,
@@ -74,8 +74,10 @@ pub struct BallContext<'a> {
     pub own_goal: Vec2,
     /// An opponent holds (or is on) the ball.
     pub opponent_on_ball: bool,
-    /// The chance of a depth pass + push from here (0 when the push is off or not feasible).
-    pub push_chance: f64,
+    /// The chance of a depth pass + push from here (0 when the push is off or not feasible),
+    /// asked for only when the skills are weighed (every 400 ms, not every tick: it looks at
+    /// lanes to the goal).
+    pub push_chance: &'a dyn Fn() -> f64,
     /// Our restart is being taken: the taker must pass (MSL: no direct goal from a restart).
     pub must_pass: bool,
 }
@@ -258,7 +260,7 @@ impl BallPlay {
             (BallSkill::Shoot, shot.map_or(0.0, |s| s.chance) * w.shoot),
             (BallSkill::Pass, pass.map_or(0.0, |p| p.chance) * w.pass),
             (BallSkill::Dribble, dribble.map_or(0.0, |d| d.1) * w.dribble),
-            (BallSkill::Push, c.push_chance * w.push),
+            (BallSkill::Push, (c.push_chance)() * w.push),
         ];
         if !expired {
             for o in &mut options {

@@ -4,6 +4,7 @@
 
 use dynpush_proto::Team;
 
+use crate::field::GoalSide;
 use crate::geom::Vec2;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,6 +17,15 @@ impl TeamFrame {
     pub fn of(team: Team) -> Self {
         TeamFrame {
             sign: if team == Team::A { 1.0 } else { -1.0 },
+        }
+    }
+
+    /// The goal this team attacks (its team frame's +y).
+    pub fn attacked_goal(self) -> GoalSide {
+        if self.sign > 0.0 {
+            GoalSide::PlusY
+        } else {
+            GoalSide::MinusY
         }
     }
 

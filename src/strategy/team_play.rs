@@ -220,13 +220,8 @@ impl TeamPlay {
             return TeamAction::Halt;
         }
         let ball_free_play = !stopped;
-        let attack_goal = if frame.to_team(Vec2::new(0.0, 1.0)).y > 0.0 {
-            GoalSide::PlusY
-        } else {
-            GoalSide::MinusY
-        };
+        let attack_goal = frame.attacked_goal();
         let own_goal = frame.to_field(Vec2::new(0.0, -field.half_length()));
-        let mates_pos: Vec<Vec2> = c.mates.iter().map(|m| m.pos).collect();
         let keep_off = match situation {
             Situation::TheirRestart(SetPiece::DropBall)
             | Situation::OurRestart(SetPiece::DropBall)
@@ -252,7 +247,14 @@ impl TeamPlay {
                 });
                 let slow = c.ball.is_some_and(|b| b.vel.norm() < 0.6);
                 if ball_free_play && (c.held || (in_box && slow && !opponent_on_ball)) {
-                    return TeamAction::Act(self.ball(c, attack_goal, own_goal, true, false, 0.0));
+                    return TeamAction::Act(self.ball(
+                        c,
+                        attack_goal,
+                        own_goal,
+                        true,
+                        false,
+                        &|| 0.0,
+                    ));
                 }
                 let t = keeper_target(frame, &field, c.ball.as_ref());
                 self.target = Some(t.pos);
@@ -261,13 +263,14 @@ impl TeamPlay {
             TeamRole::AttackerMain => {
                 if ball_free_play {
                     let must_pass = restart.is_some_and(|r| r.ours);
-                    let push_chance = if must_pass
-                        || !c.cfg.play.team.push_skill
-                        || c.now < self.no_push_until_us
-                    {
-                        0.0
-                    } else {
-                        push_chance(c, frame, role)
+                    let push_off =
+                        must_pass || !c.cfg.play.team.push_skill || c.now < self.no_push_until_us;
+                    let push_chance = || {
+                        if push_off {
+                            0.0
+                        } else {
+                            push_chance(c, frame, role)
+                        }
                     };
                     let out = self.ball(
                         c,
@@ -275,7 +278,7 @@ impl TeamPlay {
                         own_goal,
                         must_pass,
                         opponent_on_ball,
-                        push_chance,
+                        &push_chance,
                     );
                     if self.ball_play.skill == Some(super::BallSkill::Push) {
                         return TeamAction::Passer;
@@ -326,13 +329,9 @@ impl TeamPlay {
                         attempt: m.push_attempt,
                     };
                 }
-                TeamAction::Act(
-                    self.position(c, frame, role, &spots, &mates_pos, keep_off, face_ball),
-                )
+                TeamAction::Act(self.position(c, frame, role, &spots, keep_off, face_ball))
             }
-            _ => TeamAction::Act(
-                self.position(c, frame, role, &spots, &mates_pos, keep_off, face_ball),
-            ),
+            _ => TeamAction::Act(self.position(c, frame, role, &spots, keep_off, face_ball)),
         }
     }
 
@@ -343,7 +342,7 @@ impl TeamPlay {
         own_goal: Vec2,
         must_pass: bool,
         opponent_on_ball: bool,
-        push_chance: f64,
+        push_chance: &dyn Fn() -> f64,
     ) -> PlayOutput {
         let keeper = c.cfg.play.team.keeper_id;
         let receivers: Vec<(u8, Vec2)> = c
@@ -383,7 +382,6 @@ impl TeamPlay {
         frame: TeamFrame,
         role: TeamRole,
         spots: &[Vec2; 3],
-        mates: &[Vec2],
         keep_off: f64,
         face_ball: impl Fn(Vec2) -> f64,
     ) -> PlayOutput {
@@ -397,6 +395,7 @@ impl TeamPlay {
             .is_none_or(|(r, t, _)| *r != role || c.now >= t + POSITION_PERIOD_US);
         if due {
             let ball = c.ball.map_or(Vec2::ZERO, |b| b.pos);
+            let mates: Vec<Vec2> = c.mates.iter().map(|m| m.pos).collect();
             let pf = PositionField {
                 role,
                 frame,
@@ -408,7 +407,7 @@ impl TeamPlay {
                     spots[slot]
                 },
                 opponents: c.obstacles,
-                mates,
+                mates: &mates,
                 ball_radius_m: c.cfg.ball_radius_m,
                 keep_off_ball_m: keep_off,
             };
@@ -461,14 +460,9 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
         .fold(f64::INFINITY, f64::min);
     // The pushed ball needs an open part of the goal as seen from about where the push is
     // made (the keeper stands in the middle of it).
-    let side = if frame.to_team(Vec2::new(0.0, 1.0)).y > 0.0 {
-        GoalSide::PlusY
-    } else {
-        GoalSide::MinusY
-    };
     let Some(aim) = crate::lanes::shot_aim(
         &c.cfg.field,
-        side,
+        frame.attacked_goal(),
         assist.pos,
         c.obstacles,
         c.cfg.ball_radius_m,

@@ -245,10 +245,9 @@ fn rt_dir() -> std::path::PathBuf {
 
 /// The RefBox emulator in auto mode and one base station per team that has robots, once the
 /// emulator says it is ready.
-fn start_referee(p: &Plan, dir: &std::path::Path) -> anyhow::Result<Vec<Proc>> {
+fn start_referee(p: &Plan) -> anyhow::Result<Vec<Proc>> {
     let (scn, sim_endpoint) = (&p.scn, p.endpoint.as_str());
     let port = free_port()?;
-    let _ = dir;
     let log = p.refbox_log.clone();
     let (ready_tx, ready_rx) = mpsc::channel();
     let mut refbox_args: Vec<String> = vec![
@@ -580,7 +579,7 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
     }
     eprintln!("dynpush match: sim up on {}", p.endpoint);
     if !a.no_referee {
-        match start_referee(p, &rt_dir()) {
+        match start_referee(p) {
             Ok(procs) => m.referee = procs,
             Err(e) => {
                 m.failure = Some(e);
