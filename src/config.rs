@@ -32,7 +32,9 @@ pub struct BrainConfig {
 }
 
 /// Which push planner a robot runs (DESIGN §6).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum Planner {
     /// The function the report started from: pusher speed from the robot *centre*'s distance

@@ -19,6 +19,7 @@ pub mod params;
 pub mod physics;
 pub mod play;
 pub mod push;
+pub mod record;
 pub mod refbox;
 pub mod rng;
 pub mod rt;
@@ -27,6 +28,7 @@ pub mod sensors;
 pub mod sim;
 pub mod strategy;
 pub mod team;
+pub mod view;
 pub mod world;
 
 pub use dynpush_proto as proto;

@@ -11,8 +11,9 @@ use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::team::TeamShare;
 use serde::Serialize;
 
-use crate::brain::{Brain, BrainInput, BrainStatus, Inbox, RefereeMode};
+use crate::brain::{Brain, BrainInput, BrainStatus, Inbox, PlanView, RefereeMode};
 use crate::clock::{Clock, Micros};
+use crate::record::trace::TickRecord;
 use crate::rt::{LoopStats, PaceClock, Pacer};
 use crate::team::TeamWorldView;
 
@@ -37,6 +38,8 @@ pub struct MotionSnapshot {
     pub team_world: Option<TeamWorldView>,
     /// Share of the run in each role (sampled at every snapshot; a team player's roles change).
     pub roles: std::collections::BTreeMap<&'static str, f64>,
+    /// What the brain plans (goal, path, mu-field), for the view.
+    pub plan: Option<PlanView>,
 }
 
 /// Where the loop's outputs go. Implementations must not block: the daemon's uses a
@@ -45,6 +48,13 @@ pub trait MotionSink {
     fn command(&mut self, cmd: RobotCommand);
     fn share(&mut self, share: TeamShare);
     fn snapshot(&mut self, snap: MotionSnapshot);
+    /// Whether the loop should record every tick (`trace`); off by default, since recording
+    /// clones each input.
+    fn tracing(&self) -> bool {
+        false
+    }
+    /// One tick's record (only when `tracing`): what the brain took and gave.
+    fn trace(&mut self, _tick: TickRecord) {}
 }
 
 /// Runs until `stop` is set; returns the loop's statistics.
@@ -59,14 +69,30 @@ pub fn run_motion_loop<P: PaceClock>(
     let mut inbox = Inbox::default();
     let mut stats = LoopStats::default();
     let mut role_samples: std::collections::BTreeMap<&'static str, u64> = Default::default();
+    let tracing = sink.tracing();
+    let mut tick = 0u64;
     while !stop.load(Ordering::Relaxed) {
         pacer.wait();
         let now = clock.now_us();
+        let mut taken = Vec::new();
         while let Ok(m) = inputs.try_recv() {
+            if tracing {
+                taken.push(m.clone());
+            }
             inbox.push(m);
         }
         let out = inbox.tick(brain, now);
         sink.command(out.cmd);
+        if tracing {
+            sink.trace(TickRecord {
+                tick,
+                now_us: now,
+                inputs: taken,
+                cmd: out.cmd,
+                share: out.share.clone(),
+            });
+        }
+        tick += 1;
         if let Some(s) = out.share {
             sink.share(s);
         }
@@ -109,5 +135,6 @@ fn snapshot(
         signalling: brain.signalling(now),
         team_world: Some(brain.team_view(now)),
         roles: Default::default(),
+        plan: Some(brain.plan_view(now)),
     }
 }

@@ -6,7 +6,19 @@ pub const PROTOCOL_VERSION: u16 = 3;
 
 /// The two sides of a match. MSL teams are many, but a match has two; the team's real name and
 /// multicast group live in the deployment config, not on the wire.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    Deserialize,
+    schemars::JsonSchema,
+)]
 pub enum Team {
     A,
     B,
@@ -57,7 +69,7 @@ pub type RobotId = u8;
 ///
 /// `version` is the first field so a receiver can reject a frame of another protocol version
 /// before it tries to read the rest.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Envelope<T> {
     pub version: u16,
     pub team: Team,

@@ -41,6 +41,21 @@ pub fn robot_status(team: Team, id: RobotId) -> String {
     format!("{PREFIX}/team/{team}/{id}/status")
 }
 
+/// What a robot's brain took and gave each tick (`robot --trace`; introspection).
+pub fn robot_trace(team: Team, id: RobotId) -> String {
+    format!("{PREFIX}/team/{team}/{id}/trace")
+}
+
+/// What a robot's brain was built from, once before its first traced tick.
+pub fn robot_boot(team: Team, id: RobotId) -> String {
+    format!("{PREFIX}/team/{team}/{id}/boot")
+}
+
+/// What a robot plans (goal, path, mu-field), JSON at 10 Hz, for the view.
+pub fn robot_plan(team: Team, id: RobotId) -> String {
+    format!("{PREFIX}/team/{team}/{id}/plan")
+}
+
 pub fn sim_status() -> String {
     format!("{PREFIX}/sim/status")
 }
@@ -85,6 +100,9 @@ mod tests {
             team_share(Team::B, 7),
             team_alive(Team::B, 7),
             robot_status(Team::B, 7),
+            robot_trace(Team::B, 7),
+            robot_boot(Team::B, 7),
+            robot_plan(Team::B, 7),
         ] {
             assert_eq!(parse_robot(&k), Some((Team::B, 7)), "{k}");
         }

@@ -11,7 +11,7 @@ pub const DEFAULT_PORT: u16 = 28097;
 pub const MAX_MESSAGE_BYTES: usize = 64 * 1024;
 
 /// Every command of the official RefBox, spelled as on the wire.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "SCREAMING_SNAKE_CASE")]
 pub enum Command {
     Start,
@@ -120,7 +120,7 @@ impl Command {
 }
 
 /// RefBox → team.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Message {
     pub command: Command,
     #[serde(rename = "targetTeam")]
@@ -139,7 +139,7 @@ impl Message {
 }
 
 /// Team → RefBox (`MSLWMD-schema.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct Worldstate {
     #[serde(rename = "type")]
     pub kind: String,
@@ -153,7 +153,7 @@ pub struct Worldstate {
     pub age_ms: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WsRobot {
     pub id: u8,
     pub pose: [f64; 3],
@@ -167,14 +167,14 @@ pub struct WsRobot {
     pub ball_engaged: u8,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WsBall {
     pub position: [f64; 3],
     pub velocity: [f64; 3],
     pub confidence: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WsObstacle {
     pub position: [f64; 2],
     pub velocity: [f64; 2],
@@ -320,7 +320,7 @@ mod tests {
 
 /// A RefBox command as the base station forwards it to its robots on
 /// `dynpush/team/{team}/referee` (bincode in the envelope, like every team-bus frame).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RefereeFrame {
     pub command: Command,
     /// Whether the command is addressed to this team (`targetTeam` = "" or ours).

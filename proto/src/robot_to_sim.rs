@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Velocity setpoint in the robot frame (x forward, y left), kicker and ball handler.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RobotCommand {
     pub vx_mps: f64,
     pub vy_mps: f64,

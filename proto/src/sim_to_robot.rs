@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// One omnivision frame, already in the field frame as the vision pipeline reports it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct VisionFrame {
     /// When the image was taken (sender clock, µs); the frame arrives 10–20 ms later.
     pub capture_us: u64,
@@ -13,20 +13,20 @@ pub struct VisionFrame {
     pub obstacles: Vec<ObstacleSeen>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PoseMsg {
     pub x_m: f64,
     pub y_m: f64,
     pub heading_rad: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct BallSeen {
     pub x_m: f64,
     pub y_m: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ObstacleSeen {
     pub x_m: f64,
     pub y_m: f64,
@@ -34,7 +34,7 @@ pub struct ObstacleSeen {
 }
 
 /// Wheel odometry, in the robot frame (x forward, y left), plus the ball-handler sensor.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct OdometryFrame {
     pub stamp_us: u64,
     pub vx_mps: f64,

@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct TeamShare {
     /// Sender clock when the estimates were valid, µs.
     pub t_us: u64,
@@ -26,7 +26,7 @@ pub const MAX_SHARED_OBSTACLES: usize = 8;
 /// any field), σ in mm, radius in cm, all predicted to the share's `t_us`, and how long before
 /// that it was last seen (it expires 0.5 s after).
 /// 13 bytes where f64s would take 48; a track's σ is centimetres, so nothing is lost.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ObstacleShare {
     pub pos_mm: [i16; 2],
     pub vel_mmps: [i16; 2],
@@ -79,7 +79,7 @@ impl ObstacleShare {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct BallShare {
     pub pos: [f64; 2],
     pub vel: [f64; 2],
@@ -89,7 +89,7 @@ pub struct BallShare {
     pub held: bool,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub enum RoleTag {
     /// A drill's fixed role outside the team's five (idle, goto, kick, ...).
     Other,
@@ -101,7 +101,7 @@ pub enum RoleTag {
 }
 
 /// The push handshake as the report numbers it (§3.1, §3.4), plus the plan the passer shares.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct PushShare {
     /// `PushState` as its number.
     pub state: u8,
@@ -135,7 +135,7 @@ impl PushShare {
 /// What the passer knows of its own kick: when, from where and how fast, as commanded. Every
 /// teammate's ball filter takes it as a prior; a robot seeing the ball come at it along its
 /// viewing ray cannot measure that speed well itself.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct KickShare {
     /// Team clock (synchronised between robots), µs.
     pub t_us: u64,

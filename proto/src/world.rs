@@ -4,7 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::envelope::{RobotId, Team};
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct WorldSnapshot {
     pub t_us: u64,
     pub ball: BallState,
@@ -16,7 +16,7 @@ pub struct WorldSnapshot {
 }
 
 /// The referee puts the ball down for a restart (RefBox emulator → sim, `dynpush/sim/place`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct BallPlacement {
     pub x_m: f64,
     pub y_m: f64,
@@ -28,7 +28,7 @@ impl crate::plausible::Plausible for BallPlacement {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct BallState {
     pub x_m: f64,
     pub y_m: f64,
@@ -36,7 +36,7 @@ pub struct BallState {
     pub vy_mps: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct RobotState {
     pub team: Team,
     pub id: RobotId,
@@ -49,7 +49,7 @@ pub struct RobotState {
     pub omega_radps: f64,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 pub struct ObstacleState {
     pub x_m: f64,
     pub y_m: f64,

@@ -11,7 +11,7 @@ use dynpush_proto::RobotId;
 use super::{Brain, BrainInputs, BrainOutput};
 use crate::clock::Micros;
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema)]
 pub enum BrainInput {
     Vision(VisionFrame),
     Odometry(OdometryFrame),

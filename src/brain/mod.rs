@@ -3,6 +3,7 @@
 
 mod inbox;
 mod kick_hold;
+mod plan_view;
 mod referee_mode;
 mod role;
 mod share;
@@ -11,6 +12,7 @@ mod team_decide;
 pub use crate::config::BrainConfig;
 pub use inbox::{BrainInput, Inbox};
 pub use kick_hold::{KickHold, KICK_HOLD_US};
+pub use plan_view::{MuView, PlanView};
 pub use referee_mode::RefereeMode;
 pub use role::Role;
 

@@ -52,21 +52,35 @@ const MAX_TICK_S: f64 = 0.02;
 pub struct GotoController {
     pub limits: MotionLimits,
     last: Option<(Micros, FieldVel)>,
+    /// The last goal and the way point it was steered through (for a person watching).
+    goal: Option<(Pose2, Vec2, f64)>,
 }
 
 impl GotoController {
     pub fn new(limits: MotionLimits) -> Self {
-        GotoController { limits, last: None }
+        GotoController {
+            limits,
+            last: None,
+            goal: None,
+        }
     }
 
     /// Forget the previous command (after a halt or a role change).
     pub fn reset(&mut self) {
         self.last = None;
+        self.goal = None;
+    }
+
+    /// The last goal, the sub-target it steered through and its speed limit; `None` after a
+    /// halt or while another skill drives.
+    pub fn goal(&self) -> Option<(Pose2, Vec2, f64)> {
+        self.goal
     }
 
     /// A velocity commanded by someone else (the push run-up), to continue from.
     pub fn note(&mut self, now: Micros, cmd: FieldVel) {
         self.last = Some((now, cmd));
+        self.goal = None;
     }
 
     /// Field-frame velocity setpoint that drives `pose` (measured moving at `vel`) to `target`,
@@ -110,6 +124,7 @@ impl GotoController {
         let h0 = pose.heading_rad + start.omega_radps * l.actuation_delay_s;
         let aim = sub_target(p0, target.pos, obstacles, l.body_radius_m);
         let v_max = v_max_mps.min(l.v_max_mps);
+        self.goal = Some((target, aim, v_max));
         let v = if p0.distance(target.pos) < POS_DEADBAND_M && start.v_mps.norm() < 0.05 {
             Vec2::ZERO
         } else {

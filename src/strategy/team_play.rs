@@ -117,8 +117,8 @@ impl TeamPlay {
     }
 
     /// The coarse mu-field grid of the last position plan (for a heat map).
-    pub fn position_plan(&self) -> Option<&PositionPlan> {
-        self.plan.as_ref().map(|(_, _, p)| p)
+    pub fn position_plan(&self) -> Option<(TeamRole, &PositionPlan)> {
+        self.plan.as_ref().map(|(r, _, p)| (*r, p))
     }
 
     /// The team's roles as this robot assigned them.

@@ -96,6 +96,17 @@ pub struct MatchArgs {
     /// automatically and a base station per team relays it).
     #[arg(long)]
     no_referee: bool,
+    /// Record every bus message (and every robot's per-tick trace) into this MCAP file
+    /// (`dynpush replay FILE`, Foxglove).
+    #[arg(long, value_name = "FILE.mcap")]
+    record: Option<PathBuf>,
+    /// Where the live view listens (a web page at http://ADDR/); a busy port falls back to any
+    /// free one. The URL is printed.
+    #[arg(long, value_name = "ADDR", default_value = "127.0.0.1:8600")]
+    view: String,
+    /// No live view.
+    #[arg(long)]
+    no_view: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -333,6 +344,8 @@ struct Match {
     sim: Proc,
     referee: Vec<Proc>,
     robots: Vec<Proc>,
+    /// The recorder and the view, stopped last.
+    watchers: Vec<Proc>,
     /// The first thing that went wrong, if any: the match still stops every child and reports.
     failure: Option<anyhow::Error>,
 }
@@ -548,6 +561,9 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
     ];
     args.extend(p.rt_args.iter().cloned());
     args.extend(p.team_args(r.team));
+    if a.record.is_some() {
+        args.push("--trace".into());
+    }
     if p.netns.is_some() {
         args.extend(["--team-iface".into(), "eth0".into()]);
     }
@@ -569,6 +585,7 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
         sim,
         referee: Vec::new(),
         robots: Vec::new(),
+        watchers: Vec::new(),
         failure: None,
     };
     if ready_rx.recv_timeout(Duration::from_secs(30)).is_err() {
@@ -578,6 +595,10 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
         return Ok(m);
     }
     eprintln!("dynpush match: sim up on {}", p.endpoint);
+    if let Err(e) = start_watchers(a, p, &mut m) {
+        m.failure = Some(e);
+        return Ok(m);
+    }
     if !a.no_referee {
         match start_referee(p) {
             Ok(procs) => m.referee = procs,
@@ -602,6 +623,52 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
         }
     }
     Ok(m)
+}
+
+/// The bus tap's flags for a recorder or a view: the sim's endpoint and each team's group.
+fn tap_args(p: &Plan) -> Vec<String> {
+    let mut args = vec!["--connect".to_string(), p.endpoint.clone()];
+    let mut multicast = false;
+    for (team, team_args) in &p.team_net {
+        if let Some(i) = team_args.iter().position(|x| x == "--team-port") {
+            multicast = true;
+            args.extend([
+                "--group".into(),
+                format!("{team}=224.16.32.127:{}", team_args[i + 1]),
+            ]);
+        }
+    }
+    if !multicast {
+        args.push("--no-multicast".into());
+    }
+    if p.netns.is_some() {
+        args.extend(["--team-iface".into(), p.host_addr.to_string()]);
+    }
+    args
+}
+
+/// The recorder (`--record`) and the live view, each once it says it is ready: both must hear
+/// the robots' first messages.
+fn start_watchers(a: &MatchArgs, p: &Plan, m: &mut Match) -> anyhow::Result<()> {
+    let mut wanted: Vec<(&str, Vec<String>)> = Vec::new();
+    if let Some(file) = &a.record {
+        let mut args = vec!["record".to_string(), file.display().to_string()];
+        args.extend(tap_args(p));
+        wanted.push(("record", args));
+    }
+    if !a.no_view {
+        let mut args = vec!["view".to_string(), "--listen".into(), a.view.clone()];
+        args.extend(tap_args(p));
+        wanted.push(("view", args));
+    }
+    for (name, args) in wanted {
+        let (ready_tx, ready_rx) = mpsc::channel();
+        m.watchers.push(spawn(name, &args, Some(ready_tx))?);
+        if ready_rx.recv_timeout(Duration::from_secs(20)).is_err() {
+            anyhow::bail!("dynpush {name} did not come up within 20 s");
+        }
+    }
+    Ok(())
 }
 
 /// Until the sim ends the match (or, in a whole game, the referee's END_GAME), a robot dies,
@@ -650,6 +717,10 @@ fn stop_all(m: &mut Match) {
         stop(p, Duration::from_secs(5));
     }
     stop(&mut m.sim, Duration::from_secs(5));
+    // The recorder last, so it has everything the others said on their way out.
+    for p in m.watchers.iter_mut() {
+        stop(p, Duration::from_secs(10));
+    }
 }
 
 fn summarize(
@@ -686,9 +757,22 @@ fn summarize(
             })
         })
         .collect();
+    let recording = m
+        .watchers
+        .iter()
+        .find(|p| p.name == "record")
+        .and_then(last_json)
+        .unwrap_or(Value::Null);
+    let view_url = m.watchers.iter().find(|p| p.name == "view").and_then(|p| {
+        p.lines.lock().ok().and_then(|l| {
+            l.iter()
+                .find_map(|s| s.split_once("ready at ").map(|(_, u)| u.trim().to_string()))
+        })
+    });
     let children: Vec<Value> = std::iter::once(&mut m.sim)
         .chain(m.referee.iter_mut())
         .chain(m.robots.iter_mut())
+        .chain(m.watchers.iter_mut())
         .map(|p| {
             let exit = p.child.try_wait().ok().flatten().and_then(|s| s.code());
             json!({"name": p.name, "pid": p.child.id(), "exit": exit})
@@ -711,6 +795,8 @@ fn summarize(
         "netns": p.netns,
         "rt_priority": a.rt_priority,
         "zenoh": p.endpoint,
+        "view": view_url,
+        "recording": recording,
         "goals": sim_summary["goals"],
         "push_attempts": sim_summary["push_attempts"],
         "push_successes": sim_summary["push_successes"],
@@ -754,6 +840,19 @@ fn print_text(s: &Value) {
         s["push_attempts"],
         s["wall_time_s"].as_f64().unwrap_or(0.0)
     );
+    if let Some(url) = s["view"].as_str() {
+        println!("  live view was at {url}");
+    }
+    if let Some(file) = s["recording"]["file"].as_str() {
+        println!(
+            "  recorded {} messages on {} channels to {file} ({} bytes): `dynpush replay {file}`",
+            s["recording"]["messages"],
+            s["recording"]["per_topic"]
+                .as_object()
+                .map_or(0, |m| m.len()),
+            s["recording"]["bytes"],
+        );
+    }
     let b = &s["bare_loop"];
     println!(
         "  bare 1 kHz sleep loop: late p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs",

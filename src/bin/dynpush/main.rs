@@ -6,8 +6,11 @@ mod cmd_bench;
 mod cmd_check;
 mod cmd_eval;
 mod cmd_match;
+mod cmd_record;
 mod cmd_refbox;
+mod cmd_replay;
 mod cmd_sim;
+mod cmd_view;
 mod daemon;
 mod server;
 mod shell;
@@ -43,6 +46,12 @@ enum Command {
     Basestation(cmd_basestation::BasestationArgs),
     /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
     Check(cmd_check::CheckArgs),
+    /// Record every bus message of a running match into an MCAP file (Foxglove opens it).
+    Record(cmd_record::RecordArgs),
+    /// Play a recording into the view, or rerun a robot's brain on its recorded inputs.
+    Replay(cmd_replay::ReplayArgs),
+    /// The live view of a running match: a web page (field, robots, beliefs, plans, mu-fields).
+    View(cmd_view::ViewArgs),
     /// Evaluate a push scenario over many randomized trials (the lab).
     Eval(cmd_eval::EvalArgs),
     /// Measure world steps/s and the real-time factor of a 2-robot scenario on this machine.
@@ -76,6 +85,9 @@ fn main() -> ExitCode {
         Command::Refbox(a) => cmd_refbox::run(a),
         Command::Basestation(a) => cmd_basestation::run(a),
         Command::Check(a) => cmd_check::run(a),
+        Command::Record(a) => cmd_record::run(a),
+        Command::View(a) => cmd_view::run(a),
+        Command::Replay(a) => cmd_replay::run(a),
         Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),
     };

@@ -25,6 +25,7 @@ use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::sim_to_robot::{OdometryFrame, VisionFrame};
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{decode, encode, keys, Envelope, Expect, Plausible, RobotId, Team};
+use dynpush::record::trace::{BootSpec, TickRecord, TraceBatch, BATCH_BYTES, BATCH_TICKS};
 use dynpush::rt::TeamClock;
 use dynpush::scenario::ScenarioFile;
 use serde::de::DeserializeOwned;
@@ -80,6 +81,11 @@ pub struct RobotArgs {
     /// Stop by itself after this many seconds (default: run until SIGINT/SIGTERM).
     #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
+    /// Publish what the brain took and gave every tick on `dynpush/team/{t}/{id}/trace` (and
+    /// what it was built from on `.../boot`), for `dynpush record` and `replay --rerun`. The
+    /// robot waits up to 5 s for a listener before its first tick, so the trace is whole.
+    #[arg(long)]
+    trace: bool,
     #[command(flatten)]
     team_net: TeamNetArgs,
     #[command(flatten)]
@@ -103,6 +109,9 @@ struct Daemon {
     team_net: TeamNetArgs,
     share_period_us: u64,
     zenoh: ZenohArgs,
+    /// What the brain was built from; published when tracing.
+    boot: BootSpec,
+    trace: bool,
 }
 
 pub fn run(a: RobotArgs) -> anyhow::Result<ExitCode> {
@@ -131,25 +140,30 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
     let planner = a.planner.or(file_cfg.planner).unwrap_or(Planner::Dynpush);
     let share_hz = a.share_hz.or(file_cfg.share_hz).unwrap_or(10.0);
     let faults = a.faults.faults(file_cfg.faults());
-    let file = ScenarioFile::load(&scenario_path)?;
+    let source = scenario_path.display().to_string();
+    let text = std::fs::read_to_string(&scenario_path)
+        .map_err(|e| dynpush::scenario::ScenarioError::io(&source, &e))?;
+    let file = ScenarioFile::parse(&source, &text)?;
     let seed = a.seed.or(file_cfg.seed).unwrap_or(file.seed);
-    let scn = file.resolve(seed);
-    let (index, setup) = scn.robot(a.team, a.id).ok_or_else(|| {
-        UsageError(format!(
-            "scenario {} has no robot {}{}",
-            scenario_path.display(),
-            a.team,
-            a.id
-        ))
-    })?;
-    let mut cfg = scn.brain_config(setup, planner);
-    cfg.play.share_period_us = s_to_micros(1.0 / share_hz);
-    cfg.play.team.push_skill = !a.no_push;
-    let share_period_us = cfg.play.share_period_us;
-    let mut brain = Brain::new(cfg, setup.role.clone());
-    if a.wait_for_start {
-        brain.wait_for_start();
+    if file.resolve(seed).robot(a.team, a.id).is_none() {
+        return Err(
+            UsageError(format!("scenario {source} has no robot {}{}", a.team, a.id)).into(),
+        );
     }
+    // The daemon's brain and a replay's are built by the same function from the same spec.
+    let boot = BootSpec {
+        team: a.team,
+        id: a.id,
+        scenario_source: source,
+        scenario_toml: text,
+        seed,
+        planner,
+        push_skill: !a.no_push,
+        share_hz,
+        wait_for_start: a.wait_for_start,
+    };
+    let (index, brain) = boot.brain()?;
+    let share_period_us = s_to_micros(1.0 / share_hz);
     let mut zenoh = a.zenoh.clone();
     if zenoh.zenoh.is_none() {
         zenoh.zenoh = file_cfg.zenoh.clone();
@@ -166,6 +180,8 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
         team_net: a.team_net,
         share_period_us,
         zenoh,
+        boot,
+        trace: a.trace,
     })
 }
 
@@ -374,6 +390,13 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         .map_err(zerr)?;
     drop(w);
 
+    let (trace_tx, trace_task) = if d.trace {
+        let (tx, rx) = mpsc::unbounded_channel::<TickRecord>();
+        let task = start_trace(&session, &d.boot, rx).await?;
+        (Some(tx), Some(task))
+    } else {
+        (None, None)
+    };
     let motion = motion_task::spawn(
         d.brain,
         MotionWiring {
@@ -382,9 +405,18 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             share: share_tx,
             snapshot: snapshot.clone(),
             rt_priority: d.rt_priority,
+            trace: trace_tx,
         },
     )
     .context("starting the motion thread")?;
+    let plan_task = tokio::spawn(publish_plans(
+        session
+            .declare_publisher(keys::robot_plan(team, id))
+            .congestion_control(CongestionControl::Drop)
+            .await
+            .map_err(zerr)?,
+        snapshot.clone(),
+    ));
 
     // Commands to the sim, latest value only; express: no batching delay on a 1 kHz stream.
     let cmd_pub = Arc::new(
@@ -433,6 +465,11 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
 
     // Shutdown: stop the motion thread, halt the robot, then undeclare and leave.
     let loop_stats = stop_motion(motion).await;
+    plan_task.abort();
+    if let Some(t) = trace_task {
+        // The motion thread has dropped its sender: the task sends what is left and ends.
+        let _ = t.await;
+    }
     cmd_task.abort();
     let halt = encode(&Envelope::new(
         team,
@@ -453,6 +490,82 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     let _ = session.close().await;
     println!("{final_status}");
     Ok(ExitCode::SUCCESS)
+}
+
+/// The trace's publisher, once someone listens (≤ 5 s), the boot record, then a task that
+/// sends the motion loop's ticks in batches until the loop ends. Nothing is dropped: the bus's
+/// back-pressure blocks this task, never the motion thread (its queue is unbounded).
+async fn start_trace(
+    session: &zenoh::Session,
+    boot: &BootSpec,
+    mut rx: mpsc::UnboundedReceiver<TickRecord>,
+) -> anyhow::Result<tokio::task::JoinHandle<()>> {
+    let (team, id) = (boot.team, boot.id);
+    let publisher = session
+        .declare_publisher(keys::robot_trace(team, id))
+        .congestion_control(CongestionControl::Block)
+        .await
+        .map_err(zerr)?;
+    let boot_pub = session
+        .declare_publisher(keys::robot_boot(team, id))
+        .congestion_control(CongestionControl::Block)
+        .await
+        .map_err(zerr)?;
+    let deadline = tokio::time::Instant::now() + std::time::Duration::from_secs(5);
+    loop {
+        let trace_heard = publisher.matching_status().await.map_err(zerr)?.matching();
+        let boot_heard = boot_pub.matching_status().await.map_err(zerr)?.matching();
+        if trace_heard && boot_heard {
+            break;
+        }
+        if tokio::time::Instant::now() > deadline {
+            tracing::warn!("nobody listens to the trace of {team}{id}: tracing anyway");
+            break;
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(20)).await;
+    }
+    let env = Envelope::new(team, id, 0, TeamClock.now_us(), boot.clone());
+    boot_pub.put(encode(&env)).await.map_err(zerr)?;
+    Ok(tokio::spawn(async move {
+        let mut seq = 0u32;
+        let mut batch = TraceBatch::default();
+        let mut bytes = 0usize;
+        loop {
+            let next = rx.recv().await;
+            let end = next.is_none();
+            if let Some(t) = next {
+                bytes += t.approx_bytes();
+                batch.ticks.push(t);
+            }
+            let full = batch.ticks.len() >= BATCH_TICKS || bytes >= BATCH_BYTES;
+            if (full || end) && !batch.ticks.is_empty() {
+                let body = std::mem::take(&mut batch);
+                let env = Envelope::new(team, id, seq, TeamClock.now_us(), body);
+                seq = seq.wrapping_add(1);
+                bytes = 0;
+                let _ = publisher.put(encode(&env)).await;
+            }
+            if end {
+                return;
+            }
+        }
+    }))
+}
+
+/// The brain's plan (goal, path, mu-field) and pose as JSON at 10 Hz, for the view.
+async fn publish_plans(
+    publisher: zenoh::pubsub::Publisher<'static>,
+    snapshot: Arc<Mutex<MotionSnapshot>>,
+) {
+    let mut tick = tokio::time::interval(std::time::Duration::from_millis(100));
+    loop {
+        tick.tick().await;
+        let body = {
+            let s = lock(&snapshot);
+            json!({ "t_us": s.t_us, "plan": s.plan, "pose": s.brain.as_ref().map(|b| b.pose) })
+        };
+        let _ = publisher.put(body.to_string()).await;
+    }
 }
 
 /// Where teammates' shares come in: a zenoh subscriber, or the receive task on the group.

@@ -13,6 +13,7 @@ use dynpush::brain::{Brain, BrainInput};
 use dynpush::motion_loop::{run_motion_loop, MotionSink, MotionSnapshot};
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
+use dynpush::record::trace::TickRecord;
 use dynpush::rt::{set_realtime_priority, LoopStats, Pacer, TeamClock};
 use tokio::sync::{mpsc, watch};
 
@@ -28,12 +29,15 @@ pub struct MotionWiring {
     pub snapshot: Arc<Mutex<MotionSnapshot>>,
     /// SCHED_FIFO priority for the motion thread (`None`: the default scheduler).
     pub rt_priority: Option<i32>,
+    /// Every tick's record, when the robot is traced (`--trace`).
+    pub trace: Option<mpsc::UnboundedSender<TickRecord>>,
 }
 
 struct DaemonSink {
     cmd: watch::Sender<RobotCommand>,
     share: mpsc::UnboundedSender<TeamShare>,
     snapshot: Arc<Mutex<MotionSnapshot>>,
+    trace: Option<mpsc::UnboundedSender<TickRecord>>,
 }
 
 impl MotionSink for DaemonSink {
@@ -47,6 +51,14 @@ impl MotionSink for DaemonSink {
     fn snapshot(&mut self, snap: MotionSnapshot) {
         if let Ok(mut s) = self.snapshot.try_lock() {
             *s = snap;
+        }
+    }
+    fn tracing(&self) -> bool {
+        self.trace.is_some()
+    }
+    fn trace(&mut self, tick: TickRecord) {
+        if let Some(t) = &self.trace {
+            let _ = t.send(tick);
         }
     }
 }
@@ -68,6 +80,7 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                 cmd: w.cmd,
                 share: w.share,
                 snapshot: w.snapshot,
+                trace: w.trace,
             };
             let mut pacer = Pacer::new(Duration::from_millis(1));
             run_motion_loop(

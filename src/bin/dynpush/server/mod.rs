@@ -55,6 +55,8 @@ struct RobotView {
 #[derive(Debug, Clone, Default, Serialize)]
 struct SimStatus {
     scenario: String,
+    /// The field's dimensions (the view draws it to scale).
+    field: Option<dynpush::field::Field>,
     sim_time_s: f64,
     tally: Option<TallyReport>,
     robots: Vec<RobotView>,
@@ -170,6 +172,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
 
     let status = Arc::new(Mutex::new(SimStatus {
         scenario: scn.name.clone(),
+        field: Some(scn.field),
         ..SimStatus::default()
     }));
     let queryable = session

@@ -7,6 +7,8 @@ use anyhow::Context;
 use clap::Args;
 pub mod args;
 pub mod multicast;
+pub mod tap;
+pub mod web;
 pub mod zenoh_config;
 
 pub use zenoh_config::{zenoh_config, EndpointOverrides};

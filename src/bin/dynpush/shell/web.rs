@@ -1,0 +1,147 @@
+//! The view's web server: one page (`index.html`, served from the binary: no CDN, no internet),
+//! `/frame` and `/report` as JSON for scripts, and `/ws`, a WebSocket streaming frames to the
+//! page and carrying its controls (pause, step, seek, speed) and its reports back.
+
+use std::net::SocketAddr;
+use std::sync::{Arc, Mutex};
+
+use futures_util::{SinkExt, StreamExt};
+use serde_json::Value;
+use tokio::io::{AsyncReadExt, AsyncWriteExt};
+use tokio::net::{TcpListener, TcpStream};
+use tokio::sync::{mpsc, watch};
+
+use super::lock;
+
+const PAGE: &str = include_str!("../view/index.html");
+
+/// What the page said it shows (its last report), for `/report` and the tests.
+#[derive(Debug, Default)]
+pub struct PageReports {
+    pub last: Value,
+    pub count: u64,
+    pub clients: u64,
+}
+
+/// Binds `addr`, or any free port on the same host if that one is busy.
+pub async fn bind(addr: &str) -> anyhow::Result<TcpListener> {
+    match TcpListener::bind(addr).await {
+        Ok(l) => Ok(l),
+        Err(e) if e.kind() == std::io::ErrorKind::AddrInUse => {
+            let host = addr.rsplit_once(':').map_or("127.0.0.1", |(h, _)| h);
+            tracing::warn!("{addr} is busy; the view takes any free port");
+            Ok(TcpListener::bind((host, 0)).await?)
+        }
+        Err(e) => Err(anyhow::anyhow!("binding the view to {addr}: {e}")),
+    }
+}
+
+pub struct Web {
+    /// The newest frame as JSON text, sent to every page.
+    pub frames: watch::Receiver<String>,
+    /// Controls from the pages (replay: pause, step, seek, speed).
+    pub controls: mpsc::UnboundedSender<Value>,
+    pub reports: Arc<Mutex<PageReports>>,
+}
+
+pub async fn serve(listener: TcpListener, web: Arc<Web>) {
+    while let Ok((stream, peer)) = listener.accept().await {
+        let web = web.clone();
+        tokio::spawn(async move {
+            if let Err(e) = connection(stream, peer, web).await {
+                tracing::debug!(%peer, "view connection: {e}");
+            }
+        });
+    }
+}
+
+/// The request's head, read without taking it off the socket (a WebSocket handshake reads it
+/// again itself).
+async fn peek_head(stream: &TcpStream) -> anyhow::Result<String> {
+    let mut buf = vec![0u8; 8192];
+    for _ in 0..200 {
+        let n = stream.peek(&mut buf).await?;
+        if n == 0 {
+            anyhow::bail!("closed");
+        }
+        let head = String::from_utf8_lossy(&buf[..n]).into_owned();
+        if head.contains("\r\n\r\n") || n == buf.len() {
+            return Ok(head);
+        }
+        tokio::time::sleep(std::time::Duration::from_millis(5)).await;
+    }
+    anyhow::bail!("no complete request head")
+}
+
+async fn connection(mut stream: TcpStream, _peer: SocketAddr, web: Arc<Web>) -> anyhow::Result<()> {
+    let head = peek_head(&stream).await?;
+    let path = head
+        .lines()
+        .next()
+        .and_then(|l| l.split_whitespace().nth(1))
+        .unwrap_or("/")
+        .to_owned();
+    let upgrade = head.lines().any(|l| {
+        l.to_ascii_lowercase().starts_with("upgrade:")
+            && l.to_ascii_lowercase().contains("websocket")
+    });
+    if upgrade && path == "/ws" {
+        return socket(stream, web).await;
+    }
+    // Take the head off the socket; a GET has no body.
+    let mut sink = vec![0u8; head.find("\r\n\r\n").map_or(head.len(), |i| i + 4)];
+    stream.read_exact(&mut sink).await?;
+    let (status, kind, body) = match path.as_str() {
+        "/" | "/index.html" => ("200 OK", "text/html; charset=utf-8", PAGE.to_owned()),
+        "/frame" => ("200 OK", "application/json", web.frames.borrow().clone()),
+        "/report" => {
+            let r = lock(&web.reports);
+            let v = serde_json::json!({"count": r.count, "clients": r.clients, "last": r.last});
+            ("200 OK", "application/json", v.to_string())
+        }
+        _ => ("404 Not Found", "text/plain", "not here\n".to_owned()),
+    };
+    let reply = format!(
+        "HTTP/1.1 {status}\r\nContent-Type: {kind}\r\nContent-Length: {}\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n{body}",
+        body.len()
+    );
+    stream.write_all(reply.as_bytes()).await?;
+    Ok(())
+}
+
+async fn socket(stream: TcpStream, web: Arc<Web>) -> anyhow::Result<()> {
+    use tokio_tungstenite::tungstenite::Message;
+    let ws = tokio_tungstenite::accept_async(stream).await?;
+    lock(&web.reports).clients += 1;
+    let (mut tx, mut rx) = ws.split();
+    let mut frames = web.frames.clone();
+    loop {
+        tokio::select! {
+            changed = frames.changed() => {
+                if changed.is_err() {
+                    return Ok(());
+                }
+                let text = frames.borrow_and_update().clone();
+                tx.send(Message::text(text)).await?;
+            }
+            msg = rx.next() => {
+                let Some(msg) = msg else { return Ok(()) };
+                match msg? {
+                    Message::Text(t) => {
+                        // Bad input from a page is dropped, never fatal.
+                        let Ok(v) = serde_json::from_str::<Value>(&t) else { continue };
+                        if let Some(report) = v.get("report") {
+                            let mut r = lock(&web.reports);
+                            r.last = report.clone();
+                            r.count += 1;
+                        } else {
+                            let _ = web.controls.send(v);
+                        }
+                    }
+                    Message::Close(_) => return Ok(()),
+                    _ => {}
+                }
+            }
+        }
+    }
+}
