@@ -10,6 +10,7 @@ mod match_tally;
 mod outcome;
 mod plot;
 mod trial;
+mod trial_mcap;
 mod wilson;
 mod worldmodel_error;
 
@@ -21,6 +22,9 @@ pub use match_eval::{evaluate_matches, MatchEvalOptions, MatchEvalReport, SideSu
 pub use match_tally::{push_roles, Decision, MatchTally, TallyReport};
 pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;
-pub use trial::{run_trial, trial_seed, TrialRecord, TrialResult};
+pub use trial::{
+    run_trial, run_trial_observed, trial_seed, TrialObserver, TrialRecord, TrialResult,
+};
+pub use trial_mcap::record_trial;
 pub use wilson::wilson95;
 pub use worldmodel_error::{ErrorSum, ErrorSummary, WorldmodelError, WorldmodelSummary};

@@ -53,6 +53,15 @@ const RECORD_EVERY: u64 = 20;
 /// The worldmodel is judged every this many steps (10 ms: several vision frames apart).
 const SAMPLE_EVERY: u64 = 10;
 
+/// Watches a trial step by step (`trial_mcap` writes one to a recording).
+pub trait TrialObserver {
+    fn start(&mut self, _scn: &crate::scenario::Scenario, _ls: &mut Lockstep) {}
+    fn step(&mut self, _ls: &mut Lockstep, _k: u64) {}
+}
+
+struct Unobserved;
+impl TrialObserver for Unobserved {}
+
 pub fn run_trial(
     file: &ScenarioFile,
     index: u64,
@@ -60,8 +69,21 @@ pub fn run_trial(
     opts: &RunOptions,
     record: bool,
 ) -> TrialResult {
+    run_trial_observed(file, index, seed, opts, record, &mut Unobserved)
+}
+
+/// `run_trial`, shown to `obs` after every step: the same steps, so the same outcome.
+pub fn run_trial_observed(
+    file: &ScenarioFile,
+    index: u64,
+    seed: u64,
+    opts: &RunOptions,
+    record: bool,
+    obs: &mut dyn TrialObserver,
+) -> TrialResult {
     let scn = file.resolve(seed);
     let mut ls = Lockstep::with_options(&scn, opts);
+    obs.start(&scn, &mut ls);
     let (pusher, passer, goal) = push_roles(&scn);
     let pusher = pusher.unwrap_or_default();
     let mut tracker = OutcomeTracker::new(pusher.clone(), passer, goal);
@@ -91,6 +113,7 @@ pub fn run_trial(
             }
         }
         tracker.observe(events);
+        obs.step(&mut ls, k);
         if k % SAMPLE_EVERY == 0 {
             worldmodel.sample(&ls.world, &ls.brains);
         }

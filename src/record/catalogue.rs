@@ -13,6 +13,16 @@ use serde::Serialize;
 
 use super::trace::{BootSpec, TraceBatch};
 
+/// A payload converted for a recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Converted {
+    pub json: Vec<u8>,
+    /// The sender's clock when it was sent, µs (the envelope's; a status's `t_us`).
+    pub stamp_us: Option<u64>,
+    /// The envelope's per-sender, per-key counter: gaps are messages the recorder missed.
+    pub seq: Option<u32>,
+}
+
 /// A key's message type.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -97,6 +107,42 @@ impl Kind {
                 "type": "object"
             })
             .to_string(),
+        }
+    }
+
+    /// A payload as JSON text with the envelope's stamp and sequence number, straight from the
+    /// decoded message (no `Value` tree: the recorder converts every message of a match,
+    /// ~15 000 a second).
+    pub fn to_json_bytes(self, bytes: &[u8]) -> Result<Converted, DecodeError> {
+        fn env<T: DeserializeOwned + Plausible + Serialize>(
+            bytes: &[u8],
+        ) -> Result<Converted, DecodeError> {
+            let e = decode::<T>(bytes, Expect::default())?;
+            let json = serde_json::to_vec(&e).map_err(|e| DecodeError::Malformed(e.to_string()))?;
+            Ok(Converted {
+                json,
+                stamp_us: Some(e.stamp_us),
+                seq: Some(e.seq),
+            })
+        }
+        match self {
+            Kind::Vision => env::<VisionFrame>(bytes),
+            Kind::Odometry => env::<OdometryFrame>(bytes),
+            Kind::Command => env::<RobotCommand>(bytes),
+            Kind::World => env::<WorldSnapshot>(bytes),
+            Kind::Place => env::<BallPlacement>(bytes),
+            Kind::Share => env::<TeamShare>(bytes),
+            Kind::Referee => env::<RefereeFrame>(bytes),
+            Kind::Trace => env::<TraceBatch>(bytes),
+            Kind::Boot => env::<BootSpec>(bytes),
+            Kind::Status | Kind::Plan => {
+                let v = self.to_json(bytes)?;
+                Ok(Converted {
+                    json: bytes.to_vec(),
+                    stamp_us: v.get("t_us").and_then(serde_json::Value::as_u64),
+                    seq: None,
+                })
+            }
         }
     }
 

@@ -8,10 +8,12 @@ pub mod mcap_reader;
 pub mod mcap_writer;
 pub mod recorder;
 pub mod rerun;
+pub mod spool;
 pub mod trace;
 
 pub use mcap_reader::{McapError, Recording};
 pub use mcap_writer::{McapStats, McapWriter};
+pub use recorder::{RecordSummary, Recorder};
 
 #[cfg(test)]
 mod tests {

@@ -16,6 +16,9 @@ pub struct RecordSummary {
     pub mcap: McapStats,
     /// Payloads not written, by reason (`unknown_key`, or the decoder's kind).
     pub rejected: BTreeMap<String, u64>,
+    /// Messages that never reached the recorder, by key: gaps in the senders' sequence numbers
+    /// (zenoh drops rather than stalls a sender when a subscriber falls behind).
+    pub missed: BTreeMap<String, u64>,
 }
 
 pub struct Recorder<W: Write> {
@@ -23,6 +26,8 @@ pub struct Recorder<W: Write> {
     schemas: BTreeMap<Kind, u16>,
     channels: BTreeMap<String, u16>,
     rejected: BTreeMap<String, u64>,
+    last_seq: BTreeMap<String, u32>,
+    missed: BTreeMap<String, u64>,
 }
 
 impl<W: Write> Recorder<W> {
@@ -32,6 +37,8 @@ impl<W: Write> Recorder<W> {
             schemas: BTreeMap::new(),
             channels: BTreeMap::new(),
             rejected: BTreeMap::new(),
+            last_seq: BTreeMap::new(),
+            missed: BTreeMap::new(),
         })
     }
 
@@ -41,19 +48,24 @@ impl<W: Write> Recorder<W> {
             *self.rejected.entry("unknown_key".into()).or_default() += 1;
             return Ok(());
         };
-        let json = match kind.to_json(bytes) {
-            Ok(j) => j,
+        let c = match kind.to_json_bytes(bytes) {
+            Ok(c) => c,
             Err(e) => {
                 *self.rejected.entry(e.kind().into()).or_default() += 1;
                 return Ok(());
             }
         };
         // The sender's stamp: the envelope's, or a JSON status's own time.
-        let publish_ns = json
-            .get("stamp_us")
-            .or_else(|| json.get("t_us"))
-            .and_then(serde_json::Value::as_u64)
-            .map_or(log_ns, |us| us * 1000);
+        let publish_ns = c.stamp_us.map_or(log_ns, |us| us * 1000);
+        if let Some(seq) = c.seq {
+            // A sender that restarted (or a daemon's final `u32::MAX` halt) begins again.
+            if let Some(last) = self.last_seq.insert(key.to_owned(), seq) {
+                let gap = seq.wrapping_sub(last).wrapping_sub(1);
+                if seq != u32::MAX && seq > last && gap > 0 {
+                    *self.missed.entry(key.to_owned()).or_default() += u64::from(gap);
+                }
+            }
+        }
         let channel = match self.channels.get(key) {
             Some(c) => *c,
             None => {
@@ -74,14 +86,14 @@ impl<W: Write> Recorder<W> {
                 c
             }
         };
-        let data = serde_json::to_vec(&json).map_err(std::io::Error::other)?;
-        self.out.message(channel, log_ns, publish_ns, &data)
+        self.out.message(channel, log_ns, publish_ns, &c.json)
     }
 
     pub fn finish(self) -> std::io::Result<RecordSummary> {
         Ok(RecordSummary {
             mcap: self.out.finish()?,
             rejected: self.rejected,
+            missed: self.missed,
         })
     }
 }

@@ -5,8 +5,6 @@
 
 use std::time::Instant;
 
-use dynpush_proto::robot_to_sim::RobotCommand;
-
 use super::report::{FinalBall, FinalRobot, FinalState, Report};
 use super::team_channel::TeamChannel;
 use crate::brain::{Brain, BrainInput, BrainOutput, Inbox};
@@ -14,6 +12,7 @@ use crate::bus::Faults;
 use crate::clock::Micros;
 use crate::config::TeamSetup;
 use crate::play::Planner;
+pub use crate::record::trace::TickRecord;
 use crate::scenario::Scenario;
 use crate::sensors::{InFlight, SensorFrame, Sensors};
 use crate::world::{Event, Obstacle, RobotSpec, World, DT_US};
@@ -67,14 +66,6 @@ pub fn build_world(scn: &Scenario) -> World {
     )
 }
 
-/// What one brain took and gave in one tick, for the drivers' equivalence check and replays.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TickRecord {
-    pub now_us: Micros,
-    pub inputs: Vec<BrainInput>,
-    pub cmd: RobotCommand,
-}
-
 pub struct Lockstep {
     pub world: World,
     pub brains: Vec<Brain>,
@@ -87,7 +78,8 @@ pub struct Lockstep {
     pub recording: Option<TickRecording>,
 }
 
-/// Per robot, every tick's inputs and command.
+/// Per robot, every tick's inputs and outputs: the very record a traced daemon publishes
+/// (`record::trace`), so `record::rerun` checks either.
 #[derive(Debug, Clone, Default)]
 pub struct TickRecording {
     pending: Vec<Vec<BrainInput>>,
@@ -195,10 +187,13 @@ impl Lockstep {
     fn tick_brain(&mut self, i: usize, now: Micros) -> BrainOutput {
         let out = self.inboxes[i].tick(&mut self.brains[i], now);
         if let Some(r) = &mut self.recording {
+            let tick = r.ticks[i].len() as u64;
             r.ticks[i].push(TickRecord {
+                tick,
                 now_us: now,
                 inputs: std::mem::take(&mut r.pending[i]),
                 cmd: out.cmd,
+                share: out.share.clone(),
             });
         }
         out

@@ -20,6 +20,7 @@ struct RobotView {
 pub struct ViewModel {
     field: Value,
     world_t_us: u64,
+    first_world_t_us: Option<u64>,
     ball: Value,
     obstacles: Value,
     robots: BTreeMap<(String, u64), RobotView>,
@@ -50,6 +51,7 @@ impl ViewModel {
             Some(Kind::World) => {
                 let w = &msg["body"];
                 self.world_t_us = w["t_us"].as_u64().unwrap_or(0);
+                self.first_world_t_us.get_or_insert(self.world_t_us);
                 self.ball = w["ball"].clone();
                 self.obstacles = w["obstacles"].clone();
                 for r in w["robots"].as_array().into_iter().flatten() {
@@ -162,6 +164,8 @@ impl ViewModel {
         json!({
             "t_ns": self.t_ns,
             "sim_t_us": self.world_t_us,
+            // Seconds since the first ground truth this view saw.
+            "clock_s": self.world_t_us.saturating_sub(self.first_world_t_us.unwrap_or(0)) as f64 * 1e-6,
             "field": self.field,
             "ball": self.ball,
             "obstacles": self.obstacles,

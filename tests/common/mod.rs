@@ -207,3 +207,60 @@ pub fn game_flow(cmds: &[String]) -> Vec<&str> {
         .filter(|c| ["FIRST_HALF", "HALF_TIME", "SECOND_HALF", "END_GAME"].contains(c))
         .collect()
 }
+
+/// A Python that imports `module` (`DYNPUSH_PYTHON`, else `python3`); `None` to skip, except
+/// where `DYNPUSH_REQUIRE_PYTHON_TOOLS` says CI installed them.
+pub fn python_with(module: &str) -> Option<std::path::PathBuf> {
+    let py = std::env::var_os("DYNPUSH_PYTHON")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| "python3".into());
+    let ok = Command::new(&py)
+        .args(["-c", &format!("import {module}")])
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success());
+    if ok {
+        return Some(py);
+    }
+    assert!(
+        std::env::var_os("DYNPUSH_REQUIRE_PYTHON_TOOLS").is_none(),
+        "{} cannot import {module}, which CI installs",
+        py.display()
+    );
+    None
+}
+
+/// An HTTP GET on 127.0.0.1 (`None` while nothing answers): the body.
+pub fn http_get(port: u16, path: &str) -> Option<String> {
+    use std::io::{Read, Write};
+    let mut s = std::net::TcpStream::connect(("127.0.0.1", port)).ok()?;
+    s.set_read_timeout(Some(std::time::Duration::from_secs(5)))
+        .ok()?;
+    write!(
+        s,
+        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n"
+    )
+    .ok()?;
+    let mut out = String::new();
+    s.read_to_string(&mut out).ok()?;
+    let (head, body) = out.split_once("\r\n\r\n")?;
+    head.starts_with("HTTP/1.1 200").then(|| body.to_string())
+}
+
+/// Polls `f` every 100 ms until it gives `Some`, for at most `secs`.
+pub fn poll<T>(secs: f64, mut f: impl FnMut() -> Option<T>) -> Option<T> {
+    let until = std::time::Instant::now() + std::time::Duration::from_secs_f64(secs);
+    while std::time::Instant::now() < until {
+        if let Some(v) = f() {
+            return Some(v);
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
+    None
+}
+
+/// Kills a child by its pid and reaps it.
+pub fn kill(child: &mut std::process::Child) {
+    let _ = child.kill();
+    let _ = child.wait();
+}

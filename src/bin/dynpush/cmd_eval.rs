@@ -61,6 +61,53 @@ pub struct EvalArgs {
     /// Draw paths, impacts and the first trial's mu-field to this SVG file.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Write each failed trial (at most 100) as an MCAP recording into this directory, for
+    /// `dynpush replay` or Foxglove: `{scenario}-{index}-{failure}.mcap`.
+    #[arg(long, value_name = "DIR")]
+    record_failures: Option<PathBuf>,
+}
+
+/// At most this many failed trials are written by `--record-failures`.
+const RECORD_FAILURES_MAX: usize = 100;
+
+/// Runs each failed trial again into its own MCAP file; the rerun must fail the same way (the
+/// lab is deterministic), else that is an error.
+fn record_failures(
+    dir: &std::path::Path,
+    file: &ScenarioFile,
+    opts: &EvalOptions,
+    report: &dynpush::lab::EvalReport,
+) -> anyhow::Result<Vec<serde_json::Value>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mut written = Vec::new();
+    let failed = report
+        .results
+        .iter()
+        .filter(|r| r.outcome != dynpush::lab::Outcome::Success);
+    for r in failed.take(RECORD_FAILURES_MAX) {
+        let name = match r.outcome {
+            dynpush::lab::Outcome::Failure(c) => c.name(),
+            dynpush::lab::Outcome::Success => "success",
+        };
+        let path = dir.join(format!("{}-{:05}-{name}.mcap", file.name, r.index));
+        let out = std::io::BufWriter::new(
+            std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?,
+        );
+        let (again, stats) = dynpush::lab::record_trial(file, r.index, r.seed, &opts.run, out)
+            .with_context(|| format!("writing {}", path.display()))?;
+        anyhow::ensure!(
+            again.outcome == r.outcome,
+            "trial {} ran differently when recorded ({:?} vs {:?}): the lab is not deterministic",
+            r.index,
+            again.outcome,
+            r.outcome
+        );
+        written.push(serde_json::json!({
+            "index": r.index, "seed": r.seed, "failure": name,
+            "file": path.display().to_string(), "messages": stats.messages, "bytes": stats.bytes,
+        }));
+    }
+    Ok(written)
 }
 
 fn threads(a: &EvalArgs) -> usize {
@@ -174,9 +221,26 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
         std::fs::write(path, write_svg(&file.field, &records, &title))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
+    let recorded = match &a.record_failures {
+        Some(dir) => Some(record_failures(dir, &file, &opts, &report)?),
+        None => None,
+    };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        let mut v = serde_json::to_value(&report)?;
+        if let Some(r) = &recorded {
+            v["recorded_failures"] = serde_json::json!(r);
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
+        if let Some(r) = &recorded {
+            println!(
+                "{} failed trials recorded (dynpush replay FILE.mcap):",
+                r.len()
+            );
+            for f in r {
+                println!("  {}", f["file"].as_str().unwrap_or("?"));
+            }
+        }
         println!(
             "{} with {}: {}/{} = {:.1} % (95 % Wilson {:.1}–{:.1} %)",
             report.scenario,

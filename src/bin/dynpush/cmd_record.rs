@@ -8,6 +8,7 @@ use anyhow::Context;
 use clap::Args;
 use dynpush::record::catalogue::Kind;
 use dynpush::record::recorder::Recorder;
+use dynpush::record::spool::SpoolWriter;
 
 use crate::shell::args;
 use crate::shell::shutdown_signal;
@@ -39,8 +40,10 @@ pub fn run(a: RecordArgs) -> anyhow::Result<ExitCode> {
 async fn record(a: RecordArgs) -> anyhow::Result<ExitCode> {
     let file =
         std::fs::File::create(&a.file).with_context(|| format!("creating {}", a.file.display()))?;
-    let mut rec = Recorder::new(std::io::BufWriter::new(file))?;
-    let (tap, mut rx) = tap::open(&a.tap).await?;
+    let spool_path = a.file.with_extension("mcap.spool");
+    let mut spool = SpoolWriter::create(&spool_path)
+        .with_context(|| format!("creating {}", spool_path.display()))?;
+    let (tap, mut rx) = tap::open(&a.tap, &["dynpush/**"]).await?;
     println!("dynpush record: ready, writing {}", a.file.display());
     let stop_after = async {
         match a.duration {
@@ -70,7 +73,7 @@ async fn record(a: RecordArgs) -> anyhow::Result<ExitCode> {
                         end_at = Some(tokio::time::Instant::now() + std::time::Duration::from_secs(1));
                     }
                 }
-                rec.record(&m.key, m.log_ns, &m.bytes)?;
+                spool.push(&m.key, m.log_ns, &m.bytes)?;
             }
             _ = &mut stop_after => break,
             _ = &mut signal => break,
@@ -81,8 +84,15 @@ async fn record(a: RecordArgs) -> anyhow::Result<ExitCode> {
     let dropped = tap.dropped.load(std::sync::atomic::Ordering::Relaxed);
     drop(tap);
     while let Ok(m) = rx.try_recv() {
-        rec.record(&m.key, m.log_ns, &m.bytes)?;
+        spool.push(&m.key, m.log_ns, &m.bytes)?;
     }
+    // The match is over (or this recorder was stopped): now the CPU is free for the JSON.
+    let mut rec = Recorder::new(std::io::BufWriter::new(file))?;
+    let mut messages = spool.finish().context("reading the spool back")?;
+    while let Some((key, log_ns, bytes)) = messages.next_message() {
+        rec.record(&key, log_ns, &bytes)?;
+    }
+    drop(messages);
     let summary = rec.finish().context("finishing the recording")?;
     let mut v = serde_json::to_value(&summary)?;
     v["file"] = a.file.display().to_string().into();

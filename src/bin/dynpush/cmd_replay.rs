@@ -174,7 +174,6 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
         _ => return Err(crate::UsageError("nothing to show in this recording".into()).into()),
     };
     let mut served = Served::start(&a.view, "replay").await?;
-    let started = std::time::Instant::now();
     let mut model = ViewModel::default();
     let (mut next, mut at) = (0usize, start);
     let (mut paused, mut speed) = (a.paused, a.speed);
@@ -228,7 +227,7 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
             break;
         }
     }
-    let mut s = served.summary(started.elapsed().as_secs_f64());
+    let mut s = served.summary();
     s["messages"] = model.messages.into();
     println!("{s}");
     Ok(ExitCode::SUCCESS)

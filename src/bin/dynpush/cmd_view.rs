@@ -2,6 +2,7 @@
 //! (every key, the teams' groups, the statuses polled).
 
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use anyhow::Context;
@@ -14,6 +15,15 @@ use tokio::sync::{mpsc, watch};
 use crate::shell::tap::{self, TapArgs};
 use crate::shell::web::{self, PageReports, Web};
 use crate::shell::{args, lock, shutdown_signal};
+
+/// What the view draws: ground truth, the referee, each robot's share (when the team shares on
+/// zenoh) and plan; statuses are polled.
+const VIEW_KEYS: &[&str] = &[
+    "dynpush/sim/world",
+    "dynpush/team/*/referee",
+    "dynpush/team/*/*/share",
+    "dynpush/team/*/*/plan",
+];
 
 /// Frames a second to the pages.
 pub const VIEW_HZ: f64 = 25.0;
@@ -44,10 +54,8 @@ pub fn run(a: ViewArgs) -> anyhow::Result<ExitCode> {
 pub struct Served {
     pub frames: watch::Sender<String>,
     pub controls: mpsc::UnboundedReceiver<Value>,
-    pub reports: Arc<Mutex<PageReports>>,
     pub url: String,
-    /// Frames and bytes handed to the pages.
-    pub sent: (u64, u64),
+    web: Arc<Web>,
 }
 
 impl Served {
@@ -56,37 +64,38 @@ impl Served {
         let url = format!("http://{}/", listener.local_addr()?);
         let (frames, frames_rx) = watch::channel(String::new());
         let (ctl_tx, controls) = mpsc::unbounded_channel();
-        let reports = Arc::new(Mutex::new(PageReports::default()));
         let web = Arc::new(Web {
             frames: frames_rx,
             controls: ctl_tx,
-            reports: reports.clone(),
+            reports: Arc::new(Mutex::new(PageReports::default())),
+            sent_frames: AtomicU64::new(0),
+            sent_bytes: AtomicU64::new(0),
+            started: std::time::Instant::now(),
         });
-        tokio::spawn(web::serve(listener, web));
+        tokio::spawn(web::serve(listener, web.clone()));
         println!("dynpush {who}: ready at {url}");
         Ok(Served {
             frames,
             controls,
-            reports,
             url,
-            sent: (0, 0),
+            web,
         })
     }
 
     pub fn send(&mut self, frame: Value) {
         let text = frame.to_string();
-        self.sent.0 += 1;
-        self.sent.1 += text.len() as u64;
+        self.web.sent_frames.fetch_add(1, Ordering::Relaxed);
+        self.web
+            .sent_bytes
+            .fetch_add(text.len() as u64, Ordering::Relaxed);
         self.frames.send_replace(text);
     }
 
-    pub fn summary(&self, elapsed_s: f64) -> Value {
-        let r = lock(&self.reports);
+    pub fn summary(&self) -> Value {
+        let r = lock(&self.web.reports);
         json!({
             "url": self.url,
-            "frames": self.sent.0,
-            "frames_per_s": self.sent.0 as f64 / elapsed_s.max(1e-3),
-            "bytes_per_s": self.sent.1 as f64 / elapsed_s.max(1e-3),
+            "stream": self.web.stream(),
             "clients": r.clients,
             "page_reports": r.count,
             "last_page_report": r.last,
@@ -95,9 +104,8 @@ impl Served {
 }
 
 async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
-    let (tap, mut rx) = tap::open(&a.tap).await?;
+    let (tap, mut rx) = tap::open(&a.tap, VIEW_KEYS).await?;
     let mut served = Served::start(&a.listen, "view").await?;
-    let started = std::time::Instant::now();
     let mut model = ViewModel::default();
     let mut rejected = 0u64;
     let mut tick = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / VIEW_HZ));
@@ -131,7 +139,7 @@ async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
         }
     }
     drop(tap);
-    let mut s = served.summary(started.elapsed().as_secs_f64());
+    let mut s = served.summary();
     s["messages"] = model.messages.into();
     s["rejected"] = rejected.into();
     println!("{s}");

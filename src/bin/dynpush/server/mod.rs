@@ -299,7 +299,9 @@ fn world_loop(
     let mut in_flight = InFlight::default();
     let mut tally = MatchTally::new(&w.scn);
     let mut ball_tally = dynpush::lab::BallTally::default();
-    let mut seq = vec![0u32; w.members.len()];
+    // Per robot and per key (vision, odometry), as the envelope's contract says: a receiver
+    // counts gaps per key.
+    let mut seq = vec![[0u32; 2]; w.members.len()];
     let mut world_seq = 0u32;
     let epoch: Micros = clock.now_us();
     let end_us = w.duration_s.map(|s| (s * 1e6) as Micros);
@@ -333,7 +335,7 @@ fn world_loop(
             // The envelope says when the frame left (for the bus latency); the frame itself
             // when it was captured, in world time.
             let stamp = clock.now_us();
-            let s = &mut seq[d.robot];
+            let s = &mut seq[d.robot][usize::from(matches!(d.frame, SensorFrame::Odometry(_)))];
             *s = s.wrapping_add(1);
             let msg = match d.frame {
                 SensorFrame::Vision(mut f) => {

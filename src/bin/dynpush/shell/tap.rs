@@ -67,7 +67,7 @@ pub struct Tapped {
 /// The open tap; dropping it stops every listener.
 pub struct Tap {
     _session: zenoh::Session,
-    _sub: zenoh::pubsub::Subscriber<()>,
+    _subs: Vec<zenoh::pubsub::Subscriber<()>>,
     tasks: Vec<tokio::task::JoinHandle<()>>,
     /// Messages dropped because the consumer fell behind.
     pub dropped: Arc<AtomicU64>,
@@ -88,7 +88,10 @@ fn now_ns() -> u64 {
 /// Bound of the queue to the consumer: seconds of a whole match's traffic.
 const QUEUE: usize = 1 << 16;
 
-pub async fn open(a: &TapArgs) -> anyhow::Result<(Tap, mpsc::Receiver<Tapped>)> {
+/// Opens the tap on the zenoh keys `keys` (the recorder: `dynpush/**`; the view only what it
+/// draws, so a match's 10 kHz of commands and sensor frames never reach it), the teams' groups
+/// and the statuses.
+pub async fn open(a: &TapArgs, keys: &[&str]) -> anyhow::Result<(Tap, mpsc::Receiver<Tapped>)> {
     let session = a.zenoh.open().await?;
     let (tx, rx) = mpsc::channel::<Tapped>(QUEUE);
     let dropped = Arc::new(AtomicU64::new(0));
@@ -100,20 +103,23 @@ pub async fn open(a: &TapArgs) -> anyhow::Result<(Tap, mpsc::Receiver<Tapped>)> 
             }
         }
     };
-    let sub = {
+    let mut subs = Vec::new();
+    for key in keys {
         let push = push.clone();
-        session
-            .declare_subscriber("dynpush/**")
-            .callback(move |s| {
-                push(Tapped {
-                    key: s.key_expr().as_str().to_owned(),
-                    log_ns: now_ns(),
-                    bytes: s.payload().to_bytes().into_owned(),
+        subs.push(
+            session
+                .declare_subscriber(key.to_string())
+                .callback(move |s| {
+                    push(Tapped {
+                        key: s.key_expr().as_str().to_owned(),
+                        log_ns: now_ns(),
+                        bytes: s.payload().to_bytes().into_owned(),
+                    })
                 })
-            })
-            .await
-            .map_err(zerr)?
-    };
+                .await
+                .map_err(zerr)?,
+        );
+    }
     let mut tasks = Vec::new();
     if !a.no_multicast {
         let groups = if a.groups.is_empty() {
@@ -191,7 +197,7 @@ pub async fn open(a: &TapArgs) -> anyhow::Result<(Tap, mpsc::Receiver<Tapped>)> 
     Ok((
         Tap {
             _session: session,
-            _sub: sub,
+            _subs: subs,
             tasks,
             dropped,
         },

@@ -3,6 +3,7 @@
 //! page and carrying its controls (pause, step, seek, speed) and its reports back.
 
 use std::net::SocketAddr;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
 use futures_util::{SinkExt, StreamExt};
@@ -42,6 +43,22 @@ pub struct Web {
     /// Controls from the pages (replay: pause, step, seek, speed).
     pub controls: mpsc::UnboundedSender<Value>,
     pub reports: Arc<Mutex<PageReports>>,
+    /// Frames and bytes handed to the pages since `started`.
+    pub sent_frames: AtomicU64,
+    pub sent_bytes: AtomicU64,
+    pub started: std::time::Instant,
+}
+
+impl Web {
+    /// The stream's own figures: frames and bytes a second since the start.
+    pub fn stream(&self) -> Value {
+        let s = self.started.elapsed().as_secs_f64().max(1e-3);
+        let (f, b) = (
+            self.sent_frames.load(Ordering::Relaxed),
+            self.sent_bytes.load(Ordering::Relaxed),
+        );
+        serde_json::json!({"frames": f, "frames_per_s": f as f64 / s, "bytes_per_s": b as f64 / s, "elapsed_s": s})
+    }
 }
 
 pub async fn serve(listener: TcpListener, web: Arc<Web>) {
@@ -79,8 +96,9 @@ async fn connection(mut stream: TcpStream, _peer: SocketAddr, web: Arc<Web>) -> 
         .lines()
         .next()
         .and_then(|l| l.split_whitespace().nth(1))
-        .unwrap_or("/")
-        .to_owned();
+        .unwrap_or("/");
+    // The query (`?select=A3`) is the page's business.
+    let path = path.split('?').next().unwrap_or("/").to_owned();
     let upgrade = head.lines().any(|l| {
         l.to_ascii_lowercase().starts_with("upgrade:")
             && l.to_ascii_lowercase().contains("websocket")
@@ -96,7 +114,9 @@ async fn connection(mut stream: TcpStream, _peer: SocketAddr, web: Arc<Web>) -> 
         "/frame" => ("200 OK", "application/json", web.frames.borrow().clone()),
         "/report" => {
             let r = lock(&web.reports);
-            let v = serde_json::json!({"count": r.count, "clients": r.clients, "last": r.last});
+            let v = serde_json::json!({
+                "count": r.count, "clients": r.clients, "last": r.last, "stream": web.stream(),
+            });
             ("200 OK", "application/json", v.to_string())
         }
         _ => ("404 Not Found", "text/plain", "not here\n".to_owned()),

@@ -1,0 +1,261 @@
+//! The live view in a real browser (issue 13): headless Chromium loads the page against a
+//! running match; what the page reports it drew is checked against the ground truth recorded
+//! in the same match, and its score against the referee's. The replay's controls are driven
+//! over the page's own WebSocket.
+
+mod common;
+
+use std::collections::HashMap;
+use std::process::{Command, Stdio};
+
+use common::{bin, free_port, http_get, in_private_netns, kill, poll, scenario};
+use serde_json::Value;
+
+/// Debian's chromium, or `None` to skip (CI installs it and sets DYNPUSH_REQUIRE_CHROMIUM).
+fn chromium() -> Option<String> {
+    let found = ["chromium", "chromium-browser", "google-chrome"]
+        .into_iter()
+        .find(|c| {
+            Command::new(c)
+                .arg("--version")
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .status()
+                .is_ok_and(|s| s.success())
+        });
+    assert!(
+        found.is_some() || std::env::var_os("DYNPUSH_REQUIRE_CHROMIUM").is_none(),
+        "chromium is required here but is not installed"
+    );
+    found.map(str::to_string)
+}
+
+fn headless(browser: &str, url: &str, profile: &std::path::Path) -> std::process::Child {
+    Command::new(browser)
+        .args([
+            "--headless=new",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--window-size=1400,800",
+        ])
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(url)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start chromium")
+}
+
+#[test]
+fn the_page_shows_the_robots_where_the_sim_has_them_and_the_score_the_referee_gave() {
+    let Some(browser) = chromium() else { return };
+    if !in_private_netns(
+        "the_page_shows_the_robots_where_the_sim_has_them_and_the_score_the_referee_gave",
+    ) {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dynpush-view-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("drill.mcap");
+    let port = free_port();
+    let mut game = bin()
+        .args([
+            "match",
+            "--port",
+            "0",
+            "--full",
+            "--duration",
+            "14",
+            "--json",
+        ])
+        .args(["--view", &format!("127.0.0.1:{port}")])
+        .arg("--scenario")
+        .arg(scenario("push-no-obstacles.toml"))
+        .arg("--record")
+        .arg(&file)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("start dynpush match");
+    // The view answers once the robots are on the bus.
+    let up = poll(30.0, || {
+        let f: Value = serde_json::from_str(&http_get(port, "/frame")?).ok()?;
+        (f["robots"].as_array()?.len() == 2).then_some(())
+    });
+    assert!(up.is_some(), "the view never showed two robots");
+    let mut page = headless(
+        &browser,
+        &format!("http://127.0.0.1:{port}/?select=A2"),
+        &dir.join("profile"),
+    );
+    // Every report the page sends while the match runs.
+    let mut reports: Vec<Value> = Vec::new();
+    let mut last_count = 0;
+    let mut stream = Value::Null;
+    while game.try_wait().unwrap().is_none() {
+        if let Some(r) =
+            http_get(port, "/report").and_then(|b| serde_json::from_str::<Value>(&b).ok())
+        {
+            if r["count"].as_u64().unwrap_or(0) > last_count {
+                last_count = r["count"].as_u64().unwrap();
+                reports.push(r["last"].clone());
+            }
+            stream = r["stream"].clone();
+        }
+        std::thread::sleep(std::time::Duration::from_millis(200));
+    }
+    kill(&mut page);
+    let out = game.wait_with_output().unwrap();
+    let summary: Value = serde_json::from_slice(&out.stdout).expect("match summary");
+    assert!(
+        reports.len() >= 5,
+        "the page reported {} times",
+        reports.len()
+    );
+    // The stream ran at its rate (25 Hz) for the page.
+    assert!(stream["frames_per_s"].as_f64().unwrap() >= 20.0, "{stream}");
+    assert!(
+        reports.last().unwrap()["frames"].as_u64().unwrap() > 100,
+        "{:?}",
+        reports.last()
+    );
+
+    // Ground truth from the recording, by world time.
+    let rec = dynpush::record::Recording::open(&file).unwrap();
+    let mut truth: HashMap<u64, Value> = HashMap::new();
+    for m in rec
+        .messages
+        .iter()
+        .filter(|m| rec.topic(m) == "dynpush/sim/world")
+    {
+        let v: Value = serde_json::from_slice(&m.data).unwrap();
+        truth.insert(v["body"]["t_us"].as_u64().unwrap(), v["body"].clone());
+    }
+    let mut checked = 0;
+    for r in &reports {
+        let Some(w) = r["sim_t_us"].as_u64().and_then(|t| truth.get(&t)) else {
+            continue;
+        };
+        let (cw, ch) = (
+            r["canvas"][0].as_f64().unwrap(),
+            r["canvas"][1].as_f64().unwrap(),
+        );
+        // The MSL 2014 field with its 1 m run-off, fitted to the canvas, +y to the right.
+        let s = (cw / 20.0).min(ch / 14.0);
+        for d in r["robots"].as_array().unwrap() {
+            let t = w["robots"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|t| t["team"] == d["team"] && t["id"] == d["id"])
+                .expect("a drawn robot the sim has");
+            let (x, y) = (t["x_m"].as_f64().unwrap(), t["y_m"].as_f64().unwrap());
+            let (px, py) = (cw / 2.0 + y * s, ch / 2.0 - x * s);
+            assert!((d["px"].as_f64().unwrap() - px).abs() < 0.5, "{d} vs {t}");
+            assert!((d["py"].as_f64().unwrap() - py).abs() < 0.5, "{d} vs {t}");
+            checked += 1;
+        }
+    }
+    assert!(
+        checked >= 6,
+        "only {checked} robots matched a recorded ground truth"
+    );
+
+    // The score on the page follows the referee's goals.
+    let goals = summary["goals"].as_u64().unwrap();
+    let texts: Vec<&str> = reports
+        .iter()
+        .filter_map(|r| r["score_text"].as_str())
+        .collect();
+    assert!(
+        texts.first().is_some_and(|t| t.contains("A 0 – 0 B")),
+        "{texts:?}"
+    );
+    if goals > 0 {
+        let i = texts
+            .iter()
+            .position(|t| t.contains("A 1 – 0 B"))
+            .unwrap_or_else(|| panic!("{texts:?}"));
+        assert!(
+            texts[i..].iter().all(|t| !t.contains("A 0 – 0 B")),
+            "{texts:?}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_replay_pauses_steps_seeks_and_plays() {
+    use tokio_tungstenite::tungstenite::{connect, Message};
+    if !in_private_netns("the_replay_pauses_steps_seeks_and_plays") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dynpush-replay-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("trial.mcap");
+    let scn = dynpush::scenario::ScenarioFile::load(&scenario("push-two-obstacles.toml")).unwrap();
+    dynpush::lab::record_trial(
+        &scn,
+        0,
+        scn.seed,
+        &dynpush::sim::RunOptions::default(),
+        std::fs::File::create(&file).unwrap(),
+    )
+    .unwrap();
+    let port = free_port();
+    let mut replay = bin()
+        .arg("replay")
+        .arg(&file)
+        .args(["--view", &format!("127.0.0.1:{port}"), "--paused"])
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let frame = || -> Option<Value> { serde_json::from_str(&http_get(port, "/frame")?).ok() };
+    let first = poll(20.0, || frame().filter(|f| f["view"]["mode"] == "replay"))
+        .expect("the replay's view");
+    let v = &first["view"];
+    let (start, end) = (
+        v["start_ns"].as_u64().unwrap(),
+        v["end_ns"].as_u64().unwrap(),
+    );
+    assert_eq!(v["paused"], true);
+    assert_eq!(v["at_ns"].as_u64(), Some(start));
+    let (mut ws, _) = connect(format!("ws://127.0.0.1:{port}/ws")).expect("the page's WebSocket");
+    let mut send = |c: &str| ws.send(Message::text(c.to_string())).unwrap();
+    let at = |f: &Value| f["view"]["at_ns"].as_u64().unwrap();
+    // Paused, it stays; a step moves to the next ground truth (20 ms on) and stays paused.
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    assert_eq!(at(&frame().unwrap()), start);
+    send(r#"{"control":"step"}"#);
+    let stepped = poll(5.0, || frame().filter(|f| at(f) > start)).expect("a step");
+    assert!(
+        at(&stepped) - start <= 20_000_000,
+        "{}",
+        at(&stepped) - start
+    );
+    assert_eq!(stepped["view"]["paused"], true);
+    // Seek forward to the middle, then back to a tenth: the picture is rebuilt from the start.
+    send(r#"{"control":"seek","fraction":0.5}"#);
+    let mid = start + (end - start) / 2;
+    let f = poll(5.0, || frame().filter(|f| at(f).abs_diff(mid) < 1_000_000)).expect("a seek");
+    let seen_mid = f["messages"].as_u64().unwrap();
+    send(r#"{"control":"seek","fraction":0.1}"#);
+    let tenth = start + (end - start) / 10;
+    let f = poll(5.0, || {
+        frame().filter(|f| at(f).abs_diff(tenth) < 1_000_000)
+    })
+    .expect("a seek back");
+    assert!(f["messages"].as_u64().unwrap() < seen_mid, "{f}");
+    // Played at four times the speed, the replay moves on by itself.
+    send(r#"{"control":"speed","speed":4}"#);
+    send(r#"{"control":"play"}"#);
+    let later = poll(5.0, || frame().filter(|f| at(f) > tenth + 400_000_000)).expect("playing");
+    assert_eq!(later["view"]["paused"], false);
+    assert_eq!(later["view"]["speed"], 4.0);
+    // Garbage from a page is ignored, the replay goes on.
+    send("not json");
+    assert!(poll(5.0, || frame().filter(|f| at(f) > at(&later))).is_some());
+    kill(&mut replay);
+    let _ = std::fs::remove_dir_all(&dir);
+}
