@@ -3,6 +3,8 @@
 # two robot daemons over zenoh), N more at 30 % injected team-bus loss, the 4-daemon load
 # case, and (issue 12) F whole 5v5 games as processes (sim, RefBox emulator, 2 base stations,
 # 10 daemons) for the motion loops beside a bare 1 kHz sleep loop measured in the same runs.
+# The live view is off here (`--no-view`); deploy/record-bench.sh measures what it and the
+# recorder cost.
 #
 #   deploy/match-bench.sh [N] [F]    (defaults N = 20, about 10 s per match; F = 3 games of
 #                                     2 × 30 s; N = 0 runs the 5v5 games alone)
@@ -23,17 +25,17 @@ rm -rf "$out" && mkdir -p "$out"
 
 for s in $(seq 1 "$N"); do
   echo "match $s of $N (and again at 30 % loss)" >&2
-  "$bin" match --port 0 --json --seed "$s" >"$out/clean-$s.json" 2>/dev/null || echo '{}' >"$out/clean-$s.json"
-  "$bin" match --port 0 --json --seed "$s" --loss 0.3 >"$out/loss-$s.json" 2>/dev/null || echo '{}' >"$out/loss-$s.json"
+  "$bin" match --port 0 --no-view --json --seed "$s" >"$out/clean-$s.json" 2>/dev/null || echo '{}' >"$out/clean-$s.json"
+  "$bin" match --port 0 --no-view --json --seed "$s" --loss 0.3 >"$out/loss-$s.json" 2>/dev/null || echo '{}' >"$out/loss-$s.json"
 done
 for k in $(seq 1 "$F"); do
   echo "5v5 game $k of $F" >&2
-  "$bin" match --port 0 --json --format 5v5 --half-s 30 --seed "$k" >"$out/five-$k.json" 2>/dev/null || echo '{}' >"$out/five-$k.json"
+  "$bin" match --port 0 --no-view --json --format 5v5 --half-s 30 --seed "$k" >"$out/five-$k.json" 2>/dev/null || echo '{}' >"$out/five-$k.json"
 done
 for k in $(seq 1 $(( N > 0 ? 3 : 0 ))); do
-  "$bin" match --port 0 --json --full --seed "$k" --scenario deploy/scenarios/match-four-robots.toml \
+  "$bin" match --port 0 --no-view --json --full --seed "$k" --scenario deploy/scenarios/match-four-robots.toml \
     >"$out/four-$k.json" 2>/dev/null || echo '{}' >"$out/four-$k.json"
-  "$bin" match --port 0 --json --full --seed "$k" --rt-priority 20 \
+  "$bin" match --port 0 --no-view --json --full --seed "$k" --rt-priority 20 \
     --scenario deploy/scenarios/match-four-robots.toml >"$out/four-rt-$k.json" 2>/dev/null || echo '{}' >"$out/four-rt-$k.json"
 done
 

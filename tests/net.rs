@@ -175,8 +175,8 @@ fn ctrl_c_on_match_stops_every_child() {
     assert_eq!(up, 2, "both robots came up");
     assert_eq!(
         pids.len(),
-        5,
-        "sim, refbox, base station and two robots started: {pids:?}"
+        6,
+        "sim, live view, refbox, base station and two robots started: {pids:?}"
     );
     send_signal(child.id(), "-INT");
     let status = child.wait().unwrap();

@@ -9,6 +9,12 @@ use super::{Brain, Role};
 use crate::clock::Micros;
 use crate::strategy::TeamRole;
 
+/// Inside what a receiver takes for a position (`Plausible`: within `MAX_POS_M` of the centre).
+fn on_the_wire(p: [f64; 2]) -> bool {
+    let max = dynpush_proto::plausible::MAX_POS_M;
+    p.iter().all(|v| v.is_finite() && v.abs() < max)
+}
+
 impl Brain {
     /// What goes in the share: our own tracks (never the merge, which would count a teammate's
     /// sighting twice when it comes back), teammates out, sharpest first.
@@ -17,6 +23,7 @@ impl Brain {
         tracks.sort_by(|a, b| a.pos_sigma_m.total_cmp(&b.pos_sigma_m));
         tracks
             .iter()
+            .filter(|t| on_the_wire(t.pos.to_array()))
             .take(MAX_SHARED_OBSTACLES)
             .map(|t| {
                 ObstacleShare::new(
@@ -35,11 +42,15 @@ impl Brain {
     pub(super) fn share(&self, now: Micros) -> TeamShare {
         let pose = self.fusion.pose(now);
         let target = self.push_target();
-        let push = match (self.partner_tag(), &self.passer, &self.pusher) {
+        let mut push = match (self.partner_tag(), &self.passer, &self.pusher) {
             (Some(RoleTag::AttackerAssist), Some(p), _) => p.share(target),
             (Some(RoleTag::AttackerMain), _, Some(p)) => p.share(target),
             _ => PushShare::new(0, 0, target.to_array()),
         };
+        // A point far off the field (an extrapolated intercept, a kick seen from afar) would
+        // cost the whole share at every receiver (`off_field`): it is left out instead.
+        push.intercept = push.intercept.filter(|p| on_the_wire(*p));
+        push.kick = push.kick.filter(|k| on_the_wire(k.from));
         TeamShare {
             t_us: now,
             pose: pose.to_array(),
@@ -47,17 +58,20 @@ impl Brain {
             // Kept inside what receivers accept (`Plausible`): a filter's transient (a speed
             // spike at a bounce, a deceleration estimate below zero) must not cost the whole
             // share.
-            ball: self.ball(now).map(|b| BallShare {
-                pos: b.pos.to_array(),
-                vel: b
-                    .vel
-                    .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
-                    .to_array(),
-                pos_sigma_m: b.pos_sigma_m.min(dynpush_proto::plausible::MAX_SIGMA),
-                vel_sigma_mps: b.vel_sigma_mps.min(dynpush_proto::plausible::MAX_SIGMA),
-                decel_mps2: b.decel_mps2.clamp(0.0, 10.0),
-                held: self.fusion.ball_held,
-            }),
+            ball: self
+                .ball(now)
+                .filter(|b| on_the_wire(b.pos.to_array()))
+                .map(|b| BallShare {
+                    pos: b.pos.to_array(),
+                    vel: b
+                        .vel
+                        .clamp_norm(0.9 * dynpush_proto::plausible::MAX_SPEED_MPS)
+                        .to_array(),
+                    pos_sigma_m: b.pos_sigma_m.min(dynpush_proto::plausible::MAX_SIGMA),
+                    vel_sigma_mps: b.vel_sigma_mps.min(dynpush_proto::plausible::MAX_SIGMA),
+                    decel_mps2: b.decel_mps2.clamp(0.0, 10.0),
+                    held: self.fusion.ball_held,
+                }),
             role: match (&self.role, &self.team_play) {
                 (Role::AttackerMain, _) => RoleTag::AttackerMain,
                 (Role::AttackerAssist, _) => RoleTag::AttackerAssist,

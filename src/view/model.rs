@@ -73,11 +73,12 @@ impl ViewModel {
                     self.robots.entry(k).or_default().plan = msg["plan"].clone();
                 }
             }
-            Some(Kind::Status) if key == dynpush_proto::keys::sim_status() => {
-                if !msg["field"].is_null() {
-                    self.field = msg["field"].clone();
-                }
+            Some(Kind::Status)
+                if key == dynpush_proto::keys::sim_status() && !msg["field"].is_null() =>
+            {
+                self.field = msg["field"].clone();
             }
+            Some(Kind::Status) if key == dynpush_proto::keys::sim_status() => {}
             Some(Kind::Status) => {
                 if let Some(k) = robot_key() {
                     self.robots.entry(k).or_default().status = json!({

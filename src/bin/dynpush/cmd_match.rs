@@ -188,13 +188,15 @@ fn spawn_in(
         let lines = lines.clone();
         std::thread::spawn(move || {
             for line in BufReader::new(out).lines().map_while(Result::ok) {
-                if line.contains(": ready") {
+                let is_ready = line.contains(": ready");
+                if let Ok(mut l) = lines.lock() {
+                    l.push(line);
+                }
+                // After the line is kept, so whoever waits for it can read it.
+                if is_ready {
                     if let Some(r) = &ready {
                         let _ = r.send(());
                     }
-                }
-                if let Ok(mut l) = lines.lock() {
-                    l.push(line);
                 }
             }
         });
@@ -663,8 +665,16 @@ fn start_watchers(a: &MatchArgs, p: &Plan, m: &mut Match) -> anyhow::Result<()> 
     }
     for (name, args) in wanted {
         let (ready_tx, ready_rx) = mpsc::channel();
-        m.watchers.push(spawn(name, &args, Some(ready_tx))?);
-        if ready_rx.recv_timeout(Duration::from_secs(20)).is_err() {
+        let p = spawn(name, &args, Some(ready_tx))?;
+        let up = ready_rx.recv_timeout(Duration::from_secs(20)).is_ok();
+        if let Some(url) = p.lines.lock().ok().and_then(|l| {
+            l.iter()
+                .find_map(|s| s.split_once("ready at ").map(|(_, u)| u.trim().to_string()))
+        }) {
+            eprintln!("dynpush match: live view at {url} (open it in a browser)");
+        }
+        m.watchers.push(p);
+        if !up {
             anyhow::bail!("dynpush {name} did not come up within 20 s");
         }
     }
@@ -763,12 +773,13 @@ fn summarize(
         .find(|p| p.name == "record")
         .and_then(last_json)
         .unwrap_or(Value::Null);
-    let view_url = m.watchers.iter().find(|p| p.name == "view").and_then(|p| {
-        p.lines.lock().ok().and_then(|l| {
-            l.iter()
-                .find_map(|s| s.split_once("ready at ").map(|(_, u)| u.trim().to_string()))
-        })
-    });
+    // The view's own last line: its URL and what it streamed.
+    let view = m
+        .watchers
+        .iter()
+        .find(|p| p.name == "view")
+        .and_then(last_json)
+        .unwrap_or(Value::Null);
     let children: Vec<Value> = std::iter::once(&mut m.sim)
         .chain(m.referee.iter_mut())
         .chain(m.robots.iter_mut())
@@ -795,7 +806,7 @@ fn summarize(
         "netns": p.netns,
         "rt_priority": a.rt_priority,
         "zenoh": p.endpoint,
-        "view": view_url,
+        "view": view,
         "recording": recording,
         "goals": sim_summary["goals"],
         "push_attempts": sim_summary["push_attempts"],
@@ -840,8 +851,12 @@ fn print_text(s: &Value) {
         s["push_attempts"],
         s["wall_time_s"].as_f64().unwrap_or(0.0)
     );
-    if let Some(url) = s["view"].as_str() {
-        println!("  live view was at {url}");
+    if let Some(url) = s["view"]["url"].as_str() {
+        println!(
+            "  live view was at {url}: {:.1} frames/s, {:.0} kB/s to each page",
+            s["view"]["stream"]["frames_per_s"].as_f64().unwrap_or(0.0),
+            s["view"]["stream"]["bytes_per_s"].as_f64().unwrap_or(0.0) / 1000.0
+        );
     }
     if let Some(file) = s["recording"]["file"].as_str() {
         println!(
