@@ -698,25 +698,6 @@ fn zenoh_cli_lists_the_live_robots_and_reads_their_status() {
     drop(kid);
 }
 
-/// A Python with the `jsonschema` package: `DYNPUSH_PYTHON`, else `python3`. CI installs it
-/// (with `DYNPUSH_REQUIRE_ZENOH_CLI=1` it must be there).
-fn python_with_jsonschema() -> Option<std::path::PathBuf> {
-    let py = std::env::var_os("DYNPUSH_PYTHON")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| "python3".into());
-    let ok = Command::new(&py)
-        .args(["-c", "import jsonschema"])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    assert!(
-        ok || std::env::var_os("DYNPUSH_REQUIRE_ZENOH_CLI").is_none(),
-        "{} cannot import jsonschema",
-        py.display()
-    );
-    ok.then_some(py)
-}
-
 #[test]
 fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
     if !in_private_netns("the_referee_stops_and_starts_the_robots_and_the_worldstate_validates") {
@@ -773,7 +754,7 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
         ws.is_object(),
         "no worldstate with both robots and both obstacles reached the refbox"
     );
-    if let Some(py) = python_with_jsonschema() {
+    if let Some(py) = common::python_with("jsonschema") {
         let ws_file = dir.join("worldstate.json");
         std::fs::write(&ws_file, ws.to_string()).unwrap();
         let schema = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

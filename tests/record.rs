@@ -106,6 +106,7 @@ fn a_recorded_5v5_game_reads_back_elsewhere_and_every_brain_reruns_identically()
         assert_eq!(r["log_start_ns"], rec["start_ns"]);
         assert_eq!(r["log_end_ns"], rec["end_ns"]);
         assert_eq!(r["schemas"]["dynpush/sim/world"], "dynpush.WorldSnapshot");
+        assert_eq!(r["schemas"]["dynpush/team/B/worldstate"], "MSLWMD");
         assert_eq!(r["encodings"]["dynpush/team/A/3/share"], "json");
         // The recording spans the game: from before the first half to after its end.
         let span_s =

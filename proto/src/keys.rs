@@ -33,6 +33,12 @@ pub fn team_referee(team: Team) -> String {
     format!("{PREFIX}/team/{team}/referee")
 }
 
+/// The worldstate JSON a team's base station sends the RefBox, also published here (a copy,
+/// for the view and recordings; the RefBox gets it over its TCP link).
+pub fn team_worldstate(team: Team) -> String {
+    format!("{PREFIX}/team/{team}/worldstate")
+}
+
 pub fn team_alive(team: Team, id: RobotId) -> String {
     format!("{PREFIX}/team/{team}/{id}/alive")
 }
@@ -128,6 +134,7 @@ mod tests {
         assert_eq!(sim_world(), "dynpush/sim/world");
         assert_eq!(team_share(Team::A, 3), "dynpush/team/A/3/share");
         assert_eq!(team_referee(Team::B), "dynpush/team/B/referee");
+        assert_eq!(team_worldstate(Team::A), "dynpush/team/A/worldstate");
         assert_eq!(team_alive(Team::A, 4), "dynpush/team/A/4/alive");
         assert_eq!(robot_status(Team::A, 4), "dynpush/team/A/4/status");
         assert_eq!(sim_status(), "dynpush/sim/status");

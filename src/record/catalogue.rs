@@ -36,9 +36,10 @@ pub enum Kind {
     Referee,
     Trace,
     Boot,
-    /// JSON already on the wire: `status` answers and `plan`.
+    /// JSON already on the wire: `status` answers, `plan`, a base station's worldstate.
     Status,
     Plan,
+    Worldstate,
 }
 
 impl Kind {
@@ -49,7 +50,12 @@ impl Kind {
             ["dynpush", "sim", "world"] => Some(Kind::World),
             ["dynpush", "sim", "place"] => Some(Kind::Place),
             ["dynpush", "sim", "status"] => Some(Kind::Status),
-            ["dynpush", "team", _, "referee"] => Some(Kind::Referee),
+            ["dynpush", "team", t, "referee"] if dynpush_proto::Team::parse(t).is_some() => {
+                Some(Kind::Referee)
+            }
+            ["dynpush", "team", t, "worldstate"] if dynpush_proto::Team::parse(t).is_some() => {
+                Some(Kind::Worldstate)
+            }
             ["dynpush", "sim", _, _, last] | ["dynpush", "team", _, _, last] => {
                 dynpush_proto::keys::parse_robot(key)?;
                 Some(match *last {
@@ -82,6 +88,7 @@ impl Kind {
             Kind::Boot => "dynpush.BootSpec",
             Kind::Status => "dynpush.Status",
             Kind::Plan => "dynpush.Plan",
+            Kind::Worldstate => "MSLWMD",
         }
     }
 
@@ -101,6 +108,8 @@ impl Kind {
             Kind::Referee => env::<RefereeFrame>(),
             Kind::Trace => env::<TraceBatch>(),
             Kind::Boot => env::<BootSpec>(),
+            // The official RefBox's schema of what a base station sends it.
+            Kind::Worldstate => include_str!("../../deploy/refbox/MSLWMD-schema.json").to_owned(),
             Kind::Status | Kind::Plan => serde_json::json!({
                 "$schema": "https://json-schema.org/draft/2020-12/schema",
                 "title": self.schema_name(),
@@ -135,7 +144,7 @@ impl Kind {
             Kind::Referee => env::<RefereeFrame>(bytes),
             Kind::Trace => env::<TraceBatch>(bytes),
             Kind::Boot => env::<BootSpec>(bytes),
-            Kind::Status | Kind::Plan => {
+            Kind::Status | Kind::Plan | Kind::Worldstate => {
                 let v = self.to_json(bytes)?;
                 Ok(Converted {
                     json: bytes.to_vec(),
@@ -165,7 +174,7 @@ impl Kind {
             Kind::Referee => env::<RefereeFrame>(bytes),
             Kind::Trace => env::<TraceBatch>(bytes),
             Kind::Boot => env::<BootSpec>(bytes),
-            Kind::Status | Kind::Plan => serde_json::from_slice(bytes)
+            Kind::Status | Kind::Plan | Kind::Worldstate => serde_json::from_slice(bytes)
                 .map_err(|e| DecodeError::Malformed(format!("not JSON: {e}"))),
         }
     }
@@ -191,6 +200,7 @@ mod tests {
             (keys::robot_trace(Team::A, 5), Kind::Trace),
             (keys::robot_boot(Team::A, 5), Kind::Boot),
             (keys::robot_plan(Team::B, 5), Kind::Plan),
+            (keys::team_worldstate(Team::B), Kind::Worldstate),
         ];
         for (k, kind) in cases {
             assert_eq!(Kind::of_key(&k), Some(kind), "{k}");

@@ -139,27 +139,39 @@ impl ViewModel {
         }
     }
 
-    /// The frame the page draws.
-    pub fn frame(&self) -> Value {
+    /// The frame the page draws. Only the `selected` robot (`A2`; `None`: every robot, for
+    /// scripts) carries what it believes and plans: a page shows one robot's mind at a time,
+    /// and all ten would make a frame ten times the size (76 kB, 1.9 MB/s at 25 Hz).
+    pub fn frame(&self, selected: Option<&str>) -> Value {
         let robots: Vec<Value> = self
             .robots
             .iter()
             .map(|((team, id), r)| {
-                json!({
+                let mind = selected.is_none_or(|s| s == format!("{team}{id}"));
+                let mut status = r.status.clone();
+                let mates = status
+                    .as_object_mut()
+                    .and_then(|o| o.remove("team_world"))
+                    .unwrap_or(Value::Null);
+                let mut v = json!({
                     "team": team,
                     "id": id,
                     "truth": r.truth,
-                    "belief": {
+                    "belief": {"role": r.share["role"]},
+                    "status": status,
+                });
+                if mind {
+                    v["belief"] = json!({
                         "pose": r.share["pose"],
                         "ball": r.share["ball"],
                         "obstacles": r.share["obstacles"],
                         "role": r.share["role"],
                         "push": r.share["push"],
-                        "mates": r.status["team_world"],
-                    },
-                    "plan": r.plan,
-                    "status": r.status,
-                })
+                        "mates": mates,
+                    });
+                    v["plan"] = r.plan.clone();
+                }
+                v
             })
             .collect();
         json!({
@@ -208,7 +220,7 @@ mod tests {
         referee(&mut m, Team::A, Command::Goal, false);
         referee(&mut m, Team::B, Command::Goal, true);
         referee(&mut m, Team::A, Command::Goal, true);
-        let f = m.frame();
+        let f = m.frame(None);
         assert_eq!(f["referee"]["score"], json!({"A": 1, "B": 1}));
         assert_eq!(f["referee"]["stage"], "first half");
         assert_eq!(f["referee"]["last"]["command"], "GOAL");

@@ -123,6 +123,11 @@ async fn station(
         .declare_publisher(keys::team_referee(a.team))
         .await
         .map_err(zerr)?;
+    let worldstate_pub = session
+        .declare_publisher(keys::team_worldstate(a.team))
+        .congestion_control(zenoh::qos::CongestionControl::Drop)
+        .await
+        .map_err(zerr)?;
     let mut seq = 0u32;
     loop {
         let stream = match TcpStream::connect(&a.refbox).await {
@@ -165,6 +170,7 @@ async fn station(
                     lock(&station).sample_roles(clock.now_us(), 1.0 / a.worldstate_hz);
                     let ws = lock(&station).worldstate(&a.name, clock.now_us());
                     let mut bytes = serde_json::to_vec(&ws).context("worldstate JSON")?;
+                    let _ = worldstate_pub.put(bytes.clone()).await;
                     bytes.push(0);
                     if wr.write_all(&bytes).await.is_err() {
                         break;

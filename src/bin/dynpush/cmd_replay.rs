@@ -14,8 +14,12 @@ use dynpush::record::Recording;
 use dynpush::view::ViewModel;
 use serde_json::{json, Value};
 
+use std::sync::{Arc, Mutex};
+
 use crate::cmd_view::{Served, VIEW_HZ};
+use crate::shell::lock;
 use crate::shell::shutdown_signal;
+use crate::shell::web::FrameFn;
 
 #[derive(Args, Debug)]
 pub struct ReplayArgs {
@@ -173,8 +177,17 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
         (Some(f), Some(l)) => (f.1, l.1),
         _ => return Err(crate::UsageError("nothing to show in this recording".into()).into()),
     };
-    let mut served = Served::start(&a.view, "replay").await?;
-    let mut model = ViewModel::default();
+    let shared = Arc::new(Mutex::new((ViewModel::default(), Value::Null)));
+    let frame: FrameFn = {
+        let shared = shared.clone();
+        Box::new(move |selected| {
+            let s = lock(&shared);
+            let mut f = s.0.frame(selected);
+            f["view"] = s.1.clone();
+            f.to_string()
+        })
+    };
+    let mut served = Served::start(&a.view, "replay", frame).await?;
     let (mut next, mut at) = (0usize, start);
     let (mut paused, mut speed) = (a.paused, a.speed);
     let dt_ns = (1e9 / VIEW_HZ) as u64;
@@ -204,7 +217,7 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
                     at = start + ((end - start) as f64 * f) as u64;
                     // Back in time: the model is rebuilt from the start.
                     if next > 0 && msgs[next - 1].1 > at {
-                        model = ViewModel::default();
+                        lock(&shared).0 = ViewModel::default();
                         next = 0;
                     }
                 }
@@ -212,23 +225,25 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
             },
             _ = &mut signal => break,
         }
-        while next < msgs.len() && msgs[next].1 <= at {
-            let (k, t, v) = &msgs[next];
-            model.apply(k, *t, v);
-            next += 1;
+        {
+            let mut s = lock(&shared);
+            while next < msgs.len() && msgs[next].1 <= at {
+                let (k, t, v) = &msgs[next];
+                s.0.apply(k, *t, v);
+                next += 1;
+            }
+            s.1 = json!({
+                "mode": "replay", "hz": VIEW_HZ, "paused": paused, "speed": speed,
+                "at_ns": at.min(end), "start_ns": start, "end_ns": end,
+            });
         }
-        let mut f = model.frame();
-        f["view"] = json!({
-            "mode": "replay", "hz": VIEW_HZ, "paused": paused, "speed": speed,
-            "at_ns": at.min(end), "start_ns": start, "end_ns": end,
-        });
-        served.send(f);
+        served.tick();
         if a.exit_at_end && next >= msgs.len() {
             break;
         }
     }
     let mut s = served.summary();
-    s["messages"] = model.messages.into();
+    s["messages"] = lock(&shared).0.messages.into();
     println!("{s}");
     Ok(ExitCode::SUCCESS)
 }

@@ -2,7 +2,7 @@
 //! (every key, the teams' groups, the statuses polled).
 
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::AtomicU64;
 use std::sync::{Arc, Mutex};
 
 use anyhow::Context;
@@ -13,7 +13,7 @@ use serde_json::{json, Value};
 use tokio::sync::{mpsc, watch};
 
 use crate::shell::tap::{self, TapArgs};
-use crate::shell::web::{self, PageReports, Web};
+use crate::shell::web::{self, FrameFn, PageReports, Web};
 use crate::shell::{args, lock, shutdown_signal};
 
 /// What the view draws: ground truth, the referee, each robot's share (when the team shares on
@@ -52,20 +52,21 @@ pub fn run(a: ViewArgs) -> anyhow::Result<ExitCode> {
 /// The web side of a view (live or replay): the listener, the frame channel and the page's
 /// controls. Prints the URL as its ready line.
 pub struct Served {
-    pub frames: watch::Sender<String>,
+    ticks: watch::Sender<u64>,
     pub controls: mpsc::UnboundedReceiver<Value>,
     pub url: String,
     web: Arc<Web>,
 }
 
 impl Served {
-    pub async fn start(listen: &str, who: &str) -> anyhow::Result<Served> {
+    pub async fn start(listen: &str, who: &str, frame: FrameFn) -> anyhow::Result<Served> {
         let listener = web::bind(listen).await?;
         let url = format!("http://{}/", listener.local_addr()?);
-        let (frames, frames_rx) = watch::channel(String::new());
+        let (ticks, ticks_rx) = watch::channel(0u64);
         let (ctl_tx, controls) = mpsc::unbounded_channel();
         let web = Arc::new(Web {
-            frames: frames_rx,
+            ticks: ticks_rx,
+            frame,
             controls: ctl_tx,
             reports: Arc::new(Mutex::new(PageReports::default())),
             sent_frames: AtomicU64::new(0),
@@ -75,20 +76,16 @@ impl Served {
         tokio::spawn(web::serve(listener, web.clone()));
         println!("dynpush {who}: ready at {url}");
         Ok(Served {
-            frames,
+            ticks,
             controls,
             url,
             web,
         })
     }
 
-    pub fn send(&mut self, frame: Value) {
-        let text = frame.to_string();
-        self.web.sent_frames.fetch_add(1, Ordering::Relaxed);
-        self.web
-            .sent_bytes
-            .fetch_add(text.len() as u64, Ordering::Relaxed);
-        self.frames.send_replace(text);
+    /// Every page gets its frame now (built per page, only while pages are open).
+    pub fn tick(&mut self) {
+        self.ticks.send_modify(|t| *t += 1);
     }
 
     pub fn summary(&self) -> Value {
@@ -105,8 +102,16 @@ impl Served {
 
 async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
     let (tap, mut rx) = tap::open(&a.tap, VIEW_KEYS).await?;
-    let mut served = Served::start(&a.listen, "view").await?;
-    let mut model = ViewModel::default();
+    let model = Arc::new(Mutex::new(ViewModel::default()));
+    let frame: FrameFn = {
+        let model = model.clone();
+        Box::new(move |selected| {
+            let mut f = lock(&model).frame(selected);
+            f["view"] = json!({"mode": "live", "hz": VIEW_HZ});
+            f.to_string()
+        })
+    };
+    let mut served = Served::start(&a.listen, "view", frame).await?;
     let mut rejected = 0u64;
     let mut tick = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / VIEW_HZ));
     let stop_after = async {
@@ -123,15 +128,11 @@ async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
             m = rx.recv() => {
                 let Some(m) = m else { break };
                 match Kind::of_key(&m.key).map(|k| k.to_json(&m.bytes)) {
-                    Some(Ok(j)) => model.apply(&m.key, m.log_ns, &j),
+                    Some(Ok(j)) => lock(&model).apply(&m.key, m.log_ns, &j),
                     _ => rejected += 1,
                 }
             }
-            _ = tick.tick() => {
-                let mut f = model.frame();
-                f["view"] = json!({"mode": "live", "hz": VIEW_HZ});
-                served.send(f);
-            }
+            _ = tick.tick() => served.tick(),
             // The live view has nothing to pause; its controls are for the replay.
             Some(_) = served.controls.recv() => {}
             _ = &mut stop_after => break,
@@ -140,7 +141,7 @@ async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
     }
     drop(tap);
     let mut s = served.summary();
-    s["messages"] = model.messages.into();
+    s["messages"] = lock(&model).messages.into();
     s["rejected"] = rejected.into();
     println!("{s}");
     Ok(ExitCode::SUCCESS)

@@ -37,13 +37,17 @@ pub async fn bind(addr: &str) -> anyhow::Result<TcpListener> {
     }
 }
 
+/// Builds the frame for a page that shows robot `selected` in detail (`None`: every robot).
+pub type FrameFn = Box<dyn Fn(Option<&str>) -> String + Send + Sync>;
+
 pub struct Web {
-    /// The newest frame as JSON text, sent to every page.
-    pub frames: watch::Receiver<String>,
+    /// Ticks at the stream's rate: at each, every page gets its frame.
+    pub ticks: watch::Receiver<u64>,
+    pub frame: FrameFn,
     /// Controls from the pages (replay: pause, step, seek, speed).
     pub controls: mpsc::UnboundedSender<Value>,
     pub reports: Arc<Mutex<PageReports>>,
-    /// Frames and bytes handed to the pages since `started`.
+    /// Frames and bytes handed to the pages since `started` (all pages together).
     pub sent_frames: AtomicU64,
     pub sent_bytes: AtomicU64,
     pub started: std::time::Instant,
@@ -53,11 +57,18 @@ impl Web {
     /// The stream's own figures: frames and bytes a second since the start.
     pub fn stream(&self) -> Value {
         let s = self.started.elapsed().as_secs_f64().max(1e-3);
+        let ticks = *self.ticks.borrow();
         let (f, b) = (
             self.sent_frames.load(Ordering::Relaxed),
             self.sent_bytes.load(Ordering::Relaxed),
         );
-        serde_json::json!({"frames": f, "frames_per_s": f as f64 / s, "bytes_per_s": b as f64 / s, "elapsed_s": s})
+        serde_json::json!({
+            "frames_per_s": ticks as f64 / s,
+            "frames_sent": f,
+            "bytes_per_frame": if f > 0 { b as f64 / f as f64 } else { 0.0 },
+            "bytes_per_s": b as f64 / s,
+            "elapsed_s": s,
+        })
     }
 }
 
@@ -111,7 +122,7 @@ async fn connection(mut stream: TcpStream, _peer: SocketAddr, web: Arc<Web>) -> 
     stream.read_exact(&mut sink).await?;
     let (status, kind, body) = match path.as_str() {
         "/" | "/index.html" => ("200 OK", "text/html; charset=utf-8", PAGE.to_owned()),
-        "/frame" => ("200 OK", "application/json", web.frames.borrow().clone()),
+        "/frame" => ("200 OK", "application/json", (web.frame)(None)),
         "/report" => {
             let r = lock(&web.reports);
             let v = serde_json::json!({
@@ -134,14 +145,19 @@ async fn socket(stream: TcpStream, web: Arc<Web>) -> anyhow::Result<()> {
     let ws = tokio_tungstenite::accept_async(stream).await?;
     lock(&web.reports).clients += 1;
     let (mut tx, mut rx) = ws.split();
-    let mut frames = web.frames.clone();
+    let mut ticks = web.ticks.clone();
+    // The robot this page shows in detail (it says which; until then, none).
+    let mut selected: Option<String> = None;
     loop {
         tokio::select! {
-            changed = frames.changed() => {
+            changed = ticks.changed() => {
                 if changed.is_err() {
                     return Ok(());
                 }
-                let text = frames.borrow_and_update().clone();
+                ticks.borrow_and_update();
+                let text = (web.frame)(Some(selected.as_deref().unwrap_or("-")));
+                web.sent_frames.fetch_add(1, Ordering::Relaxed);
+                web.sent_bytes.fetch_add(text.len() as u64, Ordering::Relaxed);
                 tx.send(Message::text(text)).await?;
             }
             msg = rx.next() => {
@@ -154,6 +170,8 @@ async fn socket(stream: TcpStream, web: Arc<Web>) -> anyhow::Result<()> {
                             let mut r = lock(&web.reports);
                             r.last = report.clone();
                             r.count += 1;
+                        } else if let Some(sel) = v.get("select") {
+                            selected = sel.as_str().filter(|s| s.len() <= 4).map(str::to_owned);
                         } else {
                             let _ = web.controls.send(v);
                         }
