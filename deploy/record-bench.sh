@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # What watching and recording cost (issue 13): R rounds of three 5v5 games as processes (sim,
 # RefBox emulator, 2 base stations, 10 daemons), each 2 × H s: plain (`--no-view`), with the
-# live view (the default, no browser attached), and recorded (`--record`, every robot traced).
+# live view (the default) and a headless Chromium watching it (when one is installed), and
+# recorded (`--record`, every robot traced).
 # Per game: the worst robot's motion-loop lateness p99 beside the bare 1 kHz loop of the same
 # run, the sim->robot frame latency, and for the recording its size per robot-minute, what it
 # missed, and a `replay --rerun all`; for the view, its stream rate and bytes a second.
@@ -23,7 +24,18 @@ rm -rf "$out" && mkdir -p "$out"
 for k in $(seq 1 "$R"); do
   echo "round $k of $R: plain, view, recorded" >&2
   "$bin" match --port 0 --json --format 5v5 --half-s "$H" --seed "$k" --no-view >"$out/plain-$k.json" 2>/dev/null || echo '{}' >"$out/plain-$k.json"
-  "$bin" match --port 0 --json --format 5v5 --half-s "$H" --seed "$k" >"$out/view-$k.json" 2>/dev/null || echo '{}' >"$out/view-$k.json"
+  port=$((8700 + k))
+  "$bin" match --port 0 --json --format 5v5 --half-s "$H" --seed "$k" --view "127.0.0.1:$port" >"$out/view-$k.json" 2>/dev/null &
+  game=$!
+  browser=""
+  if command -v chromium >/dev/null; then
+    for _ in $(seq 1 100); do curl -sf "http://127.0.0.1:$port/frame" >/dev/null && break; sleep 0.2; done
+    chromium --headless=new --no-sandbox --disable-gpu --user-data-dir="$out/profile" --window-size=1400,800 \
+      "http://127.0.0.1:$port/?select=A3" >/dev/null 2>&1 &
+    browser=$!
+  fi
+  wait "$game" || echo '{}' >"$out/view-$k.json"
+  [ -n "$browser" ] && kill "$browser" 2>/dev/null && wait "$browser" 2>/dev/null || true
   "$bin" match --port 0 --json --format 5v5 --half-s "$H" --seed "$k" --no-view --record "$out/game-$k.mcap" \
     >"$out/record-$k.json" 2>/dev/null || echo '{}' >"$out/record-$k.json"
   "$bin" replay "$out/game-$k.mcap" --rerun all --json >"$out/rerun-$k.json" 2>/dev/null || true
@@ -56,7 +68,8 @@ for k in range(1, rounds + 1):
         extra = ""
         if kind == "view":
             s = (r.get("view") or {}).get("stream") or {}
-            extra = f"view {s.get('frames_per_s', 0):.1f} frames/s, {s.get('bytes_per_s', 0)/1000:.1f} kB/s"
+            extra = (f"view {s.get('frames_per_s', 0):.1f} frames/s, {s.get('bytes_per_frame', 0)/1000:.1f} kB a frame, "
+                     f"{s.get('bytes_per_s', 0)/1000:.1f} kB/s to {(r.get('view') or {}).get('clients', 0)} page(s)")
         if kind == "record":
             rec = r.get("recording") or {}
             span_min = (rec.get("end_ns", 0) - rec.get("start_ns", 0)) / 60e9

@@ -146,14 +146,13 @@ impl Recording {
         let data = b.bytes64().map_err(short)?;
         let out = match compression.as_str() {
             "" => data.to_vec(),
-            "lz4" => {
-                let mut out = Vec::with_capacity(size.min(1 << 28) as usize);
-                lz4_flex::frame::FrameDecoder::new(data)
-                    .read_to_end(&mut out)
-                    .map_err(|e| format!("lz4: {e}"))?;
-                out
+            "zstd" => zstd::bulk::decompress(data, size.min(1 << 30) as usize)
+                .map_err(|e| format!("zstd: {e}"))?,
+            other => {
+                return Err(format!(
+                    "compression `{other}` not supported (zstd or none)"
+                ))
             }
-            other => return Err(format!("compression `{other}` not supported (lz4 or none)")),
         };
         if out.len() as u64 != size {
             return Err(format!(
