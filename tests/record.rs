@@ -270,3 +270,45 @@ fn a_lab_trial_recorded_from_its_seed_is_the_same_trial() {
         assert_eq!(stats.messages as usize, rec.messages.len());
     }
 }
+
+#[test]
+fn eval_writes_each_failed_trial_as_a_recording_that_replays() {
+    let dir = std::env::temp_dir().join(format!("dynpush-failures-{}", std::process::id()));
+    // The report's first pusher speed law fails often: failures to write.
+    let out = bin()
+        .args([
+            "eval",
+            "--trials",
+            "12",
+            "--planner",
+            "report2013",
+            "--json",
+            "--scenario",
+        ])
+        .arg(scenario("push-no-obstacles.toml"))
+        .arg("--record-failures")
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let failed = v["trials"].as_u64().unwrap() - v["successes"].as_u64().unwrap();
+    assert!(failed > 0, "no failure to record: {v}");
+    let written = v["recorded_failures"].as_array().unwrap();
+    assert_eq!(written.len() as u64, failed);
+    for w in written {
+        let path = std::path::PathBuf::from(w["file"].as_str().unwrap());
+        assert!(path.starts_with(&dir), "{w}");
+        let rec = dynpush::record::Recording::open(&path).unwrap();
+        assert_eq!(rec.messages.len() as u64, w["messages"].as_u64().unwrap());
+        assert!(rec
+            .messages
+            .iter()
+            .any(|m| rec.topic(m) == "dynpush/sim/world"));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
