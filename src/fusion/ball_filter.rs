@@ -150,6 +150,19 @@ pub struct BallFilter {
     bias: nalgebra::Vector2<f64>,
     last_d2: f64,
     pub stats: BallFilterStats,
+    /// The prediction from the last update on, step by step, kept between questions: a brain
+    /// asks for the ball every tick, and each answer was a prediction from the last frame in
+    /// 5 ms covariance steps, up to hundreds of them while the ball is unseen (half the lab's
+    /// time went there). Keyed on the state it starts from, so it is never stale, and the steps
+    /// are the very ones `predict` takes, so every answer is the same to the last bit.
+    chain: std::cell::RefCell<Chain>,
+}
+
+/// `states[j]`: the state after `j` full prediction steps from `start`.
+#[derive(Debug, Clone, Default)]
+struct Chain {
+    start: Option<(Micros, V5, M5)>,
+    states: Vec<(V5, M5)>,
 }
 
 /// Below this speed the direction is undefined.
@@ -173,6 +186,7 @@ impl BallFilter {
             recent: VecDeque::new(),
             bias: nalgebra::Vector2::zeros(),
             last_d2: 0.0,
+            chain: Default::default(),
             stats: BallFilterStats::default(),
         }
     }
@@ -234,6 +248,13 @@ impl BallFilter {
         while dt > 0.0 {
             let h = dt.min(MAX_PREDICT_STEP_S);
             dt -= h;
+            Self::step(x, p, params, h);
+        }
+    }
+
+    /// One prediction step of `h` seconds.
+    fn step(x: &mut V5, p: &mut M5, params: &BallFilterParams, h: f64) {
+        {
             let (nx, f) = Self::motion(x, h);
             let q = params.accel_noise_mps2.powi(2);
             let mut qm = M5::zeros();
@@ -427,16 +448,36 @@ impl BallFilter {
 
     /// The estimate predicted to `now`; `None` before the first sighting or once it expired.
     pub fn estimate_at(&self, now: Micros) -> Option<BallEstimate> {
+        self.predict_to(now)
+    }
+
+    fn predict_to(&self, now: Micros) -> Option<BallEstimate> {
         if !self.initialized || now.saturating_sub(self.t_us) > self.params.expire_us {
             return None;
         }
-        let (mut x, mut p) = (self.x, self.p);
-        Self::predict(
-            &mut x,
-            &mut p,
-            &self.params,
-            now.saturating_sub(self.t_us) as f64 * 1e-6,
-        );
+        let mut dt = now.saturating_sub(self.t_us) as f64 * 1e-6;
+        let mut chain = self.chain.borrow_mut();
+        let start = Some((self.t_us, self.x, self.p));
+        if chain.start != start {
+            chain.start = start;
+            chain.states.clear();
+            chain.states.push((self.x, self.p));
+        }
+        // `predict`'s loop, its full steps taken from the chain.
+        let mut full = 0;
+        while dt >= MAX_PREDICT_STEP_S {
+            dt -= MAX_PREDICT_STEP_S;
+            full += 1;
+        }
+        while chain.states.len() <= full {
+            let (mut x, mut p) = chain.states[chain.states.len() - 1];
+            Self::step(&mut x, &mut p, &self.params, MAX_PREDICT_STEP_S);
+            chain.states.push((x, p));
+        }
+        let (mut x, mut p) = chain.states[full];
+        if dt > 0.0 {
+            Self::step(&mut x, &mut p, &self.params, dt);
+        }
         Some(BallEstimate {
             pos: Vec2::new(x[0], x[1]),
             vel: Vec2::new(x[2], x[3]),
@@ -445,5 +486,45 @@ impl BallFilter {
             vel_sigma_mps: ((p[(2, 2)] + p[(3, 3)]) / 2.0).max(0.0).sqrt(),
             t_us: now,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The prediction `estimate_at` gives from its kept chain of steps, against `predict` run
+    /// from scratch: equal to the last bit, asked forward, backward, again, and after updates.
+    #[test]
+    fn the_kept_prediction_is_the_plain_one_bit_for_bit() {
+        let mut f = BallFilter::new(BallFilterParams::default());
+        let ray = Vec2::new(1.0, 0.0);
+        f.update(1_000_000, Vec2::new(0.0, 0.0), ray, 0.02, 0.01);
+        f.update(1_016_000, Vec2::new(0.05, 0.01), ray, 0.02, 0.01);
+        f.update(1_032_000, Vec2::new(0.10, 0.02), ray, 0.02, 0.01);
+        let plain = |f: &BallFilter, now: Micros| {
+            let (mut x, mut p) = (f.x, f.p);
+            BallFilter::predict(
+                &mut x,
+                &mut p,
+                &f.params,
+                now.saturating_sub(f.t_us) as f64 * 1e-6,
+            );
+            (x, p)
+        };
+        for now in [
+            1_032_000, 1_040_000, 1_900_123, 1_037_001, 1_037_001, 1_500_000, 1_032_001,
+        ] {
+            let e = f.estimate_at(now).unwrap();
+            let (x, p) = plain(&f, now);
+            assert_eq!(e.pos.x.to_bits(), x[0].to_bits(), "{now}");
+            assert_eq!(e.vel.y.to_bits(), x[3].to_bits(), "{now}");
+            let sigma = ((p[(0, 0)] + p[(1, 1)]) / 2.0).max(0.0).sqrt();
+            assert_eq!(e.pos_sigma_m.to_bits(), sigma.to_bits(), "{now}");
+        }
+        // A new frame starts a new chain.
+        f.update(1_048_000, Vec2::new(0.16, 0.03), ray, 0.02, 0.01);
+        let e = f.estimate_at(1_300_000).unwrap();
+        assert_eq!(e.pos.y.to_bits(), plain(&f, 1_300_000).0[1].to_bits());
     }
 }
