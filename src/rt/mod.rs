@@ -7,7 +7,7 @@ mod pacer;
 mod percentiles;
 
 pub use pacer::{bare_sleep_loop, LoopStats, ManualTime, PaceClock, Pacer, RealTime, MAX_CATCH_UP};
-pub use percentiles::Percentiles;
+pub use percentiles::{Percentiles, Summary};
 
 /// Asks the kernel to run the calling thread under SCHED_FIFO at `priority` (1..=99), as real
 /// robots run their motion loops. Needs root or CAP_SYS_NICE; returns the OS error otherwise.

@@ -76,6 +76,9 @@ pub struct Lockstep {
     pub events: Vec<Event>,
     /// Every brain's inputs and commands, when asked for (`record_ticks`).
     pub recording: Option<TickRecording>,
+    /// Each brain's tick, wall-clock µs, when asked for (`time_brains`, for `dynpush bench`):
+    /// measured, never decided on.
+    pub brain_cost_us: Option<Vec<crate::rt::Percentiles>>,
 }
 
 /// Per robot, every tick's inputs and outputs: the very record a traced daemon publishes
@@ -120,6 +123,7 @@ impl Lockstep {
             channel: TeamChannel::new(opts.faults, members, scn.seed),
             events: Vec::new(),
             recording: None,
+            brain_cost_us: None,
         };
         ls.sensors.sample(&ls.world, &mut ls.in_flight);
         ls
@@ -184,8 +188,20 @@ impl Lockstep {
         }
     }
 
+    /// Time every brain's tick from now on (in `brain_cost_us`).
+    pub fn time_brains(&mut self) {
+        self.brain_cost_us = Some(vec![
+            crate::rt::Percentiles::new(1 << 16);
+            self.brains.len()
+        ]);
+    }
+
     fn tick_brain(&mut self, i: usize, now: Micros) -> BrainOutput {
+        let started = self.brain_cost_us.is_some().then(Instant::now);
         let out = self.inboxes[i].tick(&mut self.brains[i], now);
+        if let (Some(t), Some(c)) = (started, &mut self.brain_cost_us) {
+            c[i].add(t.elapsed().as_secs_f64() * 1e6);
+        }
         if let Some(r) = &mut self.recording {
             let tick = r.ticks[i].len() as u64;
             r.ticks[i].push(TickRecord {

@@ -44,6 +44,9 @@ target = [3.0, 2.0, 1.5708]
 pos = [1.0, 1.0]
 "#;
 
+/// The push play's drill (report chapter 3): passer and pusher, the brains the lab runs.
+const PUSH_SCENARIO: &str = include_str!("../../../deploy/scenarios/push-no-obstacles.toml");
+
 #[derive(Serialize)]
 struct BenchReport {
     machine: Machine,
@@ -51,6 +54,57 @@ struct BenchReport {
     lockstep_steps_per_s: f64,
     realtime_factor: f64,
     simulated_s: f64,
+    /// The push play's two brains in lockstep, beside the world alone on the same scenario.
+    push_play: Lockstep2,
+    /// Each brain's tick, wall-clock µs (p50, p99, max), by role, over both runs.
+    brain_tick_us: Vec<RoleCost>,
+}
+
+#[derive(Serialize)]
+struct Lockstep2 {
+    world_only_steps_per_s: f64,
+    lockstep_steps_per_s: f64,
+    /// Lockstep over world-only, the ratio issue 14 asks to raise to 30 %.
+    ratio: f64,
+}
+
+#[derive(Serialize)]
+struct RoleCost {
+    scenario: &'static str,
+    role: String,
+    #[serde(flatten)]
+    us: dynpush::rt::Summary,
+}
+
+/// World alone, then world + sensors + brains in lockstep, on `scn` for its duration; the
+/// brains' tick costs by role.
+fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> (f64, f64, Vec<RoleCost>) {
+    let steps = (scn.duration_s * 1000.0) as u64;
+    let mut w: World = dynpush::sim::build_world(scn);
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        std::hint::black_box(w.step());
+    }
+    let world_rate = steps as f64 / t0.elapsed().as_secs_f64();
+    let mut ls = Lockstep::new(scn);
+    ls.time_brains();
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        std::hint::black_box(ls.step());
+    }
+    let lockstep_rate = steps as f64 / t0.elapsed().as_secs_f64();
+    let costs = ls
+        .brain_cost_us
+        .iter()
+        .flatten()
+        .zip(&ls.brains)
+        .map(|(c, b)| RoleCost {
+            scenario: name,
+            role: b.role().name().to_string(),
+            us: c.summary(),
+        })
+        .collect();
+    (world_rate, lockstep_rate, costs)
 }
 
 #[derive(Serialize)]
@@ -77,26 +131,25 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
     let file = ScenarioFile::parse("<bench>", BENCH_SCENARIO)?;
     let mut scn = file.resolve(file.seed);
     scn.duration_s = a.seconds.max(1.0);
-    let steps = (scn.duration_s * 1000.0) as u64;
-
-    // The world alone, with the robots' last commands held.
-    let mut w: World = dynpush::sim::build_world(&scn);
-    let t0 = Instant::now();
-    for _ in 0..steps {
-        std::hint::black_box(w.step());
-    }
-    let world_rate = steps as f64 / t0.elapsed().as_secs_f64();
-
-    let t0 = Instant::now();
-    let report = Lockstep::run(&scn);
-    let wall = t0.elapsed().as_secs_f64();
+    let (world_rate, lockstep_rate, mut costs) = measure(&scn, "kick + goto");
+    let push_file = ScenarioFile::parse("push-no-obstacles", PUSH_SCENARIO)?;
+    let mut push = push_file.resolve(push_file.seed);
+    push.duration_s = a.seconds.max(1.0);
+    let (push_world, push_lockstep, push_costs) = measure(&push, "push play");
+    costs.extend(push_costs);
     let (cpu, cores, os) = machine();
     let r = BenchReport {
         machine: Machine { cpu, cores, os },
         world_only_steps_per_s: world_rate,
-        lockstep_steps_per_s: steps as f64 / wall,
-        realtime_factor: report.sim_time_s / wall,
-        simulated_s: report.sim_time_s,
+        lockstep_steps_per_s: lockstep_rate,
+        realtime_factor: lockstep_rate / 1000.0,
+        simulated_s: scn.duration_s,
+        push_play: Lockstep2 {
+            world_only_steps_per_s: push_world,
+            lockstep_steps_per_s: push_lockstep,
+            ratio: push_lockstep / push_world,
+        },
+        brain_tick_us: costs,
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
@@ -113,6 +166,19 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             "lockstep, 2 brains + sensors:      {:.0} steps/s = {:.0}× real time",
             r.lockstep_steps_per_s, r.realtime_factor
         );
+        let p = &r.push_play;
+        println!(
+            "push play (passer + pusher): world only {:.0} steps/s, lockstep {:.0} steps/s = {:.1} % of it",
+            p.world_only_steps_per_s,
+            p.lockstep_steps_per_s,
+            100.0 * p.ratio
+        );
+        for c in &r.brain_tick_us {
+            println!(
+                "  brain tick, {} / {}: p50 {:.1} µs, p99 {:.1} µs, max {:.0} µs",
+                c.scenario, c.role, c.us.p50, c.us.p99, c.us.max
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
