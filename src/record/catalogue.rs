@@ -145,7 +145,7 @@ impl Kind {
             Kind::Trace => env::<TraceBatch>(bytes),
             Kind::Boot => env::<BootSpec>(bytes),
             Kind::Status | Kind::Plan | Kind::Worldstate => {
-                let v = self.to_json(bytes)?;
+                let v = parse_json(bytes)?;
                 Ok(Converted {
                     json: bytes.to_vec(),
                     stamp_us: v.get("t_us").and_then(serde_json::Value::as_u64),
@@ -156,28 +156,18 @@ impl Kind {
     }
 
     /// A payload as JSON: binary frames decoded strictly (`proto::decode`, version and
-    /// plausibility checked, no clock), JSON ones parsed.
+    /// plausibility checked, no clock), JSON ones parsed. The view's way in (a few hundred
+    /// messages a second): the recorder's conversion, parsed.
     pub fn to_json(self, bytes: &[u8]) -> Result<serde_json::Value, DecodeError> {
-        fn env<T: DeserializeOwned + Plausible + Serialize>(
-            bytes: &[u8],
-        ) -> Result<serde_json::Value, DecodeError> {
-            let e = decode::<T>(bytes, Expect::default())?;
-            serde_json::to_value(&e).map_err(|e| DecodeError::Malformed(e.to_string()))
-        }
         match self {
-            Kind::Vision => env::<VisionFrame>(bytes),
-            Kind::Odometry => env::<OdometryFrame>(bytes),
-            Kind::Command => env::<RobotCommand>(bytes),
-            Kind::World => env::<WorldSnapshot>(bytes),
-            Kind::Place => env::<BallPlacement>(bytes),
-            Kind::Share => env::<TeamShare>(bytes),
-            Kind::Referee => env::<RefereeFrame>(bytes),
-            Kind::Trace => env::<TraceBatch>(bytes),
-            Kind::Boot => env::<BootSpec>(bytes),
-            Kind::Status | Kind::Plan | Kind::Worldstate => serde_json::from_slice(bytes)
-                .map_err(|e| DecodeError::Malformed(format!("not JSON: {e}"))),
+            Kind::Status | Kind::Plan | Kind::Worldstate => parse_json(bytes),
+            _ => parse_json(&self.to_json_bytes(bytes)?.json),
         }
     }
+}
+
+fn parse_json(bytes: &[u8]) -> Result<serde_json::Value, DecodeError> {
+    serde_json::from_slice(bytes).map_err(|e| DecodeError::Malformed(format!("not JSON: {e}")))
 }
 
 #[cfg(test)]

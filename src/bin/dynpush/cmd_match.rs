@@ -252,6 +252,15 @@ fn last_json(p: &Proc) -> Option<Value> {
     None
 }
 
+/// The last JSON line of the child named `name` among `procs` (null if none).
+fn last_json_of(procs: &[Proc], name: &str) -> Value {
+    procs
+        .iter()
+        .find(|p| p.name == name)
+        .and_then(last_json)
+        .unwrap_or(Value::Null)
+}
+
 fn rt_dir() -> std::path::PathBuf {
     std::env::temp_dir()
 }
@@ -741,12 +750,7 @@ fn summarize(
     interrupted: bool,
     bare: dynpush::rt::LoopStats,
 ) -> Value {
-    let referee = m
-        .referee
-        .iter()
-        .find(|p| p.name == "refbox")
-        .and_then(last_json)
-        .unwrap_or(Value::Null);
+    let referee = last_json_of(&m.referee, "refbox");
     let sim_summary = last_json(&m.sim).unwrap_or(Value::Null);
     let robot_reports: Vec<Value> = m
         .robots
@@ -767,19 +771,9 @@ fn summarize(
             })
         })
         .collect();
-    let recording = m
-        .watchers
-        .iter()
-        .find(|p| p.name == "record")
-        .and_then(last_json)
-        .unwrap_or(Value::Null);
+    let recording = last_json_of(&m.watchers, "record");
     // The view's own last line: its URL and what it streamed.
-    let view = m
-        .watchers
-        .iter()
-        .find(|p| p.name == "view")
-        .and_then(last_json)
-        .unwrap_or(Value::Null);
+    let view = last_json_of(&m.watchers, "view");
     let children: Vec<Value> = std::iter::once(&mut m.sim)
         .chain(m.referee.iter_mut())
         .chain(m.robots.iter_mut())

@@ -11,8 +11,8 @@ use dynpush::record::recorder::Recorder;
 use dynpush::record::spool::SpoolWriter;
 
 use crate::shell::args;
-use crate::shell::shutdown_signal;
 use crate::shell::tap::{self, TapArgs};
+use crate::shell::until_stopped;
 
 #[derive(Args, Debug)]
 pub struct RecordArgs {
@@ -45,15 +45,8 @@ async fn record(a: RecordArgs) -> anyhow::Result<ExitCode> {
         .with_context(|| format!("creating {}", spool_path.display()))?;
     let (tap, mut rx) = tap::open(&a.tap, &["dynpush/**"]).await?;
     println!("dynpush record: ready, writing {}", a.file.display());
-    let stop_after = async {
-        match a.duration {
-            Some(s) => tokio::time::sleep(std::time::Duration::from_secs_f64(s)).await,
-            None => std::future::pending().await,
-        }
-    };
-    tokio::pin!(stop_after);
-    let signal = shutdown_signal();
-    tokio::pin!(signal);
+    let stopped = until_stopped(a.duration);
+    tokio::pin!(stopped);
     let mut end_at: Option<tokio::time::Instant> = None;
     loop {
         let end_game = async {
@@ -75,8 +68,7 @@ async fn record(a: RecordArgs) -> anyhow::Result<ExitCode> {
                 }
                 spool.push(&m.key, m.log_ns, &m.bytes)?;
             }
-            _ = &mut stop_after => break,
-            _ = &mut signal => break,
+            _ = &mut stopped => break,
             _ = end_game => break,
         }
     }

@@ -14,7 +14,7 @@ use tokio::sync::{mpsc, watch};
 
 use crate::shell::tap::{self, TapArgs};
 use crate::shell::web::{self, FrameFn, PageReports, Web};
-use crate::shell::{args, lock, shutdown_signal};
+use crate::shell::{args, lock, until_stopped};
 
 /// What the view draws: ground truth, the referee, each robot's share (when the team shares on
 /// zenoh) and plan; statuses are polled.
@@ -114,15 +114,8 @@ async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
     let mut served = Served::start(&a.listen, "view", frame).await?;
     let mut rejected = 0u64;
     let mut tick = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / VIEW_HZ));
-    let stop_after = async {
-        match a.duration {
-            Some(s) => tokio::time::sleep(std::time::Duration::from_secs_f64(s)).await,
-            None => std::future::pending().await,
-        }
-    };
-    tokio::pin!(stop_after);
-    let signal = shutdown_signal();
-    tokio::pin!(signal);
+    let stopped = until_stopped(a.duration);
+    tokio::pin!(stopped);
     loop {
         tokio::select! {
             m = rx.recv() => {
@@ -135,8 +128,7 @@ async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
             _ = tick.tick() => served.tick(),
             // The live view has nothing to pause; its controls are for the replay.
             Some(_) = served.controls.recv() => {}
-            _ = &mut stop_after => break,
-            _ = &mut signal => break,
+            _ = &mut stopped => break,
         }
     }
     drop(tap);

@@ -39,7 +39,7 @@ use self::config::RobotConfigFile;
 use self::motion_task::{MotionTask, MotionWiring};
 use crate::shell::args::{self, FaultArgs};
 use crate::shell::multicast::{TeamBus, TeamGroup, TeamNetArgs};
-use crate::shell::{age_ms, lock, shutdown_signal, zerr, ZenohArgs};
+use crate::shell::{age_ms, lock, until_stopped, zerr, ZenohArgs};
 use crate::UsageError;
 
 #[derive(Args, Debug)]
@@ -461,7 +461,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     let status_task = answer(&session, keys::robot_status(team, id), status.clone()).await?;
 
     eprintln!("dynpush robot {name}: up ({role_name})");
-    wait_for_the_end(d.duration_s).await;
+    until_stopped(d.duration_s).await;
 
     // Shutdown: stop the motion thread, halt the robot, then undeclare and leave.
     let loop_stats = stop_motion(motion).await;
@@ -635,18 +635,6 @@ async fn answer(
             let _ = q.reply(&key, body().to_string()).await;
         }
     }))
-}
-
-async fn wait_for_the_end(duration_s: Option<f64>) {
-    match duration_s {
-        Some(s) => {
-            tokio::select! {
-                _ = shutdown_signal() => {}
-                _ = tokio::time::sleep(std::time::Duration::from_secs_f64(s)) => {}
-            }
-        }
-        None => shutdown_signal().await,
-    }
 }
 
 async fn stop_motion(motion: MotionTask) -> dynpush::rt::LoopStats {

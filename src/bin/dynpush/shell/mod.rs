@@ -73,6 +73,20 @@ pub async fn shutdown_signal() {
     }
 }
 
+/// Resolves on SIGINT or SIGTERM, or after `duration_s` when given: how every shell that runs
+/// "until stopped or for so long" waits.
+pub async fn until_stopped(duration_s: Option<f64>) {
+    match duration_s {
+        Some(s) => {
+            tokio::select! {
+                _ = shutdown_signal() => {}
+                _ = tokio::time::sleep(std::time::Duration::from_secs_f64(s)) => {}
+            }
+        }
+        None => shutdown_signal().await,
+    }
+}
+
 /// Milliseconds between a sender's team-clock stamp and now (never negative).
 pub fn age_ms(stamp_us: u64, now_us: u64) -> f64 {
     now_us.saturating_sub(stamp_us) as f64 * 1e-3
