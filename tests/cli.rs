@@ -304,6 +304,26 @@ fn bad_scenarios_get_one_clear_line_and_exit_2() {
             "more than 24 obstacles",
         ),
         (
+            format!("{GOOD}[[obstacle]]\npos = [1.0, 1.0]\ncount = {{ min = 3, max = 1 }}\n"),
+            "obstacle[0].count",
+            "min must not exceed max",
+        ),
+        (
+            format!("{GOOD}[[obstacle]]\npos = [1.0, 1.0]\ncount = -1\n"),
+            "obstacle[0].count",
+            "expected an integer",
+        ),
+        (
+            format!("{GOOD}[[obstacle]]\npos = [1.0, 1.0]\ncount = 20\n[[obstacle]]\npos = [2.0, 1.0]\ncount = {{ min = 0, max = 5 }}\n"),
+            "obstacle[1].count",
+            "more than 24 obstacles in all",
+        ),
+        (
+            format!("{GOOD}[[obstacle]]\npos = [1.0, 1.0]\nclearance_m = 9.0\n"),
+            "obstacle[0].clearance_m",
+            "[0, 5]",
+        ),
+        (
             (2..=26).fold(GOOD.to_string(), |t, i| {
                 format!("{t}[[robot]]\nteam = \"B\"\nid = {i}\npose = [1.0, 1.0, 0.0]\n")
             }),

@@ -41,6 +41,10 @@ fn eval_report_has_the_contract_fields() {
         "successes",
         "success_rate",
         "wilson95",
+        "declined",
+        "attempted",
+        "success_of_attempted",
+        "wilson95_attempted",
         "failures",
         "sim_time_s",
         "wall_time_s",
@@ -63,7 +67,9 @@ fn eval_report_has_the_contract_fields() {
         assert!(f.contains_key(class), "failure class {class}");
     }
     let failed: u64 = f.values().map(|v| v.as_u64().unwrap()).sum();
-    assert_eq!(failed + r["successes"].as_u64().unwrap(), 4);
+    let declined = r["declined"].as_u64().unwrap();
+    assert_eq!(failed + r["successes"].as_u64().unwrap() + declined, 4);
+    assert_eq!(r["attempted"].as_u64().unwrap(), 4 - declined);
     let [lo, hi] = [
         r["wilson95"][0].as_f64().unwrap(),
         r["wilson95"][1].as_f64().unwrap(),
@@ -167,6 +173,46 @@ fn plot_draws_paths_impacts_and_the_mu_field() {
         "the mu-field heat map"
     );
     assert!(svg.contains("stroke=\"#ffeb3b\""), "impact crosses");
+}
+
+#[test]
+fn a_push_that_cannot_be_made_is_declined_not_failed() {
+    // A wall of opponents across the attacking half: every depth pass or pushed lane runs into
+    // it, so the passer finds no plan and must give the push up, not fail it.
+    let wall: String = (0..16)
+        .map(|i| format!("[[obstacle]]\npos = [{:.2}, 5.0]\n", -5.6 + 0.75 * i as f64))
+        .collect();
+    let text = format!(
+        "name = \"walled\"\nduration_s = 14.0\n[ball]\npos = [-3.0, 0.6]\n\
+         [[robot]]\nteam = \"A\"\nid = 1\nrole = \"attacker_main\"\npose = [-3.0, -0.6, 1.57]\n\
+         [[robot]]\nteam = \"A\"\nid = 2\nrole = \"attacker_assist\"\npose = [2.0, 2.5, 0.0]\n{wall}"
+    );
+    let dir = std::env::temp_dir().join(format!("dynpush-walled-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("walled.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = bin()
+        .args(["eval", "--json", "--trials", "6", "--scenario"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let r: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["declined"], 6, "{r}");
+    assert_eq!(r["attempted"], 0);
+    assert_eq!(r["successes"], 0);
+    let failed: u64 = r["failures"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(failed, 0, "declines are not failures: {}", r["failures"]);
 }
 
 /// One report experiment as a scenario test at 50 trials. Where `dynpush` meets the issue's

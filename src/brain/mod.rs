@@ -493,7 +493,8 @@ impl Brain {
         vel: FieldVel,
         obstacles: &[Circle],
     ) -> PlayOutput {
-        let ball = self.ball(now);
+        // A ball out of our own camera's range may be in a teammate's.
+        let ball = self.ball(now).or_else(|| self.team_ball(now));
         let Some(partner_tag) = self.partner_tag() else {
             return PlayOutput::stop(false);
         };
@@ -525,7 +526,14 @@ impl Brain {
             aim_open_goal: game,
         };
         let out = match (as_passer, &mut self.passer, &mut self.pusher) {
-            (true, Some(p), _) => p.tick(&ctx),
+            (true, Some(p), _) => {
+                let was = p.declined;
+                let out = p.tick(&ctx);
+                if p.declined && !was {
+                    self.push_declines += 1;
+                }
+                out
+            }
             (false, _, Some(p)) => p.tick(&ctx),
             _ => PlayOutput::stop(false),
         };

@@ -40,6 +40,14 @@ pub struct EvalReport {
     pub successes: u64,
     pub success_rate: f64,
     pub wilson95: [f64; 2],
+    /// Trials whose passer declined the push (no feasible depth pass): neither successes nor
+    /// failures (issue 14).
+    pub declined: u64,
+    /// Trials where the push was tried (`trials - declined`) ...
+    pub attempted: u64,
+    /// ... and the share of those that scored, with its interval.
+    pub success_of_attempted: f64,
+    pub wilson95_attempted: [f64; 2],
     pub failures: BTreeMap<&'static str, u64>,
     /// Simulated seconds over all trials.
     pub sim_time_s: f64,
@@ -47,7 +55,7 @@ pub struct EvalReport {
     pub trials_per_s: f64,
     pub realtime_factor: f64,
     pub threads: usize,
-    /// The first failed trials: `dynpush sim --headless --scenario FILE --seed SEED` replays one.
+    /// The first failed (or declined) trials: `dynpush sim --headless --scenario FILE --seed SEED` replays one.
     pub failed_trials: Vec<FailedTrial>,
     /// Each robot's own obstacles and ball against the team's merged ones, vs ground truth.
     pub worldmodel: WorldmodelSummary,
@@ -113,6 +121,7 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
     let wall = started.elapsed().as_secs_f64();
     let mut failures = FailureClass::zero_counts();
     let mut successes = 0;
+    let mut declined = 0;
     let mut sim_time_s = 0.0;
     let mut worldmodel = WorldmodelError::default();
     for r in &results {
@@ -121,17 +130,17 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
         match r.outcome {
             Outcome::Success => successes += 1,
             Outcome::Failure(c) => *failures.entry(c.name()).or_default() += 1,
+            Outcome::Declined => declined += 1,
         }
     }
+    let attempted = o.trials - declined;
     let failed_trials = results
         .iter()
-        .filter_map(|r| match r.outcome {
-            Outcome::Failure(c) => Some(FailedTrial {
-                index: r.index,
-                seed: r.seed,
-                failure: c.name(),
-            }),
-            Outcome::Success => None,
+        .filter(|r| r.outcome != Outcome::Success)
+        .map(|r| FailedTrial {
+            index: r.index,
+            seed: r.seed,
+            failure: r.outcome.name(),
         })
         .take(LIST_FAILED)
         .collect();
@@ -149,6 +158,14 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
             0.0
         },
         wilson95: wilson95(successes, o.trials),
+        declined,
+        attempted,
+        success_of_attempted: if attempted > 0 {
+            successes as f64 / attempted as f64
+        } else {
+            0.0
+        },
+        wilson95_attempted: wilson95(successes, attempted),
         failures,
         sim_time_s,
         wall_time_s: wall,

@@ -165,14 +165,7 @@ impl MatchTally {
             goals_b: self.goals_b,
             push_attempts: self.attempts,
             push_successes: self.successes,
-            outcomes: self
-                .outcomes
-                .iter()
-                .map(|o| match o {
-                    Outcome::Success => "success".to_string(),
-                    Outcome::Failure(c) => c.name().to_string(),
-                })
-                .collect(),
+            outcomes: self.outcomes.iter().map(|o| o.name().to_string()).collect(),
             decisions: self.decisions.clone(),
             play_started_s: self.play_started_s,
         }

@@ -60,6 +60,20 @@ impl FailureClass {
 pub enum Outcome {
     Success,
     Failure(FailureClass),
+    /// The passer gave the push up before passing: no feasible depth pass (issue 14). Neither a
+    /// success nor a failure of the push; the one outcome that is the brain's word, not the
+    /// world's (the passer's `declined`).
+    Declined,
+}
+
+impl Outcome {
+    pub fn name(self) -> &'static str {
+        match self {
+            Outcome::Success => "success",
+            Outcome::Failure(c) => c.name(),
+            Outcome::Declined => "declined",
+        }
+    }
 }
 
 /// Follows the events of one trial.
@@ -93,6 +107,14 @@ impl OutcomeTracker {
 
     pub fn decided(&self) -> Option<Outcome> {
         self.result
+    }
+
+    /// The passer declined: the trial ends there unless the pass was already given (then the
+    /// pass decides).
+    pub fn passer_declined(&mut self) {
+        if self.result.is_none() && !self.kicked {
+            self.result = Some(Outcome::Declined);
+        }
     }
 
     pub fn observe(&mut self, events: &[Event]) {

@@ -113,6 +113,13 @@ pub fn run_trial_observed(
             }
         }
         tracker.observe(events);
+        if ls
+            .brains
+            .iter()
+            .any(|b| b.passer().is_some_and(|p| p.declined))
+        {
+            tracker.passer_declined();
+        }
         obs.step(&mut ls, k);
         if k % SAMPLE_EVERY == 0 {
             worldmodel.sample(&ls.world, &ls.brains);

@@ -45,6 +45,12 @@ impl MuGrid {
     /// The `k` best cells, each at least `min_sep_m` from the better ones (the report keeps the
     /// top five, §2.2.4). Ties go to the lower index, so the result is deterministic.
     pub fn top(&self, k: usize, min_sep_m: f64) -> Vec<Peak> {
+        self.top_where(k, min_sep_m, |_| true)
+    }
+
+    /// `top` among the cells `keep` admits: a spot ruled out for a reason the field does not
+    /// express (a push angle no push can make) does not use up one of the `k`.
+    pub fn top_where(&self, k: usize, min_sep_m: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Peak> {
         let mut order: Vec<usize> = (0..self.values.len()).collect();
         order.sort_by(|&a, &b| self.values[b].total_cmp(&self.values[a]).then(a.cmp(&b)));
         let mut out: Vec<Peak> = Vec::with_capacity(k);
@@ -53,7 +59,7 @@ impl MuGrid {
                 break;
             }
             let p = self.pos(idx % self.nx, idx / self.nx);
-            if out.iter().all(|q| q.pos.distance(p) >= min_sep_m) {
+            if out.iter().all(|q| q.pos.distance(p) >= min_sep_m) && keep(p) {
                 out.push(Peak {
                     pos: p,
                     value: self.values[idx],

@@ -1,6 +1,7 @@
 //! The dynamic push play (report chapter 3): the passer (`attacker_main`) and the pusher
 //! (`attacker_assist`), their handshake over the team channel, and the three planner variants.
 
+mod ball_search;
 mod handshake;
 mod kick_skill;
 mod passer;
@@ -9,6 +10,7 @@ mod pusher;
 mod skill_selector;
 
 pub use crate::config::{HandshakeParams, Planner, PlayParams};
+pub use ball_search::BallSearch;
 pub use handshake::{Handshake, PartnerView, PushState};
 pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
 pub use passer::{PassPlan, Passer};

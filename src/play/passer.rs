@@ -3,8 +3,10 @@
 
 use dynpush_proto::team::{KickShare, PushShare, TeamShare};
 
+use super::ball_search::BallSearch;
 use super::fetch_ball;
 use super::handshake::{Handshake, PushState};
+use super::kick_skill::KickSkill;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
@@ -14,7 +16,9 @@ use crate::geom::{segment_distance, wrap_angle, Pose2, Vec2};
 use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
 use crate::push::arrival::{speed_after, start_speed_for};
-use crate::push::depth_pass::{best_spots, lane_clear, DepthPassInput};
+use crate::push::depth_pass::{
+    best_spots, best_spots_where, deflection_rad, lane_clear, DepthPassInput,
+};
 use crate::push::kick_effort::kick_effort;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -35,10 +39,20 @@ const AIM_RAD: f64 = 0.01;
 const AIM_TICKS: u32 = 20;
 const CHECK_PERIOD_US: Micros = 100_000;
 const MAX_REPOSITIONS: u32 = 3;
+/// Below this turn no `dynpush` plan exists (at the planned 2.5 m/s arrival and the slowest push
+/// speed the search gives up at 45°; a scan of `dynpush_plan` over 0–180°), with 5° to spare.
+const MIN_DEFLECTION_RAD: f64 = 40.0 * std::f64::consts::PI / 180.0;
 /// How many of the mu-field's best spots `dynpush` tries.
 const DYNPUSH_CANDIDATES: usize = 12;
 /// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
 const LANE_MARGIN_M: f64 = 0.15;
+/// A passer holding the ball that has looked this long (its repositions included) without a
+/// depth pass whose lanes are clear declines the push rather than wait on and fail: the push is
+/// not feasible from here (issue 14). Drills give the lanes time to open (opponents drift):
+/// measured on the five-opponent drill over 500 trials, 5 s declined 55 and scored 86.0 %, 7 s
+/// 41 and 87.4 %, 9 s 24 and 89.2 % (89.0 % before declines existed). In a game the team play
+/// declines after 3 s (`brain::PUSH_DECLINE_US`): the ball cannot wait there.
+pub const DECLINE_AFTER_US: Micros = 9_000_000;
 
 #[derive(Debug, Clone)]
 pub struct Passer {
@@ -54,6 +68,14 @@ pub struct Passer {
     selector: SkillSelector,
     /// The mu-field of the last search and its top five (for plots and status).
     pub last_search: Option<(MuGrid, Vec<Peak>)>,
+    /// Gave the push up (`DECLINE_AFTER_US`); from then on the other skill runs.
+    pub declined: bool,
+    /// When this play first looked for a pass with the ball held.
+    searching_since_us: Option<Micros>,
+    /// Where to look for a ball no one sees.
+    search: BallSearch,
+    /// After declining: a shot at the open part of the goal if there is one, else hold on.
+    fallback: KickSkill,
 }
 
 impl Passer {
@@ -69,6 +91,10 @@ impl Passer {
             reposition_to: None,
             selector: SkillSelector::default(),
             last_search: None,
+            declined: false,
+            searching_since_us: None,
+            fallback: KickSkill::default(),
+            search: BallSearch::default(),
         }
     }
 
@@ -94,6 +120,9 @@ impl Passer {
 
     pub fn tick(&mut self, ctx: &PlayContext) -> PlayOutput {
         let now = ctx.now;
+        if self.declined {
+            return self.other_skill(ctx);
+        }
         self.hs.step(now);
         match self.hs.state {
             PushState::GoToStart => {
@@ -103,10 +132,15 @@ impl Passer {
                 }
                 match ctx.ball {
                     Some(b) => {
+                        self.search.reset();
                         let (target, v) = fetch_ball(ctx.brain, ctx.pose, b.pos);
                         PlayOutput::goto(target, v, true)
                     }
-                    None => PlayOutput::stop(true),
+                    None => PlayOutput::goto(
+                        self.search.goal(&ctx.brain.field, ctx.pose),
+                        ctx.brain.robot.v_max_mps,
+                        true,
+                    ),
                 }
             }
             PushState::Ready => {
@@ -200,6 +234,12 @@ impl Passer {
         }
 
         let Some(plan) = self.plan.clone() else {
+            let since = *self.searching_since_us.get_or_insert(now);
+            if self.reposition_to.is_none() && now.saturating_sub(since) > DECLINE_AFTER_US {
+                self.declined = true;
+                self.hs.set(now, PushState::Done);
+                return self.other_skill(ctx);
+            }
             return PlayOutput::stop(true);
         };
         let want = (plan.intercept - ctx.pose.pos).angle();
@@ -239,6 +279,46 @@ impl Passer {
             0.5,
             true,
         )
+    }
+
+    /// What the passer does once it declined the push: shoot at the widest open part of the
+    /// attacked goal when one is open from the ball, else keep the ball.
+    fn other_skill(&mut self, ctx: &PlayContext) -> PlayOutput {
+        let side = if ctx.push_target.y > 0.0 {
+            GoalSide::PlusY
+        } else {
+            GoalSide::MinusY
+        };
+        let from = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
+        let aim = shot_aim(
+            &ctx.brain.field,
+            side,
+            from,
+            ctx.obstacles,
+            ctx.brain.ball_radius_m,
+        );
+        let Some(aim) = aim else {
+            return PlayOutput::stop(ctx.ball_held);
+        };
+        let k = self.fallback.tick(
+            ctx.now,
+            ctx.brain,
+            ctx.pose,
+            ctx.ball,
+            ctx.ball_held,
+            aim.aim,
+            ctx.brain.kicker.max_speed_mps,
+        );
+        match k.goal {
+            Some((pose, v)) => PlayOutput {
+                kick_effort: k.kick_effort,
+                ..PlayOutput::goto(pose, v, k.handler_on)
+            },
+            None => PlayOutput {
+                kick_effort: k.kick_effort,
+                ..PlayOutput::stop(k.handler_on)
+            },
+        }
     }
 
     fn effort(&self, ctx: &PlayContext, plan: &PassPlan, pusher: Vec2) -> f64 {
@@ -321,7 +401,29 @@ impl Passer {
         } else {
             5
         };
-        let (top, grid) = best_spots(&inp, &ctx.brain.play.depth_pass, k);
+        let (top, grid) = if ctx.brain.play.planner == Planner::Dynpush {
+            // A face meeting the ball cannot turn it through less than about 45° (the
+            // push speed is at least `MIN_PUSH_MPS`; eq. 3.2–3.4): such spots are left out
+            // before the k best are taken, or on a long pass along the field they fill the
+            // whole list. With an open-goal aim, the most favourable post counts.
+            let side = if ctx.push_target.y > 0.0 {
+                GoalSide::PlusY
+            } else {
+                GoalSide::MinusY
+            };
+            let posts = ctx.brain.field.posts(side);
+            let aims: &[Vec2] = if ctx.aim_open_goal {
+                &posts
+            } else {
+                std::slice::from_ref(&ctx.push_target)
+            };
+            best_spots_where(&inp, &ctx.brain.play.depth_pass, k, |p| {
+                aims.iter()
+                    .any(|&t| deflection_rad(ball, p, t) >= MIN_DEFLECTION_RAD)
+            })
+        } else {
+            best_spots(&inp, &ctx.brain.play.depth_pass, k)
+        };
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;
         for peak in &top {

@@ -180,4 +180,25 @@ mod tests {
         assert!((p.normal - n).norm() < 1e-12);
         assert!((p.wait_pose.pos.distance(Vec2::new(1.0, 5.0)) - 1.5).abs() < 1e-9);
     }
+
+    #[test]
+    fn no_push_turns_the_ball_through_less_than_forty_degrees() {
+        // The passer leaves such spots out before it takes its best candidates
+        // (`passer::MIN_DEFLECTION_RAD`): that is only safe while no plan exists there.
+        let ball = Vec2::new(0.0, 0.0);
+        for dist in [2.0, 4.0, 7.0, 11.0] {
+            let i = Vec2::new(0.0, dist);
+            for deg in 0..40 {
+                for sign in [-1.0, 1.0] {
+                    let turn = sign * (deg as f64).to_radians();
+                    let out = Vec2::from_angle(std::f64::consts::FRAC_PI_2 + turn);
+                    let plan = dynpush_plan(&geom(), ball, i, 2.5, i + out * 4.0, 0.0, PASS_RUN_UP);
+                    assert!(plan.is_none(), "{dist} m, {deg}°: {plan:?}");
+                }
+            }
+            // ... and well above it there are plans.
+            let out = Vec2::from_angle(std::f64::consts::FRAC_PI_2 - 0.9);
+            assert!(dynpush_plan(&geom(), ball, i, 2.5, i + out * 4.0, 0.0, PASS_RUN_UP).is_some());
+        }
+    }
 }

@@ -371,9 +371,15 @@ impl Pusher {
             return PlayOutput::stop(false);
         }
         // A false start (no kick from the passer, no ball on its way): back to waiting.
-        let partner_passed = ctx
-            .partner
-            .is_some_and(|(p, _)| PushState::from_u8(p.push.state) == Some(PushState::Pass));
+        // The passer says `Pass` for 3 s after its kick, then `Done`: a long pass is still
+        // rolling then (a 12 m pass takes 3.5 s), and its kick stays in its share.
+        let partner_passed =
+            ctx.partner
+                .is_some_and(|(p, _)| match PushState::from_u8(p.push.state) {
+                    Some(PushState::Pass) => true,
+                    Some(PushState::Done) => p.push.kick.is_some(),
+                    _ => false,
+                });
         if !self.solo
             && !partner_passed
             && self.pushed_seen_us.is_none()

@@ -198,12 +198,30 @@ pub fn depth_pass_field(inp: &DepthPassInput, p: &DepthPassParams) -> MuField {
 /// The search: the field on a grid over the attacked half, and its `k` best spots (the report
 /// keeps five, §2.2.4).
 pub fn best_spots(inp: &DepthPassInput, p: &DepthPassParams, k: usize) -> (Vec<Peak>, MuGrid) {
+    best_spots_where(inp, p, k, |_| true)
+}
+
+/// `best_spots` among the spots `keep` admits.
+pub fn best_spots_where(
+    inp: &DepthPassInput,
+    p: &DepthPassParams,
+    k: usize,
+    keep: impl Fn(Vec2) -> bool,
+) -> (Vec<Peak>, MuGrid) {
     let f = depth_pass_field(inp, p);
     let (hx, hy) = (inp.field.half_width(), inp.field.half_length());
     let s = inp.target.y.signum();
     let (y0, y1) = if s >= 0.0 { (0.0, hy) } else { (-hy, 0.0) };
     let grid = MuGrid::evaluate(&f, Vec2::new(-hx, y0), Vec2::new(hx, y1), p.grid_m);
-    (grid.top(k, 0.6), grid)
+    (grid.top_where(k, 0.6, keep), grid)
+}
+
+/// The angle the ball turns through at `intercept` on its way from `ball` to `target` (0: it
+/// goes straight on).
+pub fn deflection_rad(ball: Vec2, intercept: Vec2, target: Vec2) -> f64 {
+    let a = (intercept - ball).angle();
+    let b = (target - intercept).angle();
+    crate::geom::wrap_angle(b - a).abs()
 }
 
 /// §3.5.1: no obstacle in the rectangle along the line from `from` to `to`, `half_width_m` each

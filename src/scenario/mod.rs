@@ -64,9 +64,20 @@ pub struct RobotEntry {
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObstacleEntry {
+    /// Where each is drawn: a point, or a region.
     pub pos: Spec<2>,
     pub vel: Spec<2>,
+    /// How many this entry places per run, drawn uniformly from `[min, max]` (a drill family's
+    /// "0–3 defenders in this region"); `(1, 1)` draws nothing for the count.
+    pub count: (u32, u32),
+    /// Each drawn position keeps this far from the ball, every robot and every obstacle placed
+    /// before it (redrawn up to `PLACEMENT_TRIES` times); 0 takes the first draw.
+    pub clearance_m: f64,
 }
+
+/// Draws of one obstacle's position before the last is kept even if too close: a region too
+/// crowded for its clearance still gives a run (and the same run for the same seed).
+pub const PLACEMENT_TRIES: u32 = 64;
 
 /// A scenario as the file says it, ranges and all.
 #[derive(Debug, Clone, PartialEq)]
@@ -169,7 +180,7 @@ impl ScenarioFile {
         let v2 = |a: [f64; 2]| Vec2::new(a[0], a[1]);
         let ball_pos = v2(self.ball_pos.draw(&mut rng));
         let ball_vel = v2(self.ball_vel.draw(&mut rng));
-        let robots = self
+        let robots: Vec<RobotSetup> = self
             .robots
             .iter()
             .map(|r| {
@@ -207,14 +218,38 @@ impl ScenarioFile {
                 }
             })
             .collect();
-        let obstacles = self
-            .obstacles
-            .iter()
-            .map(|o| ObstacleSetup {
-                pos: v2(o.pos.draw(&mut rng)),
-                vel: v2(o.vel.draw(&mut rng)),
-            })
-            .collect();
+        let mut obstacles: Vec<ObstacleSetup> = Vec::new();
+        for o in &self.obstacles {
+            let (lo, hi) = o.count;
+            let n = if lo == hi {
+                lo
+            } else {
+                // Uniform over the integers lo..=hi; the min() guards uniform() == 1.
+                (lo + (rng.uniform() * f64::from(hi - lo + 1)) as u32).min(hi)
+            };
+            for _ in 0..n {
+                let mut pos = v2(o.pos.draw(&mut rng));
+                if o.clearance_m > 0.0 {
+                    let clear = |p: Vec2, placed: &[ObstacleSetup]| {
+                        p.distance(ball_pos) >= o.clearance_m
+                            && robots
+                                .iter()
+                                .all(|r: &RobotSetup| p.distance(r.pose.pos) >= o.clearance_m)
+                            && placed.iter().all(|q| p.distance(q.pos) >= o.clearance_m)
+                    };
+                    for _ in 1..PLACEMENT_TRIES {
+                        if clear(pos, &obstacles) {
+                            break;
+                        }
+                        pos = v2(o.pos.draw(&mut rng));
+                    }
+                }
+                obstacles.push(ObstacleSetup {
+                    pos,
+                    vel: v2(o.vel.draw(&mut rng)),
+                });
+            }
+        }
         let push_target = self.push_target.as_ref().map(|t| v2(t.draw(&mut rng)));
         Scenario {
             name: self.name.clone(),
@@ -228,5 +263,75 @@ impl ScenarioFile {
             params: self.params.clone(),
             push_target,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const FAMILY: &str = r#"
+duration_s = 1.0
+[ball]
+pos = [0.0, 0.0]
+[[robot]]
+team = "A"
+id = 1
+pose = { min = [-1.0, -1.0, 0.0], max = [1.0, 1.0, 0.0] }
+[[obstacle]]
+pos = { min = [-2.0, -2.0], max = [2.0, 2.0] }
+vel = { min = [-0.5, -0.5], max = [0.5, 0.5] }
+count = { min = 0, max = 3 }
+clearance_m = 0.9
+[[obstacle]]
+pos = [3.0, 3.0]
+"#;
+
+    #[test]
+    fn counted_obstacles_cover_their_range_keep_clear_and_repeat_per_seed() {
+        let f = ScenarioFile::parse("family.toml", FAMILY).unwrap();
+        let mut seen = [0u32; 4];
+        for seed in 0..200 {
+            let s = f.resolve(seed);
+            let drawn = s.obstacles.len() - 1;
+            assert!(drawn <= 3, "{drawn} drawn");
+            seen[drawn] += 1;
+            // The fixed entry after the counted one is always there, last.
+            assert_eq!(s.obstacles.last().unwrap().pos, Vec2::new(3.0, 3.0));
+            let placed = &s.obstacles[..drawn];
+            for (i, o) in placed.iter().enumerate() {
+                assert!(o.pos.x.abs() <= 2.0 && o.pos.y.abs() <= 2.0);
+                assert!(o.vel.x.abs() <= 0.5 && o.vel.y.abs() <= 0.5);
+                assert!(o.pos.distance(s.ball_pos) >= 0.9, "seed {seed}: {o:?}");
+                assert!(o.pos.distance(s.robots[0].pose.pos) >= 0.9);
+                for q in &placed[..i] {
+                    assert!(o.pos.distance(q.pos) >= 0.9);
+                }
+            }
+            assert_eq!(f.resolve(seed), s, "seed {seed} repeats");
+        }
+        // Every count from 0 to 3 comes up, roughly a quarter each.
+        assert!(seen.iter().all(|&n| n > 25), "{seen:?}");
+    }
+
+    #[test]
+    fn a_single_obstacle_draws_as_it_always_did() {
+        // Position then velocity, nothing for the count: the report drills' seeds still give
+        // the runs they gave before counts existed.
+        let text = "duration_s = 1.0\n[[obstacle]]\npos = { min = [0.0, 0.0], max = [1.0, 1.0] }\n";
+        let f = ScenarioFile::parse("one.toml", text).unwrap();
+        let s = f.resolve(5);
+        let mut rng = SimRng::new(5, Stream::Scenario, 0);
+        let _ball = (
+            Spec::Fixed([0.0; 2]).draw(&mut rng),
+            Spec::Fixed([0.0; 2]).draw(&mut rng),
+        );
+        let p = Spec::Range {
+            min: [0.0, 0.0],
+            max: [1.0, 1.0],
+        }
+        .draw(&mut rng);
+        assert_eq!(s.obstacles.len(), 1);
+        assert_eq!(s.obstacles[0].pos, Vec2::new(p[0], p[1]));
     }
 }

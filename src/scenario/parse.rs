@@ -22,7 +22,7 @@ const TOP_KEYS: [&str; 9] = [
 ];
 const BALL_KEYS: [&str; 2] = ["pos", "vel"];
 const ROBOT_KEYS: [&str; 7] = ["team", "id", "role", "pose", "target", "vel", "speed"];
-const OBSTACLE_KEYS: [&str; 2] = ["pos", "vel"];
+const OBSTACLE_KEYS: [&str; 4] = ["pos", "vel", "count", "clearance_m"];
 const MAX_DURATION_S: f64 = 3600.0;
 /// Two full teams and their spares: every robot's frames and the world snapshot stay far below
 /// the codec's frame limit (`MAX_FRAME_BYTES`), whatever a file asks for.
@@ -150,6 +150,37 @@ impl Ctx<'_> {
                 })
             }
             _ => Ok(Spec::Fixed([self.number(v, key)?])),
+        }
+    }
+
+    /// A count: `2`, or `{ min = 0, max = 3 }` drawn per run.
+    fn count(&self, v: &Value, key: &str) -> Result<(u32, u32), ScenarioError> {
+        let int = |v: &Value, key: &str| match v {
+            Value::Integer(i) if (0..=MAX_OBSTACLES as i64).contains(i) => Ok(*i as u32),
+            other => Err(self.err(
+                key,
+                format!("expected an integer 0..={MAX_OBSTACLES}, found {other}"),
+            )),
+        };
+        match v {
+            Value::Table(t) => {
+                self.only_keys(t, &["min", "max"], key)?;
+                let get = |k: &str| {
+                    t.get(k).ok_or_else(|| {
+                        self.err(format!("{key}.{k}"), "missing (a range needs min and max)")
+                    })
+                };
+                let min = int(get("min")?, &format!("{key}.min"))?;
+                let max = int(get("max")?, &format!("{key}.max"))?;
+                if min > max {
+                    return Err(self.err(key, "min must not exceed max"));
+                }
+                Ok((min, max))
+            }
+            _ => {
+                let n = int(v, key)?;
+                Ok((n, n))
+            }
         }
     }
 
@@ -326,14 +357,12 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
     }
 
     let mut obstacles = Vec::new();
+    let mut most = 0u32;
     for (i, t) in cx
         .tables(top.get("obstacle"), "obstacle")?
         .into_iter()
         .enumerate()
     {
-        if i >= MAX_OBSTACLES {
-            return Err(cx.err("obstacle", format!("more than {MAX_OBSTACLES} obstacles")));
-        }
         let path = format!("obstacle[{i}]");
         cx.only_keys(t, &OBSTACLE_KEYS, &path)?;
         let pos = match t.get("pos") {
@@ -354,7 +383,36 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
             .transpose()?
             .unwrap_or(Spec::Fixed([0.0; 2]));
         cx.speeds(&vel, &format!("{path}.vel"))?;
-        obstacles.push(ObstacleEntry { pos, vel });
+        let count = match t.get("count") {
+            None => (1, 1),
+            Some(v) => cx.count(v, &format!("{path}.count"))?,
+        };
+        most += count.1;
+        if most as usize > MAX_OBSTACLES {
+            return Err(cx.err(
+                format!("{path}.count"),
+                format!("more than {MAX_OBSTACLES} obstacles in all"),
+            ));
+        }
+        let clearance_m = match t.get("clearance_m") {
+            None => 0.0,
+            Some(v) => {
+                let c = cx.number(v, &format!("{path}.clearance_m"))?;
+                if !(0.0..=5.0).contains(&c) {
+                    return Err(cx.err(
+                        format!("{path}.clearance_m"),
+                        format!("must lie in [0, 5] m, got {c}"),
+                    ));
+                }
+                c
+            }
+        };
+        obstacles.push(ObstacleEntry {
+            pos,
+            vel,
+            count,
+            clearance_m,
+        });
     }
 
     let push_target = top

@@ -14,13 +14,21 @@ pub struct CheckArgs {
 
 fn collect(p: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
     if p.is_dir() {
+        // Every scenario below the directory (the drill family keeps its held-out set in a
+        // subdirectory), in a stable order.
         let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
             .with_context(|| format!("cannot read {}", p.display()))?
             .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|e| e.extension().is_some_and(|x| x == "toml"))
+            .filter(|e| e.is_dir() || e.extension().is_some_and(|x| x == "toml"))
             .collect();
         entries.sort();
-        out.extend(entries);
+        for e in entries {
+            if e.is_dir() {
+                collect(&e, out)?;
+            } else {
+                out.push(e);
+            }
+        }
     } else {
         out.push(p.to_path_buf());
     }

@@ -83,12 +83,9 @@ fn record_failures(
     let failed = report
         .results
         .iter()
-        .filter(|r| r.outcome != dynpush::lab::Outcome::Success);
+        .filter(|r| matches!(r.outcome, dynpush::lab::Outcome::Failure(_)));
     for r in failed.take(RECORD_FAILURES_MAX) {
-        let name = match r.outcome {
-            dynpush::lab::Outcome::Failure(c) => c.name(),
-            dynpush::lab::Outcome::Success => "success",
-        };
+        let name = r.outcome.name();
         let path = dir.join(format!("{}-{:05}-{name}.mcap", file.name, r.index));
         let out = std::io::BufWriter::new(
             std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?,
@@ -251,6 +248,16 @@ pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
             100.0 * report.wilson95[0],
             100.0 * report.wilson95[1]
         );
+        if report.declined > 0 {
+            println!(
+                "declined {} (no feasible depth pass); of the {} tried: {:.1} % (95 % Wilson {:.1}–{:.1} %)",
+                report.declined,
+                report.attempted,
+                100.0 * report.success_of_attempted,
+                100.0 * report.wilson95_attempted[0],
+                100.0 * report.wilson95_attempted[1]
+            );
+        }
         let fails: Vec<String> = report
             .failures
             .iter()
