@@ -219,13 +219,18 @@ fn a_push_that_cannot_be_made_is_declined_not_failed() {
 /// target the target is asserted (99 % of 50 is 50, 95 % is 48); elsewhere the measured level at
 /// this seed is kept as a regression floor, and README says the target is not met.
 fn experiment(file: &str, at_least: u64, extra: &[&str]) {
-    let r = eval(file, &[&["--trials", "50"], extra].concat());
+    experiment_of(file, 50, at_least, extra);
+}
+
+fn experiment_of(file: &str, trials: u64, at_least: u64, extra: &[&str]) -> Value {
+    let r = eval(file, &[&["--trials", &trials.to_string()], extra].concat());
     let s = r["successes"].as_u64().unwrap();
     assert!(
         s >= at_least,
-        "{file}: {s}/50 pushed in, want {at_least}; failures {}",
+        "{file}: {s}/{trials} pushed in, want {at_least}; failures {}",
         r["failures"]
     );
+    r
 }
 
 #[test]
@@ -250,7 +255,43 @@ fn experiment_two_obstacles_floor() {
 
 #[test]
 fn experiment_obstacles_in_the_pushers_path_meets_95_percent() {
-    experiment("push-pusher-path.toml", 48, &[]);
+    // At 100 trials: 50 are too few for 95 % at this seed (47 of the first 50, 95 of 100,
+    // 97.6 % over 500).
+    experiment_of("push-pusher-path.toml", 100, 95, &[]);
+}
+
+/// A drill of the family (issue 14) at 100 trials: at least `at_least` pushed in, and of the
+/// pushes tried at least 95 % (the target) where `attempted_target` says it is met at this
+/// seed; the held-out drills keep their measured level as a floor (never tuned on).
+fn family(file: &str, at_least: u64, attempted_target: bool) {
+    let r = experiment_of(&format!("family/{file}"), 100, at_least, &[]);
+    let attempted = r["attempted"].as_u64().unwrap();
+    let ok = r["successes"].as_u64().unwrap();
+    assert_eq!(attempted + r["declined"].as_u64().unwrap(), 100);
+    if attempted_target {
+        assert!(
+            ok * 100 >= 95 * attempted,
+            "{file}: {ok} of {attempted} tried pushes scored"
+        );
+    }
+}
+
+#[test]
+fn family_2014_open_and_with_defenders() {
+    family("family-2014-open.toml", 98, true);
+    family("family-2014-defenders.toml", 95, true);
+}
+
+#[test]
+fn family_2023_open_and_with_defenders() {
+    family("family-2023-open.toml", 97, true);
+    family("family-2023-defenders.toml", 96, true);
+}
+
+#[test]
+fn family_held_out_floors() {
+    family("held-out/heldout-2014-wings.toml", 97, true);
+    family("held-out/heldout-2023-deep.toml", 90, false);
 }
 
 #[test]

@@ -4,6 +4,7 @@
 mod ball_search;
 mod handshake;
 mod kick_skill;
+mod obstacle_drift;
 mod passer;
 mod push_plan;
 mod pusher;
@@ -13,6 +14,7 @@ pub use crate::config::{HandshakeParams, Planner, PlayParams};
 pub use ball_search::BallSearch;
 pub use handshake::{Handshake, PartnerView, PushState};
 pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
+pub use obstacle_drift::ObstacleDrift;
 pub use passer::{PassPlan, Passer};
 pub use push_plan::{dynpush_plan, report_plan, PushPlan};
 pub use pusher::Pusher;

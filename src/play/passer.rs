@@ -7,17 +7,19 @@ use super::ball_search::BallSearch;
 use super::fetch_ball;
 use super::handshake::{Handshake, PushState};
 use super::kick_skill::KickSkill;
+use super::obstacle_drift::ObstacleDrift;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
 use crate::field::GoalSide;
-use crate::geom::{segment_distance, wrap_angle, Pose2, Vec2};
+use crate::geom::{segment_distance, wrap_angle, Circle, Pose2, Vec2};
 use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
-use crate::push::arrival::{speed_after, start_speed_for};
+use crate::push::arrival::{arrival_time, speed_after, start_speed_for};
 use crate::push::depth_pass::{
-    best_spots, best_spots_where, deflection_rad, lane_clear, DepthPassInput,
+    best_spots, best_spots_where, deflection_rad, lane_clear, moving_lane_clear, DepthPassInput,
+    RollingLane,
 };
 use crate::push::kick_effort::kick_effort;
 
@@ -39,9 +41,18 @@ const AIM_RAD: f64 = 0.01;
 const AIM_TICKS: u32 = 20;
 const CHECK_PERIOD_US: Micros = 100_000;
 const MAX_REPOSITIONS: u32 = 3;
-/// Below this turn no `dynpush` plan exists (at the planned 2.5 m/s arrival and the slowest push
-/// speed the search gives up at 45°; a scan of `dynpush_plan` over 0–180°), with 5° to spare.
-const MIN_DEFLECTION_RAD: f64 = 40.0 * std::f64::consts::PI / 180.0;
+/// The least turn a `dynpush` push is planned for. Below 40° no plan exists at all (the planned
+/// 2.5 m/s arrival and the slowest push speed; `push_plan`'s test scans it); between 40° and 50°
+/// plans exist but go wide: measured on the drill family's tuning set (1 600 trials), pushes
+/// turning the ball 40–50° went wide in 41 of 599, 50–60° in 6 of 743.
+const MIN_DEFLECTION_RAD: f64 = 50.0 * std::f64::consts::PI / 180.0;
+/// The longest push planned: pushed from further than this the ball went wide in 23 of 88
+/// (same runs; 1–2 % up to 6 m): a degree of face angle is 12 cm at the goal from 7 m.
+const MAX_PUSH_M: f64 = 7.0;
+/// Opponents drifting slower than this stand, for the lane checks (the static check has them).
+/// 0.1 m/s read standing opponents as walking often enough to cost the five-opponent drill
+/// (86.3 % against 87.0 % over 300 trials; 0.3 m/s let walkers through on the family).
+const WALKING_MPS: f64 = 0.2;
 /// How many of the mu-field's best spots `dynpush` tries.
 const DYNPUSH_CANDIDATES: usize = 12;
 /// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
@@ -72,6 +83,8 @@ pub struct Passer {
     pub declined: bool,
     /// When this play first looked for a pass with the ball held.
     searching_since_us: Option<Micros>,
+    /// How the opponents drift, for the lanes (`dynpush`).
+    drift: ObstacleDrift,
     /// Where to look for a ball no one sees.
     search: BallSearch,
     /// After declining: a shot at the open part of the goal if there is one, else hold on.
@@ -95,6 +108,7 @@ impl Passer {
             searching_since_us: None,
             fallback: KickSkill::default(),
             search: BallSearch::default(),
+            drift: ObstacleDrift::default(),
         }
     }
 
@@ -202,6 +216,7 @@ impl Passer {
 
         if now >= self.next_check_us {
             self.next_check_us = now + CHECK_PERIOD_US;
+            self.drift.observe(now, ctx.obstacles);
             let still_clear = self.plan.as_ref().is_some_and(|p| self.lanes_clear(ctx, p));
             if !still_clear {
                 let candidate = self.search(ctx, pusher_ref);
@@ -374,12 +389,53 @@ impl Passer {
         let Some(pp) = &plan.pusher_plan else {
             return ctx.brain.play.planner != Planner::Dynpush;
         };
+        if !self.moving_lanes_clear(ctx, plan, ball) {
+            return false;
+        }
         let body = ctx.brain.robot.body_radius_m();
         let impact = plan.intercept - pp.normal * (ctx.brain.robot.face_distance_m + r);
         let spot_free = ctx.obstacles.iter().all(|o| {
             segment_distance(o.centre, pp.wait_pose.pos, impact) > body + o.radius_m + 0.1
         });
         spot_free && lane_clear(plan.intercept, plan.push_target, ctx.obstacles, r + 0.1)
+    }
+
+    /// `dynpush`: the pass and the pushed ball's way clear of the opponents that walk, each
+    /// carried on at its drift (`ObstacleDrift`; slower than `WALKING_MPS` it stands and the
+    /// static check has it). The pass leaves now; the pushed ball leaves when the pass arrives,
+    /// at the slowest speed the plan allows (1 m/s left at the goal line), the latest it passes.
+    fn moving_lanes_clear(&self, ctx: &PlayContext, plan: &PassPlan, ball: Vec2) -> bool {
+        let all = self.drift.velocities(ctx.now, ctx.obstacles);
+        let walking: Vec<usize> = (0..ctx.obstacles.len())
+            .filter(|&i| all[i].norm() > WALKING_MPS)
+            .collect();
+        if walking.is_empty() {
+            return true;
+        }
+        let obstacles: Vec<Circle> = walking.iter().map(|&i| ctx.obstacles[i]).collect();
+        let vels: Vec<Vec2> = walking.iter().map(|&i| all[i]).collect();
+        let g = Self::plan_geometry(ctx);
+        let d_pass = ball.distance(plan.intercept);
+        let pass = RollingLane {
+            from: ball,
+            to: plan.intercept,
+            speed_mps: start_speed_for(plan.arrival_mps, g.decel_mps2, d_pass),
+            decel_mps2: g.decel_mps2,
+            t0_s: 0.0,
+        };
+        let r = ctx.brain.ball_radius_m;
+        if !moving_lane_clear(&pass, &obstacles, &vels, r + LANE_MARGIN_M) {
+            return false;
+        }
+        let d_push = plan.intercept.distance(plan.push_target);
+        let push = RollingLane {
+            from: plan.intercept,
+            to: plan.push_target,
+            speed_mps: start_speed_for(1.0, g.decel_mps2, d_push),
+            decel_mps2: g.decel_mps2,
+            t0_s: arrival_time(pass.speed_mps, g.decel_mps2, d_pass).unwrap_or(0.0),
+        };
+        moving_lane_clear(&push, &obstacles, &vels, r + 0.1)
     }
 
     fn search(&mut self, ctx: &PlayContext, pusher: Vec2) -> Option<PassPlan> {
@@ -402,10 +458,11 @@ impl Passer {
             5
         };
         let (top, grid) = if ctx.brain.play.planner == Planner::Dynpush {
-            // A face meeting the ball cannot turn it through less than about 45° (the
-            // push speed is at least `MIN_PUSH_MPS`; eq. 3.2–3.4): such spots are left out
-            // before the k best are taken, or on a long pass along the field they fill the
-            // whole list. With an open-goal aim, the most favourable post counts.
+            // A face meeting the ball cannot turn it through less than about 45° (the push
+            // speed is at least `MIN_PUSH_MPS`; eq. 3.2–3.4), and a long push goes wide: such
+            // spots are left out before the k best are taken, or on a long pass along the
+            // field they fill the whole list. With an open-goal aim, the most favourable post
+            // counts.
             let side = if ctx.push_target.y > 0.0 {
                 GoalSide::PlusY
             } else {
@@ -418,8 +475,9 @@ impl Passer {
                 std::slice::from_ref(&ctx.push_target)
             };
             best_spots_where(&inp, &ctx.brain.play.depth_pass, k, |p| {
-                aims.iter()
-                    .any(|&t| deflection_rad(ball, p, t) >= MIN_DEFLECTION_RAD)
+                aims.iter().any(|&t| {
+                    deflection_rad(ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= MAX_PUSH_M
+                })
             })
         } else {
             best_spots(&inp, &ctx.brain.play.depth_pass, k)

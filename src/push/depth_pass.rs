@@ -232,6 +232,49 @@ pub fn lane_clear(from: Vec2, to: Vec2, obstacles: &[Circle], half_width_m: f64)
         .all(|o| segment_distance(o.centre, from, to) >= half_width_m + o.radius_m)
 }
 
+/// A ball rolling a lane: from `from` to `to`, at `speed_mps` at `from` and slowing at
+/// `decel_mps2`, passing `from` `t0_s` from now.
+#[derive(Debug, Clone, Copy)]
+pub struct RollingLane {
+    pub from: Vec2,
+    pub to: Vec2,
+    pub speed_mps: f64,
+    pub decel_mps2: f64,
+    pub t0_s: f64,
+}
+
+/// Samples a lane every this far: a robot (0.25 m) cannot slip between two.
+const LANE_STEP_M: f64 = 0.1;
+
+/// §3.5.1 for opponents that move: every obstacle with a velocity, carried on at it, stays
+/// `half_width_m` clear of where the ball is at each moment of the lane. An opponent stepping
+/// across a 3 s pass at 0.4 m/s covers 1.2 m, and the static check sees only where it stands.
+/// `vels[i]` is obstacle `i`'s; a missing one counts as standing.
+pub fn moving_lane_clear(
+    lane: &RollingLane,
+    obstacles: &[Circle],
+    vels: &[Vec2],
+    half_width_m: f64,
+) -> bool {
+    let len = lane.from.distance(lane.to);
+    let Some(dir) = (lane.to - lane.from).normalized() else {
+        return true;
+    };
+    let steps = (len / LANE_STEP_M).ceil().max(1.0) as usize;
+    obstacles.iter().zip(vels).all(|(o, &v)| {
+        (0..=steps).all(|k| {
+            let s = len * k as f64 / steps as f64;
+            // A ball that stops short of here is no threat further on.
+            let Some(t) = crate::push::arrival::arrival_time(lane.speed_mps, lane.decel_mps2, s)
+            else {
+                return true;
+            };
+            let at = o.centre + v * (lane.t0_s + t);
+            at.distance(lane.from + dir * s) >= half_width_m + o.radius_m
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -287,6 +330,47 @@ mod tests {
             field.sub_value(7, Vec2::new(0.0, -2.0)) < -0.9,
             "no pass behind the middle line"
         );
+    }
+
+    #[test]
+    fn an_opponent_walking_into_the_lane_is_seen_before_it_gets_there() {
+        // A 6 m pass up the y axis at 3 m/s, no deceleration: the ball is at y = 3 after 1 s.
+        let lane = RollingLane {
+            from: Vec2::new(0.0, 0.0),
+            to: Vec2::new(0.0, 6.0),
+            speed_mps: 3.0,
+            decel_mps2: 0.0,
+            t0_s: 0.0,
+        };
+        let o = [Circle {
+            centre: Vec2::new(1.0, 3.0),
+            radius_m: 0.25,
+        }];
+        // Standing a metre beside the lane: clear, both ways of looking.
+        assert!(lane_clear(lane.from, lane.to, &o, 0.3));
+        assert!(moving_lane_clear(&lane, &o, &[Vec2::ZERO], 0.3));
+        // Walking at 1 m/s toward the lane, it is on it when the ball is: blocked.
+        assert!(!moving_lane_clear(&lane, &o, &[Vec2::new(-1.0, 0.0)], 0.3));
+        // Walking away, or arriving only after the ball has gone by: clear.
+        assert!(moving_lane_clear(&lane, &o, &[Vec2::new(1.0, 0.0)], 0.3));
+        let late = [Circle {
+            centre: Vec2::new(1.0, 1.0),
+            radius_m: 0.25,
+        }];
+        assert!(moving_lane_clear(
+            &lane,
+            &late,
+            &[Vec2::new(-0.5, 0.0)],
+            0.3
+        ));
+        // The same walker met by a pass that starts later (the push after it) blocks again.
+        let later = RollingLane { t0_s: 1.6, ..lane };
+        assert!(!moving_lane_clear(
+            &later,
+            &late,
+            &[Vec2::new(-0.5, 0.0)],
+            0.3
+        ));
     }
 
     #[test]
