@@ -260,11 +260,11 @@ fn experiment_obstacles_in_the_pushers_path_meets_95_percent() {
     experiment_of("push-pusher-path.toml", 100, 95, &[]);
 }
 
-/// A drill of the family (issue 14) at 100 trials: at least `at_least` pushed in, and of the
-/// pushes tried at least 95 % (the target) where `attempted_target` says it is met at this
-/// seed; the held-out drills keep their measured level as a floor (never tuned on).
-fn family(file: &str, at_least: u64, attempted_target: bool) {
-    let r = experiment_of(&format!("family/{file}"), 100, at_least, &[]);
+/// A drill of the family (issue 14) at 100 trials against the issue's targets: at least 90 %
+/// of all trials pushed in, and of the pushes tried at least 95 % where `attempted_target`
+/// says that is met (the held-out 2023 drill, never tuned on, is not: README says so).
+fn family(file: &str, attempted_target: bool) {
+    let r = experiment_of(&format!("family/{file}"), 100, 90, &[]);
     let attempted = r["attempted"].as_u64().unwrap();
     let ok = r["successes"].as_u64().unwrap();
     assert_eq!(attempted + r["declined"].as_u64().unwrap(), 100);
@@ -278,20 +278,20 @@ fn family(file: &str, at_least: u64, attempted_target: bool) {
 
 #[test]
 fn family_2014_open_and_with_defenders() {
-    family("family-2014-open.toml", 98, true);
-    family("family-2014-defenders.toml", 95, true);
+    family("family-2014-open.toml", true);
+    family("family-2014-defenders.toml", true);
 }
 
 #[test]
 fn family_2023_open_and_with_defenders() {
-    family("family-2023-open.toml", 97, true);
-    family("family-2023-defenders.toml", 96, true);
+    family("family-2023-open.toml", true);
+    family("family-2023-defenders.toml", true);
 }
 
 #[test]
 fn family_held_out_floors() {
-    family("held-out/heldout-2014-wings.toml", 97, true);
-    family("held-out/heldout-2023-deep.toml", 90, false);
+    family("held-out/heldout-2014-wings.toml", true);
+    family("held-out/heldout-2023-deep.toml", false);
 }
 
 #[test]

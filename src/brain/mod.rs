@@ -3,6 +3,7 @@
 
 mod inbox;
 mod kick_hold;
+mod obstacle_cache;
 mod plan_view;
 mod referee_mode;
 mod role;
@@ -29,6 +30,7 @@ use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
 use crate::strategy::{Restart, SetPiece, TeamFrame, TeamPlay, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
+use obstacle_cache::ObstacleCache;
 
 /// A passer in a game that has not agreed a pass this long after choosing the push declines.
 const PUSH_DECLINE_US: Micros = 3_000_000;
@@ -106,6 +108,8 @@ pub struct Brain {
     /// Pushes this robot gave up as the passer before the pass: no clear depth pass found in
     /// time (the report's check after the mu-field, §3.5.1, declining).
     pub push_declines: u32,
+    /// The team's obstacles as last merged.
+    obstacle_cache: ObstacleCache,
 }
 
 impl Brain {
@@ -129,6 +133,7 @@ impl Brain {
             push_attempts: 0,
             push_started_us: 0,
             push_declines: 0,
+            obstacle_cache: ObstacleCache::default(),
             push_aim: None,
             role,
             cfg,
@@ -247,6 +252,7 @@ impl Brain {
         }
         for f in inputs.vision {
             self.fusion.on_vision(f);
+            self.obstacle_cache.invalidate();
         }
         for (id, share) in inputs.team {
             self.hear(now, *id, share);
@@ -273,6 +279,7 @@ impl Brain {
         if !self.team.hear(id, share, now) {
             return;
         }
+        self.obstacle_cache.invalidate();
         let Some(partner_tag) = self.partner_tag() else {
             return;
         };
@@ -335,6 +342,7 @@ impl Brain {
         let Some(gone) = self.team.forget(id) else {
             return;
         };
+        self.obstacle_cache.invalidate();
         let Some(partner_tag) = self.partner_tag() else {
             return;
         };
@@ -570,11 +578,10 @@ impl Brain {
     /// ones, teammates and itself taken out. An opponent hidden from this robot behind another
     /// is still avoided and kept out of its pass lanes.
     pub fn obstacles(&self, now: Micros) -> Vec<Circle> {
-        self.team
-            .obstacles(&self.own_tracks(now), Some(self.fusion.pose(now).pos), now)
-            .iter()
-            .map(|o| o.circle())
-            .collect()
+        self.obstacle_cache.circles(now, || {
+            self.team
+                .obstacles(&self.own_tracks(now), Some(self.fusion.pose(now).pos), now)
+        })
     }
 
     /// Our own tracks with the teammates taken out (DESIGN §5), at `now`.

@@ -163,6 +163,9 @@ pub struct BallFilter {
 struct Chain {
     start: Option<(Micros, V5, M5)>,
     states: Vec<(V5, M5)>,
+    /// The last answer: a tick asks for the same instant several times (the play, the
+    /// drive, the share), and the partial step's covariance product is most of a question.
+    last: Option<BallEstimate>,
 }
 
 /// Below this speed the direction is undefined.
@@ -462,6 +465,10 @@ impl BallFilter {
             chain.start = start;
             chain.states.clear();
             chain.states.push((self.x, self.p));
+            chain.last = None;
+        }
+        if let Some(e) = chain.last.filter(|e| e.t_us == now) {
+            return Some(e);
         }
         // `predict`'s loop, its full steps taken from the chain.
         let mut full = 0;
@@ -478,14 +485,16 @@ impl BallFilter {
         if dt > 0.0 {
             Self::step(&mut x, &mut p, &self.params, dt);
         }
-        Some(BallEstimate {
+        let e = BallEstimate {
             pos: Vec2::new(x[0], x[1]),
             vel: Vec2::new(x[2], x[3]),
             decel_mps2: x[4],
             pos_sigma_m: ((p[(0, 0)] + p[(1, 1)]) / 2.0).max(0.0).sqrt(),
             vel_sigma_mps: ((p[(2, 2)] + p[(3, 3)]) / 2.0).max(0.0).sqrt(),
             t_us: now,
-        })
+        };
+        chain.last = Some(e);
+        Some(e)
     }
 }
 

@@ -65,6 +65,8 @@ const MIN_CROSSING_SIN: f64 = 0.2;
 const BALL_STOPS_MPS: f64 = 0.05;
 /// The face turns at most this fast: one noisy frame must not spin us.
 const MAX_FACE_TURN_RADPS: f64 = std::f64::consts::FRAC_PI_2;
+/// The face's normal is solved again this often during a run-up.
+const FACE_SOLVE_US: Micros = 5_000;
 /// The report variants' least commanded speed and drive-to distance.
 const REPORT_MIN_MPS: f64 = 0.05;
 
@@ -107,6 +109,8 @@ pub struct Pusher {
     /// Turtle velocity the report variants feed back into their angle search (§3.2.2).
     last_vt: Vec2,
     normal_now: Option<Vec2>,
+    /// The face normal the bounce law last asked for, and when it was solved.
+    face_goal: Option<(Micros, Vec2)>,
     /// Direction of the pass when the push began.
     pass_dir: Option<Vec2>,
     pub solo: bool,
@@ -127,6 +131,7 @@ impl Pusher {
             last_cmd: None,
             last_vt: Vec2::ZERO,
             normal_now: None,
+            face_goal: None,
             pass_dir: None,
             solo: false,
             running: false,
@@ -388,6 +393,7 @@ impl Pusher {
             self.push_started_us = None;
             self.pass_dir = None;
             self.normal_now = None;
+            self.face_goal = None;
             self.last_cmd = None;
             self.hs.set(now, PushState::PreOriented);
             return PlayOutput::goto(plan.wait_pose, ctx.brain.robot.v_max_mps, false);
@@ -602,9 +608,18 @@ impl Pusher {
             // bring up to the push speed.
             let s_hit = run_up.speed_at_contact(mu - contact, base.v_mps.dot(n));
             let model = |m: Vec2| physics_model(v_in, m, m * s_hit, r.restitution, r.friction_mu);
-            if let Some(best) = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians()) {
+            // The face turns toward the answer at most `MAX_FACE_TURN_RADPS` (0.45° in
+            // 5 ms): solving again every tick bought nothing and was a third of the lab's time.
+            let due = self
+                .face_goal
+                .is_none_or(|(t, _)| ctx.now.saturating_sub(t) >= FACE_SOLVE_US);
+            if due {
+                let best = dynamic_push_normal(v_in, out_dir, model, 1f64.to_radians());
+                self.face_goal = best.map(|b| (ctx.now, b.normal));
+            }
+            if let Some((_, goal)) = self.face_goal {
                 let max_turn = MAX_FACE_TURN_RADPS * dt;
-                let turn = wrap_angle(best.normal.angle() - n.angle()).clamp(-max_turn, max_turn);
+                let turn = wrap_angle(goal.angle() - n.angle()).clamp(-max_turn, max_turn);
                 n = Vec2::from_angle(n.angle() + turn);
             }
         }

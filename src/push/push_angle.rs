@@ -24,6 +24,11 @@ pub struct PushAngle {
 /// the model gives the outgoing ball velocity; the normal whose outgoing direction is nearest
 /// to `out_dir` wins, then a fine pass around it. Only normals facing the incoming ball are
 /// tried.
+///
+/// The candidates are compared by −cos of their error (the same order as the error itself, on
+/// [0, π]) and stepped by rotating the last one: no atan2, no angle wrap and no sine per
+/// candidate, which were two thirds of the solo pusher's time in the lab (callgrind on the
+/// slow-ball drill); only the winner's error is measured as an angle.
 pub fn dynamic_push_normal(
     v_in: Vec2,
     out_dir: Vec2,
@@ -32,43 +37,49 @@ pub fn dynamic_push_normal(
 ) -> Option<PushAngle> {
     let back = (-v_in).normalized()?;
     let want = out_dir.angle();
-    let eval = |phi: f64| {
-        let n = Vec2::from_angle(phi);
-        let out = model(n);
-        let err = if out.norm() < 1e-6 {
+    let want_dir = Vec2::from_angle(want);
+    // −cos(error): smaller is nearer; ∞ for a ball the model leaves still.
+    let key = |out: Vec2| {
+        let len = (out.x * out.x + out.y * out.y).sqrt();
+        if len < 1e-6 {
             f64::INFINITY
         } else {
-            wrap_angle(out.angle() - want).abs()
-        };
-        (n, out, err)
+            -out.dot(want_dir) / len
+        }
+    };
+    // The normals `from + k·step` for k in 0..=steps, best first by `key`.
+    let scan = |from: f64, step: f64, steps: usize| {
+        let rot = Vec2::from_angle(step);
+        let mut n = Vec2::from_angle(from);
+        let mut best = (0usize, f64::INFINITY);
+        for k in 0..=steps {
+            let e = key(model(n));
+            if e < best.1 {
+                best = (k, e);
+            }
+            n = Vec2::new(rot.x * n.x - rot.y * n.y, rot.y * n.x + rot.x * n.y);
+        }
+        best
     };
     let base = back.angle();
     let half = 89f64.to_radians();
     let steps = (2.0 * half / coarse_step_rad).ceil() as usize;
-    let mut best = (base, f64::INFINITY);
-    for k in 0..=steps {
-        let phi = base - half + k as f64 * coarse_step_rad;
-        let (_, _, err) = eval(phi);
-        if err < best.1 {
-            best = (phi, err);
-        }
-    }
-    if !best.1.is_finite() {
+    let (k, e) = scan(base - half, coarse_step_rad, steps);
+    if !e.is_finite() {
         return None;
     }
+    let coarse = base - half + k as f64 * coarse_step_rad;
     // Refine by a fine scan around the coarse winner.
     let fine = coarse_step_rad / 20.0;
-    let mut phi_best = best.0;
-    let mut err_best = best.1;
-    for k in -20..=20 {
-        let phi = best.0 + k as f64 * fine;
-        let (_, _, err) = eval(phi);
-        if err < err_best {
-            phi_best = phi;
-            err_best = err;
-        }
-    }
-    let (normal, ball_out, error_rad) = eval(phi_best);
+    let (kf, _) = scan(coarse - 20.0 * fine, fine, 40);
+    let phi_best = coarse + (kf as f64 - 20.0) * fine;
+    let normal = Vec2::from_angle(phi_best);
+    let ball_out = model(normal);
+    let error_rad = if ball_out.norm() < 1e-6 {
+        f64::INFINITY
+    } else {
+        wrap_angle(ball_out.angle() - want).abs()
+    };
     Some(PushAngle {
         normal,
         ball_out,

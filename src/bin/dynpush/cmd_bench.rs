@@ -76,23 +76,41 @@ struct RoleCost {
     us: dynpush::rt::Summary,
 }
 
+/// Runs of each kind; the last lockstep run times the brains and is not counted in the rate.
+const ROUNDS: usize = 4;
+
 /// World alone, then world + sensors + brains in lockstep, on `scn` for its duration; the
 /// brains' tick costs by role.
 fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> (f64, f64, Vec<RoleCost>) {
     let steps = (scn.duration_s * 1000.0) as u64;
-    let mut w: World = dynpush::sim::build_world(scn);
-    let t0 = Instant::now();
-    for _ in 0..steps {
-        std::hint::black_box(w.step());
+    // Each figure is the best of `ROUNDS` runs, the two kinds taken in turn: on a shared VM a
+    // single run of either may meet the neighbours' load, and the ratio of two such runs then
+    // says more about them than about us.
+    let (mut world_rate, mut lockstep_rate) = (0.0f64, 0.0f64);
+    let mut timed = None;
+    for round in 0..ROUNDS {
+        let mut w: World = dynpush::sim::build_world(scn);
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            std::hint::black_box(w.step());
+        }
+        world_rate = world_rate.max(steps as f64 / t0.elapsed().as_secs_f64());
+        let mut ls = Lockstep::new(scn);
+        // The brains' tick costs from the last round (timing them costs a little itself).
+        let last = round + 1 == ROUNDS;
+        if last {
+            ls.time_brains();
+        }
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            std::hint::black_box(ls.step());
+        }
+        if !last {
+            lockstep_rate = lockstep_rate.max(steps as f64 / t0.elapsed().as_secs_f64());
+        }
+        timed = Some(ls);
     }
-    let world_rate = steps as f64 / t0.elapsed().as_secs_f64();
-    let mut ls = Lockstep::new(scn);
-    ls.time_brains();
-    let t0 = Instant::now();
-    for _ in 0..steps {
-        std::hint::black_box(ls.step());
-    }
-    let lockstep_rate = steps as f64 / t0.elapsed().as_secs_f64();
+    let ls = timed.expect("ROUNDS > 0");
     let costs = ls
         .brain_cost_us
         .iter()
