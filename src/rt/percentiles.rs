@@ -61,20 +61,30 @@ impl Percentiles {
 
     /// Nearest-rank percentile, `q` in 0..=1; 0 for no samples.
     pub fn quantile(&self, q: f64) -> f64 {
+        self.quantiles([q])[0]
+    }
+
+    /// Several nearest-rank percentiles from one copy, each by selection (linear time, not a
+    /// sort): the motion loop asks for its figures inside a tick, where sorting 8 192 samples
+    /// four times cost about a millisecond.
+    fn quantiles<const N: usize>(&self, qs: [f64; N]) -> [f64; N] {
         if self.samples.is_empty() {
-            return 0.0;
+            return [0.0; N];
         }
         let mut s = self.samples.clone();
-        s.sort_by(f64::total_cmp);
-        let rank = ((q.clamp(0.0, 1.0) * s.len() as f64).ceil() as usize).clamp(1, s.len());
-        s[rank - 1]
+        let n = s.len();
+        qs.map(|q| {
+            let rank = ((q.clamp(0.0, 1.0) * n as f64).ceil() as usize).clamp(1, n);
+            *s.select_nth_unstable_by(rank - 1, f64::total_cmp).1
+        })
     }
 
     pub fn summary(&self) -> Summary {
+        let [p50, p99] = self.quantiles([0.5, 0.99]);
         Summary {
             count: self.seen,
-            p50: self.quantile(0.5),
-            p99: self.quantile(0.99),
+            p50,
+            p99,
             max: if self.seen == 0 { 0.0 } else { self.max },
         }
     }
