@@ -116,7 +116,9 @@ pub fn run_motion_loop<P: PaceClock>(
     pacer.stats()
 }
 
-fn snapshot(
+/// What `status` and the view read of a brain (built on the motion thread every
+/// `SNAPSHOT_EVERY` ticks; `dynpush bench` times it).
+pub fn snapshot(
     brain: &Brain,
     now: Micros,
     cmd: RobotCommand,

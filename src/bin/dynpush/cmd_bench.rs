@@ -58,6 +58,9 @@ struct BenchReport {
     push_play: Lockstep2,
     /// Each brain's tick, wall-clock µs (p50, p99, max), by role, over both runs.
     brain_tick_us: Vec<RoleCost>,
+    /// The motion loop's snapshot of each brain (status, team view, plan view), built every
+    /// `SNAPSHOT_EVERY` ticks inside a tick in the daemon: wall-clock µs by role.
+    snapshot_us: Vec<RoleCost>,
 }
 
 #[derive(Serialize)]
@@ -81,13 +84,16 @@ const ROUNDS: usize = 4;
 
 /// World alone, then world + sensors + brains in lockstep, on `scn` for its duration; the
 /// brains' tick costs by role.
-fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> (f64, f64, Vec<RoleCost>) {
+type Measured = (f64, f64, Vec<RoleCost>, Vec<RoleCost>);
+
+fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> Measured {
     let steps = (scn.duration_s * 1000.0) as u64;
     // Each figure is the best of `ROUNDS` runs, the two kinds taken in turn: on a shared VM a
     // single run of either may meet the neighbours' load, and the ratio of two such runs then
     // says more about them than about us.
     let (mut world_rate, mut lockstep_rate) = (0.0f64, 0.0f64);
     let mut timed = None;
+    let mut snap_costs = Vec::new();
     for round in 0..ROUNDS {
         let mut w: World = dynpush::sim::build_world(scn);
         let t0 = Instant::now();
@@ -101,9 +107,34 @@ fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> (f64, f64, 
         if last {
             ls.time_brains();
         }
+        let mut snaps = vec![dynpush::rt::Percentiles::new(1 << 12); ls.brains.len()];
         let t0 = Instant::now();
-        for _ in 0..steps {
+        for k in 0..steps {
             std::hint::black_box(ls.step());
+            if last && k % dynpush::motion_loop::SNAPSHOT_EVERY == 0 {
+                let now = ls.now_us();
+                for (b, p) in ls.brains.iter().zip(&mut snaps) {
+                    let t = Instant::now();
+                    std::hint::black_box(dynpush::motion_loop::snapshot(
+                        b,
+                        now,
+                        Default::default(),
+                        Default::default(),
+                    ));
+                    p.add(t.elapsed().as_secs_f64() * 1e6);
+                }
+            }
+        }
+        if last {
+            snap_costs = snaps
+                .iter()
+                .zip(&ls.brains)
+                .map(|(c, b)| RoleCost {
+                    scenario: name,
+                    role: b.role().name().to_string(),
+                    us: c.summary(),
+                })
+                .collect();
         }
         if !last {
             lockstep_rate = lockstep_rate.max(steps as f64 / t0.elapsed().as_secs_f64());
@@ -122,7 +153,7 @@ fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> (f64, f64, 
             us: c.summary(),
         })
         .collect();
-    (world_rate, lockstep_rate, costs)
+    (world_rate, lockstep_rate, costs, snap_costs)
 }
 
 #[derive(Serialize)]
@@ -149,12 +180,13 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
     let file = ScenarioFile::parse("<bench>", BENCH_SCENARIO)?;
     let mut scn = file.resolve(file.seed);
     scn.duration_s = a.seconds.max(1.0);
-    let (world_rate, lockstep_rate, mut costs) = measure(&scn, "kick + goto");
+    let (world_rate, lockstep_rate, mut costs, mut snapshot_us) = measure(&scn, "kick + goto");
     let push_file = ScenarioFile::parse("push-no-obstacles", PUSH_SCENARIO)?;
     let mut push = push_file.resolve(push_file.seed);
     push.duration_s = a.seconds.max(1.0);
-    let (push_world, push_lockstep, push_costs) = measure(&push, "push play");
+    let (push_world, push_lockstep, push_costs, push_snaps) = measure(&push, "push play");
     costs.extend(push_costs);
+    snapshot_us.extend(push_snaps);
     let (cpu, cores, os) = machine();
     let r = BenchReport {
         machine: Machine { cpu, cores, os },
@@ -168,6 +200,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             ratio: push_lockstep / push_world,
         },
         brain_tick_us: costs,
+        snapshot_us,
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
@@ -194,6 +227,12 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
         for c in &r.brain_tick_us {
             println!(
                 "  brain tick, {} / {}: p50 {:.1} µs, p99 {:.1} µs, max {:.0} µs",
+                c.scenario, c.role, c.us.p50, c.us.p99, c.us.max
+            );
+        }
+        for c in &r.snapshot_us {
+            println!(
+                "  motion-loop snapshot, {} / {}: p50 {:.1} µs, p99 {:.1} µs, max {:.0} µs",
                 c.scenario, c.role, c.us.p50, c.us.p99, c.us.max
             );
         }
