@@ -3,23 +3,12 @@
 
 mod common;
 
-use common::{bin, scenario};
+use common::{bin, eval_json, failures_of, scenario};
 
 use serde_json::Value;
 
 fn eval(file: &str, extra: &[&str]) -> Value {
-    let out = bin()
-        .args(["eval", "--json", "--scenario"])
-        .arg(scenario(file))
-        .args(extra)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    eval_json(&scenario(file), extra)
 }
 
 /// Everything but the timing, which is the machine's, not the run's.
@@ -66,7 +55,7 @@ fn eval_report_has_the_contract_fields() {
     ] {
         assert!(f.contains_key(class), "failure class {class}");
     }
-    let failed: u64 = f.values().map(|v| v.as_u64().unwrap()).sum();
+    let failed = failures_of(&r);
     let declined = r["declined"].as_u64().unwrap();
     assert_eq!(failed + r["successes"].as_u64().unwrap() + declined, 4);
     assert_eq!(r["attempted"].as_u64().unwrap(), 4 - declined);
@@ -191,28 +180,17 @@ fn a_push_that_cannot_be_made_is_declined_not_failed() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("walled.toml");
     std::fs::write(&path, text).unwrap();
-    let out = bin()
-        .args(["eval", "--json", "--trials", "6", "--scenario"])
-        .arg(&path)
-        .output()
-        .unwrap();
+    let r = eval_json(&path, &["--trials", "6"]);
     std::fs::remove_dir_all(&dir).unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let r: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(r["declined"], 6, "{r}");
     assert_eq!(r["attempted"], 0);
     assert_eq!(r["successes"], 0);
-    let failed: u64 = r["failures"]
-        .as_object()
-        .unwrap()
-        .values()
-        .map(|v| v.as_u64().unwrap())
-        .sum();
-    assert_eq!(failed, 0, "declines are not failures: {}", r["failures"]);
+    assert_eq!(
+        failures_of(&r),
+        0,
+        "declines are not failures: {}",
+        r["failures"]
+    );
 }
 
 /// One report experiment as a scenario test at 50 trials. Where `dynpush` meets the issue's

@@ -7,7 +7,7 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use common::{bin, in_private_netns, python_with, scenario};
+use common::{bin, eval_json, failures_of, in_private_netns, python_with, scenario};
 use serde_json::Value;
 
 #[test]
@@ -275,28 +275,19 @@ fn a_lab_trial_recorded_from_its_seed_is_the_same_trial() {
 fn eval_writes_each_failed_trial_as_a_recording_that_replays() {
     let dir = std::env::temp_dir().join(format!("dynpush-failures-{}", std::process::id()));
     // The report's first pusher speed law fails often: failures to write.
-    let out = bin()
-        .args([
-            "eval",
+    let v = eval_json(
+        &scenario("push-no-obstacles.toml"),
+        &[
             "--trials",
             "12",
             "--planner",
             "report2013",
-            "--json",
-            "--scenario",
-        ])
-        .arg(scenario("push-no-obstacles.toml"))
-        .arg("--record-failures")
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+            "--record-failures",
+            dir.to_str().unwrap(),
+        ],
     );
-    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    let failed = v["trials"].as_u64().unwrap() - v["successes"].as_u64().unwrap();
+    // Failures only: a declined trial is not recorded.
+    let failed = failures_of(&v);
     assert!(failed > 0, "no failure to record: {v}");
     let written = v["recorded_failures"].as_array().unwrap();
     assert_eq!(written.len() as u64, failed);

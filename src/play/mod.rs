@@ -23,6 +23,7 @@ pub use skill_selector::{Skill, SkillSelector};
 use dynpush_proto::team::TeamShare;
 
 use crate::clock::Micros;
+use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 
@@ -86,4 +87,15 @@ pub struct PlayContext<'a> {
     /// from its intercept (a keeper and defenders stand in the goal's middle), not
     /// `push_target`; the pusher follows the passer's shared choice.
     pub aim_open_goal: bool,
+}
+
+impl PlayContext<'_> {
+    /// The goal the pushes go to: the one on `push_target`'s side of the middle line.
+    pub fn attacked_side(&self) -> GoalSide {
+        if self.push_target.y > 0.0 {
+            GoalSide::PlusY
+        } else {
+            GoalSide::MinusY
+        }
+    }
 }

@@ -19,14 +19,17 @@ const MIN_BASELINE_US: Micros = 500_000;
 const SAME_M: f64 = 0.3;
 const TOP_SPEED_MPS: f64 = 2.5;
 
-/// Snapshots of where the obstacles were, newest last.
+/// Snapshots of where the obstacles were, newest last, and the drift of those last seen.
 #[derive(Debug, Clone, Default)]
 pub struct ObstacleDrift {
     seen: VecDeque<(Micros, Vec<Vec2>)>,
+    /// The velocities of the obstacles of the last `observe`, same order.
+    latest: Vec<Vec2>,
 }
 
 impl ObstacleDrift {
-    /// Where the obstacles are now (call a few times a second).
+    /// Where the obstacles are now (call a few times a second); their drift is then
+    /// `velocities()`, worked out once for every lane checked until the next call.
     pub fn observe(&mut self, now: Micros, obstacles: &[Circle]) {
         self.seen
             .push_back((now, obstacles.iter().map(|o| o.centre).collect()));
@@ -39,13 +42,19 @@ impl ObstacleDrift {
         {
             self.seen.pop_front();
         }
+        self.latest = self.fit(now, obstacles);
+    }
+
+    /// The obstacles of the last `observe`: each one's velocity.
+    pub fn velocities(&self) -> &[Vec2] {
+        &self.latest
     }
 
     /// Each obstacle's velocity over the baseline (same order as `obstacles`): the least-squares
     /// slope through where it was in every snapshot (nearest neighbour, within what it can
     /// drive), a third of the two-point difference's noise over a second and a half of
     /// snapshots; zero where it is new or nothing is old enough.
-    pub fn velocities(&self, now: Micros, obstacles: &[Circle]) -> Vec<Vec2> {
+    fn fit(&self, now: Micros, obstacles: &[Circle]) -> Vec<Vec2> {
         obstacles
             .iter()
             .map(|o| {
@@ -101,13 +110,14 @@ mod tests {
             let noise = if k % 2 == 0 { 0.02 } else { -0.02 };
             d.observe(t, &[at(1.0 + 0.4 * s, 2.0), at(-2.0 + noise, 3.0)]);
         }
-        let now = [at(1.8, 2.0), at(-1.98, 3.0)];
-        let v = d.velocities(2_000_000, &now);
+        // The last of those was at 2 s: the walker at (1.8, 2.0), the stander at (-1.98, 3.0).
+        let v = d.velocities();
         assert!((v[0].x - 0.4).abs() < 0.03 && v[0].y.abs() < 1e-9, "{v:?}");
         assert!(v[1].norm() < 0.05, "{v:?}");
         // Too early to say: standing.
         let mut fresh = ObstacleDrift::default();
         fresh.observe(0, &[at(1.0, 2.0)]);
-        assert_eq!(fresh.velocities(300_000, &[at(1.1, 2.0)]), vec![Vec2::ZERO]);
+        fresh.observe(300_000, &[at(1.1, 2.0)]);
+        assert_eq!(fresh.velocities(), &[Vec2::ZERO]);
     }
 }

@@ -12,7 +12,6 @@ use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
-use crate::field::GoalSide;
 use crate::geom::{segment_distance, wrap_angle, Circle, Pose2, Vec2};
 use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
@@ -299,11 +298,7 @@ impl Passer {
     /// What the passer does once it declined the push: shoot at the widest open part of the
     /// attacked goal when one is open from the ball, else keep the ball.
     fn other_skill(&mut self, ctx: &PlayContext) -> PlayOutput {
-        let side = if ctx.push_target.y > 0.0 {
-            GoalSide::PlusY
-        } else {
-            GoalSide::MinusY
-        };
+        let side = ctx.attacked_side();
         let from = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
         let aim = shot_aim(
             &ctx.brain.field,
@@ -405,7 +400,8 @@ impl Passer {
     /// static check has it). The pass leaves now; the pushed ball leaves when the pass arrives,
     /// at the slowest speed the plan allows (1 m/s left at the goal line), the latest it passes.
     fn moving_lanes_clear(&self, ctx: &PlayContext, plan: &PassPlan, ball: Vec2) -> bool {
-        let all = self.drift.velocities(ctx.now, ctx.obstacles);
+        // Observed this check, before any lane of it is looked at: the same obstacles.
+        let all = self.drift.velocities();
         let walking: Vec<usize> = (0..ctx.obstacles.len())
             .filter(|&i| all[i].norm() > WALKING_MPS)
             .collect();
@@ -463,11 +459,7 @@ impl Passer {
             // spots are left out before the k best are taken, or on a long pass along the
             // field they fill the whole list. With an open-goal aim, the most favourable post
             // counts.
-            let side = if ctx.push_target.y > 0.0 {
-                GoalSide::PlusY
-            } else {
-                GoalSide::MinusY
-            };
+            let side = ctx.attacked_side();
             let posts = ctx.brain.field.posts(side);
             let aims: &[Vec2] = if ctx.aim_open_goal {
                 &posts
@@ -486,14 +478,9 @@ impl Passer {
         let mut found = None;
         for peak in &top {
             let target = if ctx.aim_open_goal {
-                let side = if ctx.push_target.y > 0.0 {
-                    GoalSide::PlusY
-                } else {
-                    GoalSide::MinusY
-                };
                 match shot_aim(
                     &ctx.brain.field,
-                    side,
+                    ctx.attacked_side(),
                     peak.pos,
                     ctx.obstacles,
                     ctx.brain.ball_radius_m,

@@ -108,48 +108,54 @@ impl Ctx<'_> {
         Ok(out)
     }
 
+    /// `{ min = …, max = … }` with each side read by `one` and `ordered(min, max)` checked;
+    /// `None` when `v` is not a table (a single value, for the caller to read).
+    fn min_max<T>(
+        &self,
+        v: &Value,
+        key: &str,
+        one: impl Fn(&Value, &str) -> Result<T, ScenarioError>,
+        ordered: impl Fn(&T, &T) -> bool,
+    ) -> Result<Option<(T, T)>, ScenarioError> {
+        let Value::Table(t) = v else {
+            return Ok(None);
+        };
+        self.only_keys(t, &["min", "max"], key)?;
+        let get = |k: &str| {
+            t.get(k).ok_or_else(|| {
+                self.err(format!("{key}.{k}"), "missing (a range needs min and max)")
+            })
+        };
+        let min = one(get("min")?, &format!("{key}.min"))?;
+        let max = one(get("max")?, &format!("{key}.max"))?;
+        if !ordered(&min, &max) {
+            return Err(self.err(key, "min must not exceed max"));
+        }
+        Ok(Some((min, max)))
+    }
+
     /// `[a, b, …]` or `{ min = [...], max = [...] }`.
     fn spec<const N: usize>(&self, v: &Value, key: &str) -> Result<Spec<N>, ScenarioError> {
-        match v {
-            Value::Table(t) => {
-                self.only_keys(t, &["min", "max"], key)?;
-                let get = |k: &str| {
-                    t.get(k).ok_or_else(|| {
-                        self.err(format!("{key}.{k}"), "missing (a range needs min and max)")
-                    })
-                };
-                let min = self.array::<N>(get("min")?, &format!("{key}.min"))?;
-                let max = self.array::<N>(get("max")?, &format!("{key}.max"))?;
-                if min.iter().zip(&max).any(|(a, b)| a > b) {
-                    return Err(self.err(key, "min must not exceed max"));
-                }
-                Ok(Spec::Range { min, max })
-            }
-            _ => Ok(Spec::Fixed(self.array::<N>(v, key)?)),
+        let range = self.min_max(
+            v,
+            key,
+            |x, k| self.array::<N>(x, k),
+            |min, max| min.iter().zip(max).all(|(a, b)| a <= b),
+        )?;
+        match range {
+            Some((min, max)) => Ok(Spec::Range { min, max }),
+            None => Ok(Spec::Fixed(self.array::<N>(v, key)?)),
         }
     }
 
     /// A single number, or a `{ min, max }` range of one.
     fn scalar_spec(&self, v: &Value, key: &str) -> Result<Spec<1>, ScenarioError> {
-        match v {
-            Value::Table(t) => {
-                self.only_keys(t, &["min", "max"], key)?;
-                let get = |k: &str| {
-                    t.get(k).ok_or_else(|| {
-                        self.err(format!("{key}.{k}"), "missing (a range needs min and max)")
-                    })
-                };
-                let min = self.number(get("min")?, &format!("{key}.min"))?;
-                let max = self.number(get("max")?, &format!("{key}.max"))?;
-                if min > max {
-                    return Err(self.err(key, "min must not exceed max"));
-                }
-                Ok(Spec::Range {
-                    min: [min],
-                    max: [max],
-                })
-            }
-            _ => Ok(Spec::Fixed([self.number(v, key)?])),
+        match self.min_max(v, key, |x, k| self.number(x, k), |a, b| a <= b)? {
+            Some((min, max)) => Ok(Spec::Range {
+                min: [min],
+                max: [max],
+            }),
+            None => Ok(Spec::Fixed([self.number(v, key)?])),
         }
     }
 
@@ -162,22 +168,9 @@ impl Ctx<'_> {
                 format!("expected an integer 0..={MAX_OBSTACLES}, found {other}"),
             )),
         };
-        match v {
-            Value::Table(t) => {
-                self.only_keys(t, &["min", "max"], key)?;
-                let get = |k: &str| {
-                    t.get(k).ok_or_else(|| {
-                        self.err(format!("{key}.{k}"), "missing (a range needs min and max)")
-                    })
-                };
-                let min = int(get("min")?, &format!("{key}.min"))?;
-                let max = int(get("max")?, &format!("{key}.max"))?;
-                if min > max {
-                    return Err(self.err(key, "min must not exceed max"));
-                }
-                Ok((min, max))
-            }
-            _ => {
+        match self.min_max(v, key, int, |a, b| a <= b)? {
+            Some(range) => Ok(range),
+            None => {
                 let n = int(v, key)?;
                 Ok((n, n))
             }

@@ -15,6 +15,32 @@ pub fn scenario(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// `dynpush eval --json --scenario FILE ARGS…`: it must succeed; its report.
+pub fn eval_json(file: &std::path::Path, args: &[&str]) -> serde_json::Value {
+    let out = bin()
+        .args(["eval", "--json", "--scenario"])
+        .arg(file)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The trials a lab report counts as failed, over all classes.
+pub fn failures_of(report: &serde_json::Value) -> u64 {
+    report["failures"]
+        .as_object()
+        .unwrap()
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum()
+}
+
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 const NETNS_ENV: &str = "DYNPUSH_TEST_IN_NETNS";

@@ -82,18 +82,29 @@ struct RoleCost {
 /// Runs of each kind; the last lockstep run times the brains and is not counted in the rate.
 const ROUNDS: usize = 4;
 
-/// World alone, then world + sensors + brains in lockstep, on `scn` for its duration; the
-/// brains' tick costs by role.
+/// World-only and lockstep steps/s, each brain's tick cost and its snapshot's, by role.
 type Measured = (f64, f64, Vec<RoleCost>, Vec<RoleCost>);
 
+/// One figure per brain, named by its role.
+fn by_role(name: &'static str, us: &[dynpush::rt::Percentiles], ls: &Lockstep) -> Vec<RoleCost> {
+    us.iter()
+        .zip(&ls.brains)
+        .map(|(c, b)| RoleCost {
+            scenario: name,
+            role: b.role().name().to_string(),
+            us: c.summary(),
+        })
+        .collect()
+}
+
+/// World alone, then world + sensors + brains in lockstep, on `scn` for its duration; then a
+/// last lockstep run timing the brains' ticks and the motion loop's snapshots of them.
 fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> Measured {
     let steps = (scn.duration_s * 1000.0) as u64;
-    // Each figure is the best of `ROUNDS` runs, the two kinds taken in turn: on a shared VM a
+    // Each rate is the best of `ROUNDS` runs, the two kinds taken in turn: on a shared VM a
     // single run of either may meet the neighbours' load, and the ratio of two such runs then
     // says more about them than about us.
     let (mut world_rate, mut lockstep_rate) = (0.0f64, 0.0f64);
-    let mut timed = None;
-    let mut snap_costs = Vec::new();
     for round in 0..ROUNDS {
         let mut w: World = dynpush::sim::build_world(scn);
         let t0 = Instant::now();
@@ -101,59 +112,37 @@ fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> Measured {
             std::hint::black_box(w.step());
         }
         world_rate = world_rate.max(steps as f64 / t0.elapsed().as_secs_f64());
-        let mut ls = Lockstep::new(scn);
-        // The brains' tick costs from the last round (timing them costs a little itself).
-        let last = round + 1 == ROUNDS;
-        if last {
-            ls.time_brains();
-        }
-        let mut snaps = vec![dynpush::rt::Percentiles::new(1 << 12); ls.brains.len()];
-        let t0 = Instant::now();
-        for k in 0..steps {
-            std::hint::black_box(ls.step());
-            if last && k % dynpush::motion_loop::SNAPSHOT_EVERY == 0 {
-                let now = ls.now_us();
-                for (b, p) in ls.brains.iter().zip(&mut snaps) {
-                    let t = Instant::now();
-                    std::hint::black_box(dynpush::motion_loop::snapshot(
-                        b,
-                        now,
-                        Default::default(),
-                        Default::default(),
-                    ));
-                    p.add(t.elapsed().as_secs_f64() * 1e6);
-                }
+        if round + 1 < ROUNDS {
+            let mut ls = Lockstep::new(scn);
+            let t0 = Instant::now();
+            for _ in 0..steps {
+                std::hint::black_box(ls.step());
             }
-        }
-        if last {
-            snap_costs = snaps
-                .iter()
-                .zip(&ls.brains)
-                .map(|(c, b)| RoleCost {
-                    scenario: name,
-                    role: b.role().name().to_string(),
-                    us: c.summary(),
-                })
-                .collect();
-        }
-        if !last {
             lockstep_rate = lockstep_rate.max(steps as f64 / t0.elapsed().as_secs_f64());
         }
-        timed = Some(ls);
     }
-    let ls = timed.expect("ROUNDS > 0");
-    let costs = ls
-        .brain_cost_us
-        .iter()
-        .flatten()
-        .zip(&ls.brains)
-        .map(|(c, b)| RoleCost {
-            scenario: name,
-            role: b.role().name().to_string(),
-            us: c.summary(),
-        })
-        .collect();
-    (world_rate, lockstep_rate, costs, snap_costs)
+    // Timing costs a little itself: this run is not in the rate.
+    let mut ls = Lockstep::new(scn);
+    ls.time_brains();
+    let mut snaps = vec![dynpush::rt::Percentiles::new(1 << 12); ls.brains.len()];
+    for k in 0..steps {
+        std::hint::black_box(ls.step());
+        if k % dynpush::motion_loop::SNAPSHOT_EVERY == 0 {
+            let now = ls.now_us();
+            for (b, p) in ls.brains.iter().zip(&mut snaps) {
+                let t = Instant::now();
+                std::hint::black_box(dynpush::motion_loop::snapshot(
+                    b,
+                    now,
+                    Default::default(),
+                    Default::default(),
+                ));
+                p.add(t.elapsed().as_secs_f64() * 1e6);
+            }
+        }
+    }
+    let ticks = by_role(name, ls.brain_cost_us.as_deref().unwrap_or_default(), &ls);
+    (world_rate, lockstep_rate, ticks, by_role(name, &snaps, &ls))
 }
 
 #[derive(Serialize)]
