@@ -7,6 +7,7 @@ mod kick_skill;
 mod obstacle_drift;
 mod passer;
 mod push_plan;
+mod push_spots;
 mod pusher;
 mod skill_selector;
 
@@ -17,6 +18,7 @@ pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
 pub use obstacle_drift::ObstacleDrift;
 pub use passer::{PassPlan, Passer};
 pub use push_plan::{dynpush_plan, report_plan, PushPlan};
+pub use push_spots::{push_spots, SpotQuery, MAX_PUSH_M, MIN_DEFLECTION_RAD};
 pub use pusher::Pusher;
 pub use skill_selector::{Skill, SkillSelector};
 

@@ -9,6 +9,7 @@ use super::handshake::{Handshake, PushState};
 use super::kick_skill::KickSkill;
 use super::obstacle_drift::ObstacleDrift;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
+use super::push_spots::{push_spots, SpotQuery, LANE_MARGIN_M};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
@@ -17,8 +18,7 @@ use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
 use crate::push::arrival::{arrival_time, speed_after, start_speed_for};
 use crate::push::depth_pass::{
-    best_spots, best_spots_where, deflection_rad, lane_clear, moving_lane_clear, DepthPassInput,
-    RollingLane,
+    best_spots, lane_clear, moving_lane_clear, DepthPassInput, RollingLane,
 };
 use crate::push::kick_effort::kick_effort;
 
@@ -40,22 +40,14 @@ const AIM_RAD: f64 = 0.01;
 const AIM_TICKS: u32 = 20;
 const CHECK_PERIOD_US: Micros = 100_000;
 const MAX_REPOSITIONS: u32 = 3;
-/// The least turn a `dynpush` push is planned for. Below 40° no plan exists at all (the planned
-/// 2.5 m/s arrival and the slowest push speed; `push_plan`'s test scans it); between 40° and 50°
-/// plans exist but go wide: measured on the drill family's tuning set (1 600 trials), pushes
-/// turning the ball 40–50° went wide in 41 of 599, 50–60° in 6 of 743.
-const MIN_DEFLECTION_RAD: f64 = 50.0 * std::f64::consts::PI / 180.0;
-/// The longest push planned: pushed from further than this the ball went wide in 23 of 88
-/// (same runs; 1–2 % up to 6 m): a degree of face angle is 12 cm at the goal from 7 m.
-const MAX_PUSH_M: f64 = 7.0;
 /// Opponents drifting slower than this stand, for the lane checks (the static check has them).
 /// 0.1 m/s read standing opponents as walking often enough to cost the five-opponent drill
 /// (86.3 % against 87.0 % over 300 trials; 0.3 m/s let walkers through on the family).
 const WALKING_MPS: f64 = 0.2;
 /// How many of the mu-field's best spots `dynpush` tries.
 const DYNPUSH_CANDIDATES: usize = 12;
-/// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
-const LANE_MARGIN_M: f64 = 0.15;
+/// A pushed ball in a game should reach the goal line at least this fast.
+const GAME_GOAL_ARRIVAL_MPS: f64 = 5.0;
 /// A passer holding the ball that has looked this long (its repositions included) without a
 /// depth pass whose lanes are clear declines the push rather than wait on and fail: the push is
 /// not feasible from here (issue 14). Drills give the lanes time to open (opponents drift):
@@ -370,6 +362,13 @@ impl Passer {
             decel_mps2: ctx
                 .ball
                 .map_or(b.ball_filter.a_prior_mps2, |e| e.decel_mps2),
+            // A drill's goal is empty: 1 m/s at the line scores. In a game a keeper stands on
+            // its line and meets a ball that slow (8 pushes of 8 saved or cleared).
+            goal_arrival_mps: if ctx.aim_open_goal {
+                GAME_GOAL_ARRIVAL_MPS
+            } else {
+                1.0
+            },
         }
     }
 
@@ -405,7 +404,7 @@ impl Passer {
         let walking: Vec<usize> = (0..ctx.obstacles.len())
             .filter(|&i| all[i].norm() > WALKING_MPS)
             .collect();
-        if walking.is_empty() {
+        if walking.is_empty() || ctx.aim_open_goal {
             return true;
         }
         let obstacles: Vec<Circle> = walking.iter().map(|&i| ctx.obstacles[i]).collect();
@@ -436,60 +435,38 @@ impl Passer {
 
     fn search(&mut self, ctx: &PlayContext, pusher: Vec2) -> Option<PassPlan> {
         let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
-        let opponents: Vec<Vec2> = ctx.obstacles.iter().map(|o| o.centre).collect();
-        let mates = [pusher];
-        let inp = DepthPassInput {
+        let q = SpotQuery {
             field: &ctx.brain.field,
+            params: &ctx.brain.play.depth_pass,
             ball,
             pusher,
-            target: ctx.push_target,
-            teammates: &mates,
-            opponents: &opponents,
+            push_target: ctx.push_target,
+            aim_open_goal: ctx.aim_open_goal,
+            obstacles: ctx.obstacles,
+            ball_radius_m: ctx.brain.ball_radius_m,
         };
         // The report keeps the top five; `dynpush` also checks the run-up and the pushed lane,
         // which rules more spots out, so it looks further down the list.
-        let k = if ctx.brain.play.planner == Planner::Dynpush {
-            DYNPUSH_CANDIDATES
-        } else {
-            5
-        };
         let (top, grid) = if ctx.brain.play.planner == Planner::Dynpush {
-            // A face meeting the ball cannot turn it through less than about 45° (the push
-            // speed is at least `MIN_PUSH_MPS`; eq. 3.2–3.4), and a long push goes wide: such
-            // spots are left out before the k best are taken, or on a long pass along the
-            // field they fill the whole list. With an open-goal aim, the most favourable post
-            // counts.
-            let side = ctx.attacked_side();
-            let posts = ctx.brain.field.posts(side);
-            let aims: &[Vec2] = if ctx.aim_open_goal {
-                &posts
-            } else {
-                std::slice::from_ref(&ctx.push_target)
-            };
-            best_spots_where(&inp, &ctx.brain.play.depth_pass, k, |p| {
-                aims.iter().any(|&t| {
-                    deflection_rad(ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= MAX_PUSH_M
-                })
-            })
+            push_spots(&q, DYNPUSH_CANDIDATES)
         } else {
-            best_spots(&inp, &ctx.brain.play.depth_pass, k)
+            let opponents: Vec<Vec2> = ctx.obstacles.iter().map(|o| o.centre).collect();
+            let mates = [pusher];
+            let inp = DepthPassInput {
+                field: &ctx.brain.field,
+                ball,
+                pusher,
+                target: ctx.push_target,
+                teammates: &mates,
+                opponents: &opponents,
+            };
+            best_spots(&inp, &ctx.brain.play.depth_pass, 5)
         };
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;
         for peak in &top {
-            let target = if ctx.aim_open_goal {
-                match shot_aim(
-                    &ctx.brain.field,
-                    ctx.attacked_side(),
-                    peak.pos,
-                    ctx.obstacles,
-                    ctx.brain.ball_radius_m,
-                ) {
-                    Some(a) => a.aim,
-                    None => continue,
-                }
-            } else {
-                ctx.push_target
+            let Some(target) = q.aim_from(peak.pos) else {
+                continue;
             };
             let arrival = match ctx.brain.play.planner {
                 Planner::Dynpush => ctx.brain.play.dynpush_arrival_mps,

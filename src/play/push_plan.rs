@@ -39,6 +39,9 @@ pub struct PlanGeometry {
     pub restitution: f64,
     pub friction_mu: f64,
     pub decel_mps2: f64,
+    /// `dynpush` plans the slowest push whose ball still crosses the goal line this fast (the
+    /// plan takes the fastest its face can give when none does).
+    pub goal_arrival_mps: f64,
 }
 
 /// `dynpush`: the ball arrives at `intercept` from `ball` at `arrival_mps`; choose the smallest
@@ -61,7 +64,7 @@ pub fn dynpush_plan(
     let d_in = (intercept - ball).normalized()?;
     let out_dir = (target - intercept).normalized()?;
     let v_in = d_in * arrival_mps;
-    let need = start_speed_for(1.0, g.decel_mps2, intercept.distance(target));
+    let need = start_speed_for(g.goal_arrival_mps, g.decel_mps2, intercept.distance(target));
     let mut best: Option<(Vec2, f64, f64)> = None;
     let mut s = MIN_PUSH_MPS;
     while s <= (g.v_max_mps - 0.3) + 1e-9 {
@@ -136,6 +139,7 @@ mod tests {
             restitution: 0.71,
             friction_mu: 0.1,
             decel_mps2: 0.6,
+            goal_arrival_mps: 1.0,
         }
     }
 

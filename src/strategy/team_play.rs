@@ -23,7 +23,7 @@ use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::MotionLimits;
-use crate::play::{PlayOutput, PushState};
+use crate::play::{push_spots, PlayOutput, PushState, SpotQuery};
 
 const ASSIGN_PERIOD_US: Micros = 20_000;
 const POSITION_PERIOD_US: Micros = 100_000;
@@ -269,7 +269,7 @@ impl TeamPlay {
                         if push_off {
                             0.0
                         } else {
-                            push_chance(c, frame, role)
+                            push_chance(c, frame)
                         }
                     };
                     let out = self.ball(
@@ -426,19 +426,22 @@ impl TeamPlay {
     }
 }
 
-/// The chance a depth pass + dynamic push works from here (the lab's drills: 89–99 % with the
-/// passer in its own half or midfield, the pusher ahead, opponents about): the ball in the
-/// passer's region, the assist ahead in the attacking half with an open lane from the ball
-/// toward it (the depth pass goes past it, toward the goal) and no opponent at its side. An
-/// opponent pressing the passer does not stop the push: the passer's own lane check (§3.5.1)
-/// finds a pass around it or declines, and the selector then picks another skill.
-fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
+/// The chance a depth pass + dynamic push works from here (the lab's drill family: 96–98 % of
+/// the pushes tried with the passer in its own half or midfield, the pusher ahead, up to three
+/// defenders about): the ball in the passer's region, the assist in or near the attacking half
+/// and not marked, and a spot the passer's own search would take now (`push_spots`: a lane past
+/// the opponents standing now, a turn the push can make, an open part of the goal from it).
+/// Without such a spot the passer declines after its budget and the ball has waited for nothing:
+/// in games the ball player is pressed, and of the pushes chosen on lanes to the assist alone 18
+/// of 19 were declined.
+fn push_chance(c: &TeamPlayInput, frame: TeamFrame) -> f64 {
     let Some(b) = c.ball else {
         return 0.0;
     };
-    let hl = c.cfg.field.half_length();
+    let field = &c.cfg.field;
+    let hl = field.half_length();
     let bt = frame.to_team(b.pos);
-    if !(-hl * 0.7..=hl * 0.25).contains(&bt.y) || bt.x.abs() > c.cfg.field.half_width() - 1.0 {
+    if !(-hl * 0.7..=hl * 0.25).contains(&bt.y) || bt.x.abs() > field.half_width() - 1.0 {
         return 0.0;
     }
     let Some(assist) = c
@@ -448,28 +451,32 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, _role: TeamRole) -> f64 {
     else {
         return 0.0;
     };
+    // The passer plans a spot the pusher reaches in time: it need not be there yet, only on its
+    // way up (the family's pushers start anywhere in the attacking half, level with the ball).
     let at = frame.to_team(assist.pos);
-    if at.y < 0.5 || at.y - bt.y < 3.0 {
+    if at.y < -1.0 || at.y - bt.y < 1.0 {
         return 0.0;
     }
-    let lane = crate::lanes::lane_clearance(b.pos, assist.pos, c.obstacles, c.cfg.ball_radius_m);
     let marked = c
         .obstacles
         .iter()
         .map(|o| o.centre.distance(assist.pos) - o.radius_m)
         .fold(f64::INFINITY, f64::min);
-    // The pushed ball needs an open part of the goal as seen from about where the push is
-    // made (the keeper stands in the middle of it).
-    let Some(aim) = crate::lanes::shot_aim(
-        &c.cfg.field,
-        frame.attacked_goal(),
-        assist.pos,
-        c.obstacles,
-        c.cfg.ball_radius_m,
-    ) else {
+    let free = ((marked - 0.4) / 1.0).clamp(0.0, 1.0);
+    if free == 0.0 {
         return 0.0;
+    }
+    let q = SpotQuery {
+        field,
+        params: &c.cfg.play.depth_pass,
+        ball: b.pos,
+        pusher: assist.pos,
+        push_target: field.goal_centre(frame.attacked_goal()),
+        aim_open_goal: true,
+        obstacles: c.obstacles,
+        ball_radius_m: c.cfg.ball_radius_m,
     };
-    0.9 * (0.5 + 0.5 * (lane / 0.4).clamp(0.0, 1.0))
-        * ((marked - 0.4) / 1.0).clamp(0.0, 1.0)
-        * (0.4 + 0.6 * aim.open_share)
+    let (top, _) = push_spots(&q, 1);
+    top.first()
+        .map_or(0.0, |s| 0.9 * free * (0.6 + 0.4 * s.value.clamp(0.0, 1.0)))
 }

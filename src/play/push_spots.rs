@@ -1,0 +1,92 @@
+//! Where a `dynpush` depth pass may go: the mu-field's best spots (report §3.5) among those a
+//! push can turn into the goal and, in a game, those the pass can reach past the opponents now.
+//! The passer searches them; the team play's skill selector asks whether there is one at all
+//! before it chooses the push (a chance of zero is a push the passer would decline).
+
+use crate::field::{Field, GoalSide};
+use crate::geom::{Circle, Vec2};
+use crate::lanes::shot_aim;
+use crate::mu::{MuGrid, Peak};
+use crate::push::depth_pass::{
+    best_spots_where, deflection_rad, lane_clear, DepthPassInput, DepthPassParams,
+};
+
+/// The least turn a `dynpush` push is planned for. Below 40° no plan exists at all (the planned
+/// 2.5 m/s arrival and the slowest push speed; `push_plan`'s test scans it); between 40° and 50°
+/// plans exist but go wide: measured on the drill family's tuning set (1 600 trials), pushes
+/// turning the ball 40–50° went wide in 41 of 599, 50–60° in 6 of 743.
+pub const MIN_DEFLECTION_RAD: f64 = 50.0 * std::f64::consts::PI / 180.0;
+/// The longest push planned: pushed from further than this the ball went wide in 23 of 88
+/// (same runs; 1–2 % up to 6 m): a degree of face angle is 12 cm at the goal from 7 m.
+pub const MAX_PUSH_M: f64 = 7.0;
+/// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
+pub const LANE_MARGIN_M: f64 = 0.15;
+
+/// What the search looks at.
+#[derive(Debug, Clone, Copy)]
+pub struct SpotQuery<'a> {
+    pub field: &'a Field,
+    pub params: &'a DepthPassParams,
+    pub ball: Vec2,
+    pub pusher: Vec2,
+    /// Where the push goes in a drill; in a game only its side of the field counts.
+    pub push_target: Vec2,
+    /// In a game each spot pushes at the open part of the goal as seen from it (see
+    /// `PlayContext::aim_open_goal`).
+    pub aim_open_goal: bool,
+    pub obstacles: &'a [Circle],
+    pub ball_radius_m: f64,
+}
+
+impl SpotQuery<'_> {
+    pub fn attacked_side(&self) -> GoalSide {
+        if self.push_target.y > 0.0 {
+            GoalSide::PlusY
+        } else {
+            GoalSide::MinusY
+        }
+    }
+
+    /// Where a push from `spot` is aimed: the open part of the goal seen from there (a game),
+    /// or the drill's target; `None` when the goal is shut from there.
+    pub fn aim_from(&self, spot: Vec2) -> Option<Vec2> {
+        if !self.aim_open_goal {
+            return Some(self.push_target);
+        }
+        shot_aim(
+            self.field,
+            self.attacked_side(),
+            spot,
+            self.obstacles,
+            self.ball_radius_m,
+        )
+        .map(|a| a.aim)
+    }
+}
+
+/// The `k` best spots (and the grid they came from). A face meeting the ball cannot turn it
+/// through less than about 45° (the push speed is at least `MIN_PUSH_MPS`; eq. 3.2–3.4), and a
+/// long push goes wide: such spots are left out before the k best are taken, or on a long pass
+/// along the field they fill the whole list. In a game the aim is the one seen from the spot,
+/// and a spot the pass cannot reach past the opponents standing now is left out too: a robot
+/// blocking the ball player stands in the straight lanes, and the best spots are behind it.
+pub fn push_spots(q: &SpotQuery, k: usize) -> (Vec<Peak>, MuGrid) {
+    let opponents: Vec<Vec2> = q.obstacles.iter().map(|o| o.centre).collect();
+    let mates = [q.pusher];
+    let inp = DepthPassInput {
+        field: q.field,
+        ball: q.ball,
+        pusher: q.pusher,
+        target: q.push_target,
+        teammates: &mates,
+        opponents: &opponents,
+    };
+    best_spots_where(&inp, q.params, k, |p| {
+        if q.aim_open_goal && !lane_clear(q.ball, p, q.obstacles, q.ball_radius_m + LANE_MARGIN_M) {
+            return false;
+        }
+        q.aim_from(p).is_some_and(|t| {
+            deflection_rad(q.ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= MAX_PUSH_M
+        })
+    })
+}
