@@ -90,3 +90,84 @@ pub fn push_spots(q: &SpotQuery, k: usize) -> (Vec<Peak>, MuGrid) {
         })
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn query<'a>(
+        field: &'a Field,
+        params: &'a DepthPassParams,
+        obstacles: &'a [Circle],
+    ) -> SpotQuery<'a> {
+        SpotQuery {
+            field,
+            params,
+            ball: Vec2::new(-2.0, -2.0),
+            pusher: Vec2::new(2.5, 3.0),
+            push_target: field.goal_centre(GoalSide::PlusY),
+            aim_open_goal: false,
+            obstacles,
+            ball_radius_m: 0.11,
+        }
+    }
+
+    #[test]
+    fn every_spot_is_one_a_push_can_turn_into_its_aim() {
+        let field = Field::MSL2014;
+        let params = DepthPassParams::default();
+        let obstacles = [Circle {
+            centre: Vec2::new(0.0, 7.8),
+            radius_m: 0.26,
+        }];
+        for open in [false, true] {
+            let q = SpotQuery {
+                aim_open_goal: open,
+                ..query(&field, &params, &obstacles)
+            };
+            let (spots, _) = push_spots(&q, 12);
+            assert!(!spots.is_empty(), "open goal {open}: no spot at all");
+            for s in &spots {
+                let aim = q.aim_from(s.pos).expect("a spot with no aim was kept");
+                assert!(deflection_rad(q.ball, s.pos, aim) >= MIN_DEFLECTION_RAD);
+                assert!(s.pos.distance(aim) <= MAX_PUSH_M);
+            }
+        }
+    }
+
+    #[test]
+    fn in_a_game_spots_behind_the_robot_blocking_the_ball_are_left_out() {
+        let field = Field::MSL2014;
+        let params = DepthPassParams::default();
+        let goal = field.goal_centre(GoalSide::PlusY);
+        let ball = Vec2::new(-2.0, -2.0);
+        // Where a team's ball player blocks: goal side of the ball, 0.8 m off it.
+        let to_goal = (goal - ball).normalized().unwrap();
+        let blocker = [Circle {
+            centre: ball + to_goal * 0.8,
+            radius_m: 0.26,
+        }];
+        let free = SpotQuery {
+            aim_open_goal: true,
+            ..query(&field, &params, &[])
+        };
+        let blocked = SpotQuery {
+            aim_open_goal: true,
+            ..query(&field, &params, &blocker)
+        };
+        let (open_spots, _) = push_spots(&free, 12);
+        let (spots, _) = push_spots(&blocked, 12);
+        let shut = |p: Vec2| !lane_clear(ball, p, &blocker, 0.11 + LANE_MARGIN_M);
+        assert!(
+            open_spots.iter().any(|s| shut(s.pos)),
+            "the blocker shuts none of the free field's best spots: the test shows nothing"
+        );
+        assert!(spots.iter().all(|s| !shut(s.pos)));
+        // A drill keeps the static check for the passer's own lane test, after the search.
+        let drill = SpotQuery {
+            aim_open_goal: false,
+            ..blocked
+        };
+        assert!(push_spots(&drill, 12).0.iter().any(|s| shut(s.pos)));
+    }
+}

@@ -480,3 +480,98 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame) -> f64 {
     top.first()
         .map_or(0.0, |s| 0.9 * free * (0.6 + 0.4 * s.value.clamp(0.0, 1.0)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fusion::BallFilterParams;
+    use crate::params::WorldParams;
+    use crate::play::PlayParams;
+    use dynpush_proto::Team;
+
+    fn cfg() -> BrainConfig {
+        let p = WorldParams::default();
+        BrainConfig {
+            team: Team::A,
+            id: 4,
+            field: crate::field::Field::MSL2014,
+            robot: p.robot.clone(),
+            kicker: p.kicker.clone(),
+            ball_radius_m: p.ball.radius_m,
+            restitution: p.contact.restitution,
+            friction_mu: p.contact.friction_mu,
+            vision_model: p.vision.clone(),
+            ball_filter: BallFilterParams::default(),
+            play: PlayParams::default(),
+        }
+    }
+
+    fn chance(obstacles: &[Circle], assist: Vec2) -> f64 {
+        let cfg = cfg();
+        let ball = Vec2::new(-2.0, -2.0);
+        let mates = [MateInfo {
+            id: 5,
+            pos: assist,
+            vel: Vec2::ZERO,
+            holds_ball: false,
+            role: Some(TeamRole::AttackerAssist),
+            push_state: None,
+            push_attempt: 0,
+        }];
+        let input = TeamPlayInput {
+            now: 0,
+            cfg: &cfg,
+            pose: Pose2 {
+                pos: ball - Vec2::new(0.0, 0.3),
+                heading_rad: std::f64::consts::FRAC_PI_2,
+            },
+            vel: FieldVel::default(),
+            ball: Some(BallEstimate {
+                pos: ball,
+                vel: Vec2::ZERO,
+                decel_mps2: 0.6,
+                pos_sigma_m: 0.02,
+                vel_sigma_mps: 0.02,
+                t_us: 0,
+            }),
+            held: true,
+            obstacles,
+            mates: &mates,
+            play_on: true,
+            restart: None,
+            pushing: None,
+        };
+        push_chance(&input, TeamFrame::of(Team::A))
+    }
+
+    fn robot(x: f64, y: f64) -> Circle {
+        Circle {
+            centre: Vec2::new(x, y),
+            radius_m: 0.26,
+        }
+    }
+
+    #[test]
+    fn the_push_is_a_chance_only_where_the_passer_would_find_a_spot() {
+        let keeper = [robot(0.0, 8.3)];
+        let open = chance(&keeper, Vec2::new(2.5, 3.0));
+        assert!(open > 0.5, "free ball player, assist ahead: {open}");
+        // The assist marked: no push.
+        assert_eq!(
+            chance(&[keeper[0], robot(2.8, 3.3)], Vec2::new(2.5, 3.0)),
+            0.0
+        );
+        // The assist behind the ball: no push.
+        assert_eq!(chance(&keeper, Vec2::new(2.5, -4.0)), 0.0);
+        // Opponents ringing the ball's front 0.8 m off: every lane into their half shut, so
+        // no spot, so no push (the passer would only decline after its budget).
+        let mut wall: Vec<Circle> = (0..=4)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::FRAC_PI_4;
+                robot(-2.0 + 0.8 * a.cos(), -2.0 + 0.8 * a.sin())
+            })
+            .collect();
+        wall.push(keeper[0]);
+        assert_eq!(chance(&wall, Vec2::new(2.5, 3.0)), 0.0);
+    }
+}
