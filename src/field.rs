@@ -36,6 +36,15 @@ impl GoalSide {
             GoalSide::MinusY => -1.0,
         }
     }
+
+    /// The goal on `p`'s side of the middle line (+y for a point on it).
+    pub fn toward(p: Vec2) -> GoalSide {
+        if p.y > 0.0 {
+            GoalSide::PlusY
+        } else {
+            GoalSide::MinusY
+        }
+    }
 }
 
 impl Field {

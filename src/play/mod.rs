@@ -94,10 +94,6 @@ pub struct PlayContext<'a> {
 impl PlayContext<'_> {
     /// The goal the pushes go to: the one on `push_target`'s side of the middle line.
     pub fn attacked_side(&self) -> GoalSide {
-        if self.push_target.y > 0.0 {
-            GoalSide::PlusY
-        } else {
-            GoalSide::MinusY
-        }
+        GoalSide::toward(self.push_target)
     }
 }

@@ -9,7 +9,7 @@ use super::handshake::{Handshake, PushState};
 use super::kick_skill::KickSkill;
 use super::obstacle_drift::ObstacleDrift;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
-use super::push_spots::{push_spots, SpotQuery, LANE_MARGIN_M};
+use super::push_spots::{push_spots, report_spots, SpotQuery, LANE_MARGIN_M};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
@@ -17,9 +17,7 @@ use crate::geom::{segment_distance, wrap_angle, Circle, Pose2, Vec2};
 use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
 use crate::push::arrival::{arrival_time, speed_after, start_speed_for};
-use crate::push::depth_pass::{
-    best_spots, lane_clear, moving_lane_clear, DepthPassInput, RollingLane,
-};
+use crate::push::depth_pass::{lane_clear, moving_lane_clear, RollingLane};
 use crate::push::kick_effort::kick_effort;
 
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -363,7 +361,8 @@ impl Passer {
                 .ball
                 .map_or(b.ball_filter.a_prior_mps2, |e| e.decel_mps2),
             // A drill's goal is empty: 1 m/s at the line scores. In a game a keeper stands on
-            // its line and meets a ball that slow (8 pushes of 8 saved or cleared).
+            // its line and meets a ball that slow (8 pushes of 8 met by the keeper or a
+            // defender; README, *Five against five*, step 5).
             goal_arrival_mps: if ctx.aim_open_goal {
                 GAME_GOAL_ARRIVAL_MPS
             } else {
@@ -404,6 +403,9 @@ impl Passer {
         let walking: Vec<usize> = (0..ctx.obstacles.len())
             .filter(|&i| all[i].norm() > WALKING_MPS)
             .collect();
+        // In a game every opponent walks (it positions all the time, and turns), so carrying
+        // its drift on for the seconds of a pass and a push shut every lane (645 candidates in
+        // 8 games): games keep the static check only.
         if walking.is_empty() || ctx.aim_open_goal {
             return true;
         }
@@ -450,17 +452,7 @@ impl Passer {
         let (top, grid) = if ctx.brain.play.planner == Planner::Dynpush {
             push_spots(&q, DYNPUSH_CANDIDATES)
         } else {
-            let opponents: Vec<Vec2> = ctx.obstacles.iter().map(|o| o.centre).collect();
-            let mates = [pusher];
-            let inp = DepthPassInput {
-                field: &ctx.brain.field,
-                ball,
-                pusher,
-                target: ctx.push_target,
-                teammates: &mates,
-                opponents: &opponents,
-            };
-            best_spots(&inp, &ctx.brain.play.depth_pass, 5)
+            report_spots(&q, 5)
         };
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;

@@ -8,7 +8,7 @@ use crate::geom::{Circle, Vec2};
 use crate::lanes::shot_aim;
 use crate::mu::{MuGrid, Peak};
 use crate::push::depth_pass::{
-    best_spots_where, deflection_rad, lane_clear, DepthPassInput, DepthPassParams,
+    best_spots, best_spots_where, deflection_rad, lane_clear, DepthPassInput, DepthPassParams,
 };
 
 /// The least turn a `dynpush` push is planned for. Below 40° no plan exists at all (the planned
@@ -40,11 +40,7 @@ pub struct SpotQuery<'a> {
 
 impl SpotQuery<'_> {
     pub fn attacked_side(&self) -> GoalSide {
-        if self.push_target.y > 0.0 {
-            GoalSide::PlusY
-        } else {
-            GoalSide::MinusY
-        }
+        GoalSide::toward(self.push_target)
     }
 
     /// Where a push from `spot` is aimed: the open part of the goal seen from there (a game),
@@ -71,23 +67,33 @@ impl SpotQuery<'_> {
 /// and a spot the pass cannot reach past the opponents standing now is left out too: a robot
 /// blocking the ball player stands in the straight lanes, and the best spots are behind it.
 pub fn push_spots(q: &SpotQuery, k: usize) -> (Vec<Peak>, MuGrid) {
+    with_input(q, |inp| best_spots_where(inp, q.params, k, |p| keep(q, p)))
+}
+
+/// The report's search (§2.2.4): the field's `k` best spots, nothing left out.
+pub fn report_spots(q: &SpotQuery, k: usize) -> (Vec<Peak>, MuGrid) {
+    with_input(q, |inp| best_spots(inp, q.params, k))
+}
+
+fn with_input<R>(q: &SpotQuery, f: impl FnOnce(&DepthPassInput) -> R) -> R {
     let opponents: Vec<Vec2> = q.obstacles.iter().map(|o| o.centre).collect();
     let mates = [q.pusher];
-    let inp = DepthPassInput {
+    f(&DepthPassInput {
         field: q.field,
         ball: q.ball,
         pusher: q.pusher,
         target: q.push_target,
         teammates: &mates,
         opponents: &opponents,
-    };
-    best_spots_where(&inp, q.params, k, |p| {
-        if q.aim_open_goal && !lane_clear(q.ball, p, q.obstacles, q.ball_radius_m + LANE_MARGIN_M) {
-            return false;
-        }
-        q.aim_from(p).is_some_and(|t| {
-            deflection_rad(q.ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= MAX_PUSH_M
-        })
+    })
+}
+
+fn keep(q: &SpotQuery, p: Vec2) -> bool {
+    if q.aim_open_goal && !lane_clear(q.ball, p, q.obstacles, q.ball_radius_m + LANE_MARGIN_M) {
+        return false;
+    }
+    q.aim_from(p).is_some_and(|t| {
+        deflection_rad(q.ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= MAX_PUSH_M
     })
 }
 
