@@ -426,7 +426,7 @@ impl TeamPlay {
     }
 }
 
-/// The chance a depth pass + dynamic push works from here (the lab's drill family: 96–98 % of
+/// The chance a depth pass + dynamic push works from here (the lab's drill family: 97–98 % of
 /// the pushes tried with the passer in its own half or midfield, the pusher ahead, up to three
 /// defenders about): the ball in the passer's region, the assist in or near the attacking half
 /// and not marked, and a spot the passer's own search would take now (`push_spots`: a lane past
