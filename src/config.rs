@@ -9,7 +9,7 @@ use crate::clock::Micros;
 use crate::field::Field;
 use crate::fusion::BallFilterParams;
 use crate::geom::Vec2;
-use crate::params::{KickerParams, RobotParams, VisionParams};
+use crate::params::{KickerParams, RobotParams, VisionParams, WorldParams};
 use crate::push::depth_pass::DepthPassParams;
 use crate::push::kick_effort::KickEffortParams;
 use serde::{Deserialize, Serialize};
@@ -29,6 +29,35 @@ pub struct BrainConfig {
     pub vision_model: VisionParams,
     pub ball_filter: BallFilterParams,
     pub play: PlayParams,
+}
+
+impl BrainConfig {
+    /// What robot `team`/`id` knows of itself on hardware described by `p` (the lab's world and
+    /// the robot agree on it), playing `play`.
+    pub fn on_hardware(
+        team: Team,
+        id: RobotId,
+        field: Field,
+        p: &WorldParams,
+        play: PlayParams,
+    ) -> Self {
+        BrainConfig {
+            team,
+            id,
+            field,
+            robot: p.robot.clone(),
+            kicker: p.kicker.clone(),
+            ball_radius_m: p.ball.radius_m,
+            restitution: p.contact.restitution,
+            friction_mu: p.contact.friction_mu,
+            vision_model: p.vision.clone(),
+            ball_filter: BallFilterParams {
+                a_prior_mps2: p.ball.a_roll_mps2,
+                ..BallFilterParams::default()
+            },
+            play,
+        }
+    }
 }
 
 /// Which push planner a robot runs (DESIGN §6).

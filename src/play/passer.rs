@@ -205,7 +205,9 @@ impl Passer {
 
         if now >= self.next_check_us {
             self.next_check_us = now + CHECK_PERIOD_US;
-            self.drift.observe(now, ctx.obstacles);
+            if !ctx.aim_open_goal {
+                self.drift.observe(now, ctx.obstacles);
+            }
             let still_clear = self.plan.as_ref().is_some_and(|p| self.lanes_clear(ctx, p));
             if !still_clear {
                 let candidate = self.search(ctx, pusher_ref);
@@ -398,15 +400,18 @@ impl Passer {
     /// static check has it). The pass leaves now; the pushed ball leaves when the pass arrives,
     /// at the slowest speed the plan allows (1 m/s left at the goal line), the latest it passes.
     fn moving_lanes_clear(&self, ctx: &PlayContext, plan: &PassPlan, ball: Vec2) -> bool {
+        // In a game every opponent walks (it positions all the time, and turns), so carrying
+        // its drift on for the seconds of a pass and a push shut every lane (645 candidates in
+        // 8 games): games keep the static check only (and fit no drift, `position_and_pass`).
+        if ctx.aim_open_goal {
+            return true;
+        }
         // Observed this check, before any lane of it is looked at: the same obstacles.
         let all = self.drift.velocities();
         let walking: Vec<usize> = (0..ctx.obstacles.len())
             .filter(|&i| all[i].norm() > WALKING_MPS)
             .collect();
-        // In a game every opponent walks (it positions all the time, and turns), so carrying
-        // its drift on for the seconds of a pass and a push shut every lane (645 candidates in
-        // 8 games): games keep the static check only.
-        if walking.is_empty() || ctx.aim_open_goal {
+        if walking.is_empty() {
             return true;
         }
         let obstacles: Vec<Circle> = walking.iter().map(|&i| ctx.obstacles[i]).collect();

@@ -12,7 +12,6 @@ use dynpush_proto::{RobotId, Team};
 use crate::brain::Role;
 use crate::config::BrainConfig;
 use crate::field::Field;
-use crate::fusion::BallFilterParams;
 use crate::geom::{FieldVel, Pose2, Vec2};
 use crate::params::WorldParams;
 use crate::play::{Planner, PlayParams};
@@ -131,27 +130,17 @@ impl Scenario {
     /// (the lab's world and the robot agree on them), the planner, and where pushes go. The
     /// lab and the daemon both build their brains from this, and nothing else.
     pub fn brain_config(&self, r: &RobotSetup, planner: Planner) -> BrainConfig {
-        let p = &self.params;
-        BrainConfig {
-            team: r.team,
-            id: r.id,
-            field: self.field,
-            robot: p.robot.clone(),
-            kicker: p.kicker.clone(),
-            ball_radius_m: p.ball.radius_m,
-            restitution: p.contact.restitution,
-            friction_mu: p.contact.friction_mu,
-            vision_model: p.vision.clone(),
-            ball_filter: BallFilterParams {
-                a_prior_mps2: p.ball.a_roll_mps2,
-                ..BallFilterParams::default()
-            },
-            play: PlayParams {
+        BrainConfig::on_hardware(
+            r.team,
+            r.id,
+            self.field,
+            &self.params,
+            PlayParams {
                 planner,
                 push_target: self.push_target,
                 ..PlayParams::default()
             },
-        }
+        )
     }
 
     /// The robot `team`/`id` and its index in the scenario.

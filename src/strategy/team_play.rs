@@ -484,26 +484,18 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::fusion::BallFilterParams;
     use crate::params::WorldParams;
     use crate::play::PlayParams;
     use dynpush_proto::Team;
 
     fn cfg() -> BrainConfig {
-        let p = WorldParams::default();
-        BrainConfig {
-            team: Team::A,
-            id: 4,
-            field: crate::field::Field::MSL2014,
-            robot: p.robot.clone(),
-            kicker: p.kicker.clone(),
-            ball_radius_m: p.ball.radius_m,
-            restitution: p.contact.restitution,
-            friction_mu: p.contact.friction_mu,
-            vision_model: p.vision.clone(),
-            ball_filter: BallFilterParams::default(),
-            play: PlayParams::default(),
-        }
+        BrainConfig::on_hardware(
+            Team::A,
+            4,
+            crate::field::Field::MSL2014,
+            &WorldParams::default(),
+            PlayParams::default(),
+        )
     }
 
     fn chance(obstacles: &[Circle], assist: Vec2) -> f64 {
