@@ -3,8 +3,11 @@
 //! sleeping threads late. No zenoh and no tokio here, and nothing of the robot: the motion loop
 //! that drives a brain with this pacer is `crate::motion_loop`.
 
+mod latest_slot;
 mod pacer;
 mod percentiles;
+
+pub use latest_slot::LatestSlot;
 
 pub use pacer::{bare_sleep_loop, LoopStats, ManualTime, PaceClock, Pacer, RealTime, MAX_CATCH_UP};
 pub use percentiles::{Percentiles, Summary};

@@ -7,6 +7,7 @@
 mod bus_state;
 mod config;
 pub mod motion_task;
+mod outbox;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -30,15 +31,15 @@ use dynpush::rt::TeamClock;
 use dynpush::scenario::ScenarioFile;
 use serde::de::DeserializeOwned;
 use serde_json::json;
-use tokio::sync::{mpsc, watch};
 use zenoh::qos::CongestionControl;
 use zenoh::sample::SampleKind;
 
 use self::bus_state::BusState;
 use self::config::RobotConfigFile;
 use self::motion_task::{MotionTask, MotionWiring};
+use self::outbox::{Commands, OutboxIn, ShareOut, Shares};
 use crate::shell::args::{self, FaultArgs};
-use crate::shell::multicast::{TeamBus, TeamGroup, TeamNetArgs};
+use crate::shell::multicast::{TeamBus, TeamNetArgs};
 use crate::shell::{age_ms, lock, until_stopped, zerr, ZenohArgs};
 use crate::UsageError;
 
@@ -348,8 +349,8 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     let bus = Arc::new(Mutex::new(BusState::new()));
     let snapshot = Arc::new(Mutex::new(MotionSnapshot::default()));
     let (in_tx, in_rx) = sync_channel::<BrainInput>(INPUT_QUEUE);
-    let (cmd_tx, cmd_rx) = watch::channel(RobotCommand::HALT);
-    let (share_tx, share_rx) = mpsc::unbounded_channel::<TeamShare>();
+    let cmd_slot = Arc::new(dynpush::rt::LatestSlot::new());
+    let (share_tx, share_rx) = std::sync::mpsc::channel::<TeamShare>();
     let role_name = d.brain.role().name();
     let w = Wires {
         team,
@@ -391,7 +392,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     drop(w);
 
     let (trace_tx, trace_task) = if d.trace {
-        let (tx, rx) = mpsc::unbounded_channel::<TickRecord>();
+        let (tx, rx) = std::sync::mpsc::channel::<TickRecord>();
         let task = start_trace(&session, &d.boot, rx).await?;
         (Some(tx), Some(task))
     } else {
@@ -401,8 +402,10 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         d.brain,
         MotionWiring {
             inputs: in_rx,
-            cmd: cmd_tx,
-            share: share_tx,
+            out: OutboxIn {
+                cmd: cmd_slot.clone(),
+                share: share_tx,
+            },
             snapshot: snapshot.clone(),
             rt_priority: d.rt_priority,
             trace: trace_tx,
@@ -427,15 +430,23 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .await
             .map_err(zerr)?,
     );
-    let cmd_task = tokio::spawn(send_commands(team, id, cmd_pub.clone(), cmd_rx));
-    let faults = FaultInjector::new(d.faults, d.seed, d.index);
-    let share_task = tokio::spawn(send_shares(
-        team,
-        id,
-        share_out,
+    let outbox_task = tokio::spawn(outbox::run(
+        cmd_slot.clone(),
+        Commands {
+            team,
+            id,
+            publisher: cmd_pub.clone(),
+            seq: 0,
+        },
         share_rx,
-        faults,
-        bus.clone(),
+        Shares {
+            team,
+            id,
+            out: share_out,
+            faults: FaultInjector::new(d.faults, d.seed, d.index),
+            bus: bus.clone(),
+            seq: 0,
+        },
     ));
     // This robot's latest share as JSON, with the team channel's counters, for a person
     // with zenoh-cli (`zenoh get -s 'dynpush/team/A/*/share'`): the wire format is bincode.
@@ -456,7 +467,13 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     let status = {
         let (bus, snapshot, name) = (bus.clone(), snapshot.clone(), name.clone());
         let rt_priority = d.rt_priority;
-        move || status_json(&name, team, id, role_name, rt_priority, &bus, &snapshot)
+        let slot = cmd_slot.clone();
+        move || {
+            let mut s = status_json(&name, team, id, role_name, rt_priority, &bus, &snapshot);
+            // Commands the motion thread dropped because the outbox held the slot that instant.
+            s["cmd_handoff_busy"] = slot.busy().into();
+            s
+        }
     };
     let status_task = answer(&session, keys::robot_status(team, id), status.clone()).await?;
 
@@ -470,7 +487,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         // The motion thread has dropped its sender: the task sends what is left and ends.
         let _ = t.await;
     }
-    cmd_task.abort();
+    outbox_task.abort();
     let halt = encode(&Envelope::new(
         team,
         id,
@@ -479,7 +496,6 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         RobotCommand::HALT,
     ));
     let _ = cmd_pub.put(halt).await;
-    share_task.abort();
     share_query_task.abort();
     status_task.abort();
     team_in.close().await;
@@ -494,11 +510,12 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
 
 /// The trace's publisher, once someone listens (≤ 5 s), the boot record, then a task that
 /// sends the motion loop's ticks in batches until the loop ends. Nothing is dropped: the bus's
-/// back-pressure blocks this task, never the motion thread (its queue is unbounded).
+/// back-pressure blocks this task, never the motion thread (its queue is unbounded, and it
+/// wakes nobody: this task polls it every `outbox::POLL`).
 async fn start_trace(
     session: &zenoh::Session,
     boot: &BootSpec,
-    mut rx: mpsc::UnboundedReceiver<TickRecord>,
+    rx: std::sync::mpsc::Receiver<TickRecord>,
 ) -> anyhow::Result<tokio::task::JoinHandle<()>> {
     let (team, id) = (boot.team, boot.id);
     let publisher = session
@@ -530,22 +547,31 @@ async fn start_trace(
         let mut seq = 0u32;
         let mut batch = TraceBatch::default();
         let mut bytes = 0usize;
+        let mut tick = tokio::time::interval(outbox::POLL);
         loop {
-            let next = rx.recv().await;
-            let end = next.is_none();
-            if let Some(t) = next {
-                bytes += t.approx_bytes();
-                batch.ticks.push(t);
-            }
-            let full = batch.ticks.len() >= BATCH_TICKS || bytes >= BATCH_BYTES;
-            if (full || end) && !batch.ticks.is_empty() {
-                let body = std::mem::take(&mut batch);
-                let env = Envelope::new(team, id, seq, TeamClock.now_us(), body);
-                seq = seq.wrapping_add(1);
-                bytes = 0;
-                let _ = publisher.put(encode(&env)).await;
-            }
+            tick.tick().await;
+            let end = loop {
+                match rx.try_recv() {
+                    Ok(t) => {
+                        bytes += t.approx_bytes();
+                        batch.ticks.push(t);
+                    }
+                    Err(std::sync::mpsc::TryRecvError::Empty) => break false,
+                    Err(std::sync::mpsc::TryRecvError::Disconnected) => break true,
+                }
+                if batch.ticks.len() >= BATCH_TICKS || bytes >= BATCH_BYTES {
+                    let body = std::mem::take(&mut batch);
+                    let env = Envelope::new(team, id, seq, TeamClock.now_us(), body);
+                    seq = seq.wrapping_add(1);
+                    bytes = 0;
+                    let _ = publisher.put(encode(&env)).await;
+                }
+            };
             if end {
+                if !batch.ticks.is_empty() {
+                    let env = Envelope::new(team, id, seq, TeamClock.now_us(), batch);
+                    let _ = publisher.put(encode(&env)).await;
+                }
                 return;
             }
         }
@@ -646,90 +672,6 @@ async fn stop_motion(motion: MotionTask) -> dynpush::rt::LoopStats {
         .ok()
         .and_then(|r| r.ok())
         .unwrap_or_default()
-}
-
-/// The motion task's latest command to the sim, each once, sequence-numbered.
-async fn send_commands(
-    team: Team,
-    id: RobotId,
-    publisher: Arc<zenoh::pubsub::Publisher<'static>>,
-    mut rx: watch::Receiver<RobotCommand>,
-) {
-    let mut seq = 0u32;
-    while rx.changed().await.is_ok() {
-        let body = *rx.borrow_and_update();
-        let bytes = encode(&Envelope::new(team, id, seq, TeamClock.now_us(), body));
-        seq = seq.wrapping_add(1);
-        let _ = publisher.put(bytes).await;
-    }
-}
-
-/// Where this robot's shares go.
-#[derive(Clone)]
-enum ShareOut {
-    Zenoh(Arc<zenoh::pubsub::Publisher<'static>>),
-    Multicast(Arc<tokio::net::UdpSocket>, TeamGroup),
-}
-
-impl ShareOut {
-    async fn send(&self, bytes: Vec<u8>, bus: &Mutex<BusState>) {
-        match self {
-            ShareOut::Zenoh(p) => {
-                let _ = p.put(bytes).await;
-            }
-            ShareOut::Multicast(sock, group) => {
-                let r = sock.send_to(&bytes, group.addr()).await;
-                let mut b = lock(bus);
-                match r {
-                    Ok(n) => {
-                        b.channel.datagrams_out += 1;
-                        b.channel.bytes_out += n as u64;
-                    }
-                    Err(e) => {
-                        b.channel.send_errors += 1;
-                        tracing::warn!("team group {}: {e}", group.addr());
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// The brain's shares to the team, through the fault injector.
-async fn send_shares(
-    team: Team,
-    id: RobotId,
-    out: ShareOut,
-    mut rx: mpsc::UnboundedReceiver<TeamShare>,
-    mut faults: FaultInjector,
-    bus: Arc<Mutex<BusState>>,
-) {
-    let mut seq = 0u32;
-    while let Some(share) = rx.recv().await {
-        let now = TeamClock.now_us();
-        lock(&bus).latest_share = Some((seq, share.clone()));
-        let e = Envelope::new(team, id, seq, now, share);
-        seq = seq.wrapping_add(1);
-        let Some(at) = faults.schedule(now) else {
-            lock(&bus).injected_drops += 1;
-            continue;
-        };
-        let bytes = encode(&e);
-        {
-            let mut b = lock(&bus);
-            b.sent += 1;
-            b.bytes_sent += bytes.len() as u64;
-        }
-        if at > now {
-            let (out, bus) = (out.clone(), bus.clone());
-            tokio::spawn(async move {
-                tokio::time::sleep(std::time::Duration::from_micros(at - now)).await;
-                out.send(bytes, &bus).await;
-            });
-        } else {
-            out.send(bytes, &bus).await;
-        }
-    }
 }
 
 /// The team's multicast group, read as fast as datagrams come: each decoded and checked

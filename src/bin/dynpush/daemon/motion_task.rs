@@ -1,10 +1,11 @@
 //! The motion thread: `dynpush::motion_loop::run_motion_loop` (the brain at 1 kHz, DESIGN §3) on its own
 //! OS thread with the wall clock. It never waits on the network: its inputs arrive on a bounded
-//! queue that it drains each tick; its command goes out through a latest-value `watch`, its share
-//! through an unbounded queue and its snapshot through `try_lock`, none of which can block it.
+//! queue that it drains each tick; its command goes out through a latest-value slot, its share
+//! and its trace through unbounded std queues and its snapshot through `try_lock`: none of which
+//! can block it, and none wakes another thread (the shell polls them, `super::outbox`).
 
 use std::sync::atomic::AtomicBool;
-use std::sync::mpsc::Receiver;
+use std::sync::mpsc::{Receiver, Sender};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Duration;
@@ -15,7 +16,8 @@ use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
 use dynpush::record::trace::TickRecord;
 use dynpush::rt::{set_realtime_priority, LoopStats, Pacer, TeamClock};
-use tokio::sync::{mpsc, watch};
+
+use super::outbox::OutboxIn;
 
 pub struct MotionTask {
     pub stop: Arc<AtomicBool>,
@@ -24,29 +26,29 @@ pub struct MotionTask {
 
 pub struct MotionWiring {
     pub inputs: Receiver<BrainInput>,
-    pub cmd: watch::Sender<RobotCommand>,
-    pub share: mpsc::UnboundedSender<TeamShare>,
+    pub out: OutboxIn,
     pub snapshot: Arc<Mutex<MotionSnapshot>>,
     /// SCHED_FIFO priority for the motion thread (`None`: the default scheduler).
     pub rt_priority: Option<i32>,
     /// Every tick's record, when the robot is traced (`--trace`).
-    pub trace: Option<mpsc::UnboundedSender<TickRecord>>,
+    pub trace: Option<Sender<TickRecord>>,
 }
 
 struct DaemonSink {
-    cmd: watch::Sender<RobotCommand>,
-    share: mpsc::UnboundedSender<TeamShare>,
+    out: OutboxIn,
     snapshot: Arc<Mutex<MotionSnapshot>>,
-    trace: Option<mpsc::UnboundedSender<TickRecord>>,
+    trace: Option<Sender<TickRecord>>,
 }
 
 impl MotionSink for DaemonSink {
     fn command(&mut self, cmd: RobotCommand) {
-        self.cmd.send_replace(cmd);
+        // Dropped only when the outbox is taking the last one this instant (counted in the
+        // slot); the next tick's command replaces it 1 ms later.
+        self.out.cmd.put(cmd);
     }
     fn share(&mut self, share: TeamShare) {
         // The receiver is gone only during shutdown.
-        let _ = self.share.send(share);
+        let _ = self.out.share.send(share);
     }
     fn snapshot(&mut self, snap: MotionSnapshot) {
         if let Ok(mut s) = self.snapshot.try_lock() {
@@ -77,8 +79,7 @@ pub fn spawn(mut brain: Brain, w: MotionWiring) -> std::io::Result<MotionTask> {
                 }
             }
             let mut sink = DaemonSink {
-                cmd: w.cmd,
-                share: w.share,
+                out: w.out,
                 snapshot: w.snapshot,
                 trace: w.trace,
             };

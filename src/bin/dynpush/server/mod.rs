@@ -19,7 +19,6 @@ use dynpush::sensors::{InFlight, SensorFrame, Sensors};
 use dynpush::sim::{build_world, Watchdog};
 use serde::Serialize;
 use serde_json::json;
-use tokio::sync::mpsc;
 use zenoh::qos::CongestionControl;
 
 use crate::shell::zerr;
@@ -159,14 +158,25 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         .congestion_control(CongestionControl::Drop)
         .await
         .map_err(zerr)?;
-    let (out_tx, mut out_rx) = mpsc::unbounded_channel::<Out>();
+    // The world thread only queues (a std channel nobody blocks on) and this task polls it every
+    // millisecond: waking a tokio task from the world thread cost the tick most of its time (see
+    // `dynpush::rt::LatestSlot`). A frame leaves ≤ 1 ms after it is due; the robots' filters
+    // predict from each frame's capture stamp, not its arrival.
+    let (out_tx, out_rx) = std::sync::mpsc::channel::<Out>();
     let publisher = tokio::spawn(async move {
-        while let Some(o) = out_rx.recv().await {
-            let _ = match o {
-                Out::Vision(i, b) => vision_pubs[i].put(b).await,
-                Out::Odometry(i, b) => odom_pubs[i].put(b).await,
-                Out::World(b) => world_pub.put(b).await,
-            };
+        let mut tick = tokio::time::interval(Duration::from_millis(1));
+        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+        loop {
+            tick.tick().await;
+            loop {
+                let _ = match out_rx.try_recv() {
+                    Ok(Out::Vision(i, b)) => vision_pubs[i].put(b).await,
+                    Ok(Out::Odometry(i, b)) => odom_pubs[i].put(b).await,
+                    Ok(Out::World(b)) => world_pub.put(b).await,
+                    Err(std::sync::mpsc::TryRecvError::Empty) => break,
+                    Err(std::sync::mpsc::TryRecvError::Disconnected) => return,
+                };
+            }
         }
     });
 
@@ -276,7 +286,7 @@ struct WorldLoop {
     members: Vec<(Team, RobotId)>,
     inbox: Arc<Mutex<Inbox>>,
     status: Arc<Mutex<SimStatus>>,
-    out: mpsc::UnboundedSender<Out>,
+    out: std::sync::mpsc::Sender<Out>,
     stop: Arc<AtomicBool>,
     duration_s: Option<f64>,
     end_when_decided_s: Option<f64>,
