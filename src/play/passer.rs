@@ -15,6 +15,7 @@ use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
 use crate::geom::{segment_distance, wrap_angle, Circle, Pose2, Vec2};
 use crate::lanes::shot_aim;
+use crate::motion::BangBang1D;
 use crate::mu::{MuGrid, Peak};
 use crate::push::arrival::{arrival_time, speed_after, start_speed_for};
 use crate::push::depth_pass::{lane_clear, moving_lane_clear, RollingLane};
@@ -46,6 +47,9 @@ const WALKING_MPS: f64 = 0.2;
 const DYNPUSH_CANDIDATES: usize = 12;
 /// A pushed ball in a game should reach the goal line at least this fast.
 const GAME_GOAL_ARRIVAL_MPS: f64 = 5.0;
+/// In a game, the time a pusher still driving to its spot must have in hand when the pass goes:
+/// it turns to the face's heading and runs up on the way.
+const PUSHER_SPARE_S: f64 = 0.5;
 /// A passer holding the ball that has looked this long (its repositions included) without a
 /// depth pass whose lanes are clear declines the push rather than wait on and fail: the push is
 /// not feasible from here (issue 14). Drills give the lanes time to open (opponents drift):
@@ -260,7 +264,20 @@ impl Passer {
                 .push
                 .intercept
                 .is_some_and(|i| Vec2::new(i[0], i[1]).distance(plan.intercept) < SAME_INTERCEPT_M);
-        if partner_ready && self.aligned_ticks >= AIM_TICKS {
+        // In a game the pass cannot wait for the pusher to stand still at its spot (opponents
+        // close the lane within a second: 157 of 164 plans lost it before then, 8 games): the
+        // pass goes once the pusher, driving to that spot for the same intercept, can be there
+        // before the ball, and it meets the rolling ball from where it is (`Pusher`).
+        let partner_on_way =
+            ctx.aim_open_goal
+                && PushState::from_u8(partner.push.state) == Some(PushState::DriveToPosition)
+                && partner.push.intercept.is_some_and(|i| {
+                    Vec2::new(i[0], i[1]).distance(plan.intercept) < SAME_INTERCEPT_M
+                })
+                && plan.pusher_plan.as_ref().is_some_and(|pp| {
+                    self.pusher_in_time(ctx, &plan, pp.wait_pose.pos, partner_pos)
+                });
+        if (partner_ready || partner_on_way) && self.aligned_ticks >= AIM_TICKS {
             let effort = self.effort(ctx, &plan, partner_pos);
             let from = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
             let speed = ctx.brain.kicker.speed_for_effort(effort);
@@ -321,6 +338,28 @@ impl Passer {
                 ..PlayOutput::stop(k.handler_on)
             },
         }
+    }
+
+    /// Whether a pusher at `pusher` reaches its waiting spot `wait` (rest to rest, the robot's
+    /// limits) with `PUSHER_SPARE_S` to spare before the pass would reach the intercept.
+    fn pusher_in_time(&self, ctx: &PlayContext, plan: &PassPlan, wait: Vec2, pusher: Vec2) -> bool {
+        let robot = &ctx.brain.robot;
+        let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
+        let decel = Self::plan_geometry(ctx).decel_mps2;
+        let d_pass = ball.distance(plan.intercept);
+        let speed = start_speed_for(plan.arrival_mps, decel, d_pass);
+        let Some(t_ball) = arrival_time(speed, decel, d_pass) else {
+            return false;
+        };
+        let t_pusher = BangBang1D::plan(
+            0.0,
+            0.0,
+            pusher.distance(wait),
+            robot.v_max_mps,
+            robot.a_max_mps2,
+        )
+        .duration_s();
+        t_pusher + PUSHER_SPARE_S < t_ball
     }
 
     fn effort(&self, ctx: &PlayContext, plan: &PassPlan, pusher: Vec2) -> f64 {

@@ -21,6 +21,11 @@ pub const MIN_DEFLECTION_RAD: f64 = 50.0 * std::f64::consts::PI / 180.0;
 pub const MAX_PUSH_M: f64 = 7.0;
 /// Extra width of the pass lane beyond ball and obstacle radii: the kick's direction noise.
 pub const LANE_MARGIN_M: f64 = 0.15;
+/// In a game, extra width a pass lane must have when a spot is chosen, beyond what keeps a
+/// chosen plan (hysteresis): opponents never stand still, and a spot whose lane was barely clear
+/// lost it within 100 ms (157 of 164 plans dropped in 8 games lost the pass lane, most of them
+/// at the next check).
+pub const GAME_LANE_SLACK_M: f64 = 0.3;
 
 /// What the search looks at.
 #[derive(Debug, Clone, Copy)]
@@ -89,7 +94,8 @@ fn with_input<R>(q: &SpotQuery, f: impl FnOnce(&DepthPassInput) -> R) -> R {
 }
 
 fn keep(q: &SpotQuery, p: Vec2) -> bool {
-    if q.aim_open_goal && !lane_clear(q.ball, p, q.obstacles, q.ball_radius_m + LANE_MARGIN_M) {
+    let lane_m = q.ball_radius_m + LANE_MARGIN_M + GAME_LANE_SLACK_M;
+    if q.aim_open_goal && !lane_clear(q.ball, p, q.obstacles, lane_m) {
         return false;
     }
     q.aim_from(p).is_some_and(|t| {

@@ -334,6 +334,16 @@ impl Pusher {
             self.hs.set(now, PushState::Push);
             return self.push(ctx);
         }
+        // In a game the passer passes while we are still on the way (`Passer`): meet the
+        // rolling ball as a solo push does, re-planned on its path from where we are.
+        if ctx.aim_open_goal && self.hs.state == PushState::DriveToPosition && passed {
+            self.solo = true;
+            self.running = false;
+            self.next_solo_plan_us = now;
+            self.push_started_us = Some(now);
+            self.hs.set(now, PushState::Push);
+            return self.push(ctx);
+        }
         let w = plan.wait_pose;
         let here = ctx.pose.pos.distance(w.pos) < IN_PLACE_M
             && wrap_angle(ctx.pose.heading_rad - w.heading_rad).abs() < IN_PLACE_RAD
