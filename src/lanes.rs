@@ -51,14 +51,8 @@ pub fn shot_aim(
     obstacles: &[Circle],
     ball_radius_m: f64,
 ) -> Option<ShotAim> {
-    let [p0, p1] = field.posts(side);
-    let inset = field.post_radius_m + ball_radius_m + 0.1;
-    let (a, b) = if p0.x < p1.x { (p0, p1) } else { (p1, p0) };
-    let a = a + Vec2::new(inset, 0.0);
-    let b = b - Vec2::new(inset, 0.0);
-    let pts: Vec<Vec2> = (0..AIM_POINTS)
-        .map(|k| a + (b - a) * (k as f64 / (AIM_POINTS - 1) as f64))
-        .collect();
+    let (a, b) = mouth(field, side, ball_radius_m);
+    let pts = aim_points(field, side, ball_radius_m);
     let open: Vec<bool> = pts
         .iter()
         .map(|p| lane_clearance(from, *p, obstacles, ball_radius_m) > 0.0)
@@ -77,14 +71,72 @@ pub fn shot_aim(
     }
     let mid = best?;
     let aim = a + (b - a) * (mid / (AIM_POINTS - 1) as f64);
+    Some(rate_aim(from, aim, best_len))
+}
+
+/// Like `shot_aim`, but at the open point whose path passes farthest from every obstacle
+/// rather than the middle of the widest open run. Against a keeper that moves onto the ball's
+/// predicted path as soon as it rolls (`strategy::keeper`), the middle of the run beside it is
+/// the point it reaches soonest; the farthest point is the one it reaches last (games: the
+/// push's aim and the ball player's shot).
+pub fn shot_aim_past_keeper(
+    field: &Field,
+    side: GoalSide,
+    from: Vec2,
+    obstacles: &[Circle],
+    ball_radius_m: f64,
+) -> Option<ShotAim> {
+    let pts = aim_points(field, side, ball_radius_m);
+    let clear: Vec<f64> = pts
+        .iter()
+        .map(|p| lane_clearance(from, *p, obstacles, ball_radius_m))
+        .collect();
+    let (k, _) = clear
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| **c > 0.0)
+        .max_by(|x, y| x.1.total_cmp(y.1))?;
+    Some(rate_aim(from, pts[k], widest_open_run(&clear)))
+}
+
+/// The ends of the aimed-at part of the goal mouth: inset from the posts by the post, the ball
+/// and 0.1 m, lower x first.
+fn mouth(field: &Field, side: GoalSide, ball_radius_m: f64) -> (Vec2, Vec2) {
+    let [p0, p1] = field.posts(side);
+    let inset = field.post_radius_m + ball_radius_m + 0.1;
+    let (a, b) = if p0.x < p1.x { (p0, p1) } else { (p1, p0) };
+    (a + Vec2::new(inset, 0.0), b - Vec2::new(inset, 0.0))
+}
+
+/// `AIM_POINTS` points evenly across the mouth.
+fn aim_points(field: &Field, side: GoalSide, ball_radius_m: f64) -> Vec<Vec2> {
+    let (a, b) = mouth(field, side, ball_radius_m);
+    (0..AIM_POINTS)
+        .map(|k| a + (b - a) * (k as f64 / (AIM_POINTS - 1) as f64))
+        .collect()
+}
+
+/// Length of the longest run of open points (clearance > 0).
+fn widest_open_run(clear: &[f64]) -> usize {
+    let (mut best, mut run) = (0, 0);
+    for c in clear {
+        run = if *c > 0.0 { run + 1 } else { 0 };
+        best = best.max(run);
+    }
+    best
+}
+
+/// A shot at `aim` from `from` whose widest open run holds `open_points` of the aim points.
+fn rate_aim(from: Vec2, aim: Vec2, open_points: usize) -> ShotAim {
+    let best_len = open_points;
     let dist = from.distance(aim);
     let range = ((SHOT_RANGE_M - dist) / (SHOT_RANGE_M - 2.0)).clamp(0.0, 1.0);
     let open_share = best_len as f64 / AIM_POINTS as f64;
-    Some(ShotAim {
+    ShotAim {
         aim,
         chance: (0.3 + 0.7 * open_share) * range,
         open_share,
-    })
+    }
 }
 
 /// A pass to a teammate and its chance.
@@ -156,6 +208,25 @@ mod tests {
         // Walled off: no shot at all.
         let wall: Vec<Circle> = (-2..=2).map(|k| robot(k as f64 * 0.45, 7.0)).collect();
         assert!(shot_aim(&f, GoalSide::PlusY, from, &wall, 0.11).is_none());
+    }
+
+    #[test]
+    fn past_the_keeper_the_shot_goes_where_the_keeper_is_last() {
+        let f = Field::MSL2014;
+        let from = Vec2::new(0.0, 4.0);
+        let keeper = robot(-0.7, 8.6);
+        let mid = shot_aim(&f, GoalSide::PlusY, from, &[keeper], 0.11).unwrap();
+        let far = shot_aim_past_keeper(&f, GoalSide::PlusY, from, &[keeper], 0.11).unwrap();
+        // The same open run beside the keeper; the aim is its far end (the last aim point, by
+        // the far post), not its middle.
+        assert_eq!(far.open_share, mid.open_share);
+        let (_, right) = mouth(&f, GoalSide::PlusY, 0.11);
+        assert!((far.aim - right).norm() < 1e-9, "{far:?}");
+        let gap = |a: Vec2| lane_clearance(from, a, &[keeper], 0.11);
+        assert!(far.aim.x > mid.aim.x + 0.3, "{far:?} {mid:?}");
+        assert!(gap(far.aim) > gap(mid.aim) + 0.1, "{far:?} {mid:?}");
+        let wall: Vec<Circle> = (-2..=2).map(|k| robot(k as f64 * 0.45, 7.0)).collect();
+        assert!(shot_aim_past_keeper(&f, GoalSide::PlusY, from, &wall, 0.11).is_none());
     }
 
     #[test]

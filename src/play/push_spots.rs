@@ -5,7 +5,7 @@
 
 use crate::field::{Field, GoalSide};
 use crate::geom::{Circle, Vec2};
-use crate::lanes::shot_aim;
+use crate::lanes::shot_aim_past_keeper;
 use crate::mu::{MuGrid, Peak};
 use crate::push::depth_pass::{
     best_spots, best_spots_where, deflection_rad, lane_clear, DepthPassInput, DepthPassParams,
@@ -54,7 +54,7 @@ impl SpotQuery<'_> {
         if !self.aim_open_goal {
             return Some(self.push_target);
         }
-        shot_aim(
+        shot_aim_past_keeper(
             self.field,
             self.attacked_side(),
             spot,

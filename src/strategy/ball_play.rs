@@ -12,7 +12,7 @@ use crate::config::{BrainConfig, TeamPlayParams};
 use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
-use crate::lanes::{best_pass, lane_clearance, shot_aim};
+use crate::lanes::{best_pass, lane_clearance, shot_aim_past_keeper};
 use crate::motion::MotionLimits;
 use crate::play::{fetch_ball, KickPhase, KickSkill, PlayOutput};
 use crate::push::arrival::start_speed_for;
@@ -250,7 +250,7 @@ impl BallPlay {
             .normalized()
             .unwrap_or(Vec2::new(0.0, 1.0));
         let shot = (!c.must_pass)
-            .then(|| shot_aim(&c.cfg.field, c.attack_goal, from, c.obstacles, br))
+            .then(|| shot_aim_past_keeper(&c.cfg.field, c.attack_goal, from, c.obstacles, br))
             .flatten();
         let pass = best_pass(from, c.receivers, c.obstacles, br, attack_dir);
         let dribble = (dribbled < DRIBBLE_LIMIT_M - 0.8 && !c.must_pass)
