@@ -83,3 +83,46 @@ fn the_same_seed_plays_the_same_game() {
     assert_eq!(a.figures, b.figures);
     assert_eq!(a.robots, b.robots);
 }
+
+#[test]
+fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
+    use dynpush::config::TeamSetup;
+    use dynpush::lab::{evaluate_matches, MatchEvalOptions};
+    let p =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/scenarios/match-5v5.toml");
+    let file = ScenarioFile::load(&p).unwrap();
+    let nopush = TeamSetup::parse("nopush").unwrap();
+    let dynpush = TeamSetup::default();
+    let r = evaluate_matches(
+        &file,
+        &MatchEvalOptions {
+            matches: 2,
+            seed: 5,
+            game: GameOptions {
+                half_s: 10.0,
+                teams: [dynpush, nopush],
+                faults: Default::default(),
+            },
+            threads: 2,
+        },
+    );
+    assert_eq!(r.games[0].teams, [dynpush, nopush]);
+    assert_eq!(
+        r.games[1].teams,
+        [nopush, dynpush],
+        "game 1 swaps the setups"
+    );
+    assert_eq!(
+        (r.a.setup.as_str(), r.b.setup.as_str()),
+        ("dynpush", "nopush")
+    );
+    let g = &r.games;
+    assert_eq!(r.a.goals, g[0].score[0] + g[1].score[1]);
+    assert_eq!(r.b.goals, g[0].score[1] + g[1].score[0]);
+    let pushes = g[0].figures[0].pushes_tried + g[1].figures[1].pushes_tried;
+    assert_eq!(r.a.pushes_tried, pushes);
+    assert_eq!(r.b.pushes_tried, 0, "nopush never pushes, on either side");
+    let diff = |a: u32, b: u32| f64::from(a) - f64::from(b);
+    let mean = (diff(g[0].score[0], g[0].score[1]) + diff(g[1].score[1], g[1].score[0])) / 2.0;
+    assert_eq!(r.goal_difference, mean);
+}

@@ -53,7 +53,9 @@ pub struct MatchEvalReport {
     pub wins_a: u32,
     pub draws: u32,
     pub wins_b: u32,
-    /// A's goals minus B's, mean over games, and its 95 % interval (normal approximation).
+    /// The first setup's goals minus the second's, mean over games, and its 95 % interval
+    /// (normal approximation). `a`, `b`, `wins_a`, `wins_b` are by setup too (odd games swap
+    /// the setups between the teams, `swapped`).
     pub goal_difference: f64,
     pub goal_difference_ci95: [f64; 2],
     /// Games that did not reach END_GAME.
@@ -71,20 +73,42 @@ pub struct MatchEvalReport {
     pub games: Vec<GameReport>,
 }
 
-fn side(setup: TeamSetup, games: &[GameReport], k: usize) -> SideSummary {
+/// Game `i` with odd `i` swaps the two setups between team A and team B. Team A kicks off the
+/// first half and attacks +y first; with one setup always A, dynpush against itself came out
+/// 8–1 over 40 games (+0.175 a game, interval +0.06 … +0.29): a side's edge, which every
+/// pairing then credited to its first setup. Summed over the team each setup played as, the
+/// edge cancels.
+fn swapped(game: usize) -> bool {
+    game % 2 == 1
+}
+
+/// The team (0: A, 1: B) that setup `s` (0: the first, 1: the second) played as in game `game`.
+fn team_of(game: usize, s: usize) -> usize {
+    s ^ usize::from(swapped(game))
+}
+
+/// The first setup's goals minus the second's in game `i`.
+fn setup_difference(i: usize, g: &GameReport) -> i64 {
+    i64::from(g.score[team_of(i, 0)]) - i64::from(g.score[team_of(i, 1)])
+}
+
+fn side(setup: TeamSetup, games: &[GameReport], s: usize) -> SideSummary {
     let mut f = TeamFigures::default();
     let mut running = 0.0;
     let mut poss = 0.0;
-    for g in games {
+    let mut goals = 0;
+    for (i, g) in games.iter().enumerate() {
+        let k = team_of(i, s);
         f.add(&g.figures[k]);
         poss += g.figures[k].possession_share;
         running += g.running_s;
+        goals += g.score[k];
     }
     let n = games.len().max(1) as f64;
     SideSummary {
         setup: setup.name().to_string(),
-        goals: games.iter().map(|g| g.score[k]).sum(),
-        goals_per_match: games.iter().map(|g| f64::from(g.score[k])).sum::<f64>() / n,
+        goals,
+        goals_per_match: f64::from(goals) / n,
         shots: f.shots,
         passes_tried: f.passes_tried,
         passes_completed: f.passes_completed,
@@ -112,7 +136,11 @@ pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalR
                     break;
                 }
                 let scn = file.resolve(trial_seed(o.seed, i));
-                let g = play_game(&scn, &o.game);
+                let mut game = o.game;
+                if swapped(i as usize) {
+                    game.teams.swap(0, 1);
+                }
+                let g = play_game(&scn, &game);
                 games
                     .lock()
                     .expect("no worker panics holding the lock")
@@ -124,7 +152,11 @@ pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalR
     games.sort_by_key(|(i, _)| *i);
     let games: Vec<GameReport> = games.into_iter().map(|(_, g)| g).collect();
     let n = games.len().max(1) as f64;
-    let diffs: Vec<f64> = games.iter().map(|g| g.goal_difference() as f64).collect();
+    let diffs: Vec<f64> = games
+        .iter()
+        .enumerate()
+        .map(|(i, g)| setup_difference(i, g) as f64)
+        .collect();
     let mean = diffs.iter().sum::<f64>() / n;
     let var = if games.len() > 1 {
         diffs.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (n - 1.0)
@@ -142,9 +174,9 @@ pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalR
         loss: o.game.faults.loss,
         a: side(o.game.teams[0], &games, 0),
         b: side(o.game.teams[1], &games, 1),
-        wins_a: games.iter().filter(|g| g.score[0] > g.score[1]).count() as u32,
-        draws: games.iter().filter(|g| g.score[0] == g.score[1]).count() as u32,
-        wins_b: games.iter().filter(|g| g.score[0] < g.score[1]).count() as u32,
+        wins_a: diffs.iter().filter(|d| **d > 0.0).count() as u32,
+        draws: diffs.iter().filter(|d| **d == 0.0).count() as u32,
+        wins_b: diffs.iter().filter(|d| **d < 0.0).count() as u32,
         goal_difference: mean,
         goal_difference_ci95: [mean - half, mean + half],
         stuck: games.iter().filter(|g| !g.ended).count() as u32,

@@ -26,6 +26,9 @@ pub const LANE_MARGIN_M: f64 = 0.15;
 /// lost it within 100 ms (157 of 164 plans dropped in 8 games lost the pass lane, most of them
 /// at the next check).
 pub const GAME_LANE_SLACK_M: f64 = 0.3;
+/// In a game, the longest push planned: a keeper on its line needs ≈ 0.6 s to step 0.4 m
+/// across onto the pushed ball's path, in which a ball pushed at 5–6 m/s rolls 3–3.5 m.
+pub const GAME_MAX_PUSH_M: f64 = 4.0;
 
 /// What the search looks at.
 #[derive(Debug, Clone, Copy)]
@@ -99,7 +102,12 @@ fn keep(q: &SpotQuery, p: Vec2) -> bool {
         return false;
     }
     q.aim_from(p).is_some_and(|t| {
-        deflection_rad(q.ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= MAX_PUSH_M
+        let max_push = if q.aim_open_goal {
+            GAME_MAX_PUSH_M
+        } else {
+            MAX_PUSH_M
+        };
+        deflection_rad(q.ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= max_push
     })
 }
 
