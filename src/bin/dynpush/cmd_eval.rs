@@ -35,10 +35,11 @@ pub struct EvalArgs {
     /// Length of each half, sim seconds (--match).
     #[arg(long, default_value_t = 300.0)]
     half_s: f64,
-    /// What team A plays (--match): dynpush, report2014, report2013, report2014-fixed, nopush.
+    /// What the first setup plays (--match): dynpush, report2014, report2013, report2014-fixed,
+    /// nopush. It is team A in even games and team B in odd ones (sides swap every other game).
     #[arg(long, default_value = "dynpush")]
     planner_a: TeamSetup,
-    /// What team B plays (--match).
+    /// What the second setup plays (--match; team B in even games, team A in odd ones).
     #[arg(long, default_value = "dynpush")]
     planner_b: TeamSetup,
     /// Number of randomized trials.
@@ -146,7 +147,7 @@ fn run_matches(a: &EvalArgs, path: &std::path::Path) -> anyhow::Result<ExitCode>
         return Ok(ExitCode::SUCCESS);
     }
     println!(
-        "{} matches of 2 × {} s, A {} vs B {}: goals {}–{} ({:.2}–{:.2} a match), wins {}/{}/{} (A/draw/B)",
+        "{} matches of 2 × {} s (sides swapped every other game), A {} vs B {}: goals {}–{} ({:.2}–{:.2} a match), wins {}/{}/{} (A/draw/B)",
         r.matches, r.half_s, r.a.setup, r.b.setup, r.a.goals, r.b.goals, r.a.goals_per_match,
         r.b.goals_per_match, r.wins_a, r.draws, r.wins_b
     );
