@@ -52,26 +52,11 @@ pub fn shot_aim(
     ball_radius_m: f64,
 ) -> Option<ShotAim> {
     let (a, b) = mouth(field, side, ball_radius_m);
-    let pts = aim_points(field, side, ball_radius_m);
-    let open: Vec<bool> = pts
-        .iter()
-        .map(|p| lane_clearance(from, *p, obstacles, ball_radius_m) > 0.0)
-        .collect();
-    let (mut best, mut run_start, mut best_len) = (None, 0usize, 0usize);
-    for k in 0..=AIM_POINTS {
-        if open.get(k).copied().unwrap_or(false) {
-            continue;
-        }
-        let len = k - run_start;
-        if len > best_len {
-            best_len = len;
-            best = Some((run_start + k - 1) as f64 / 2.0);
-        }
-        run_start = k + 1;
-    }
-    let mid = best?;
+    let clear = clearances(from, &aim_points(a, b), obstacles, ball_radius_m);
+    let (start, len) = widest_open_run(&clear)?;
+    let mid = (start + start + len - 1) as f64 / 2.0;
     let aim = a + (b - a) * (mid / (AIM_POINTS - 1) as f64);
-    Some(rate_aim(from, aim, best_len))
+    Some(rate_aim(from, aim, len))
 }
 
 /// Like `shot_aim`, but at the open point whose path passes farthest from every obstacle
@@ -86,17 +71,16 @@ pub fn shot_aim_past_keeper(
     obstacles: &[Circle],
     ball_radius_m: f64,
 ) -> Option<ShotAim> {
-    let pts = aim_points(field, side, ball_radius_m);
-    let clear: Vec<f64> = pts
-        .iter()
-        .map(|p| lane_clearance(from, *p, obstacles, ball_radius_m))
-        .collect();
+    let (a, b) = mouth(field, side, ball_radius_m);
+    let pts = aim_points(a, b);
+    let clear = clearances(from, &pts, obstacles, ball_radius_m);
+    let (_, len) = widest_open_run(&clear)?;
     let (k, _) = clear
         .iter()
         .enumerate()
         .filter(|(_, c)| **c > 0.0)
         .max_by(|x, y| x.1.total_cmp(y.1))?;
-    Some(rate_aim(from, pts[k], widest_open_run(&clear)))
+    Some(rate_aim(from, pts[k], len))
 }
 
 /// The ends of the aimed-at part of the goal mouth: inset from the posts by the post, the ball
@@ -108,27 +92,39 @@ fn mouth(field: &Field, side: GoalSide, ball_radius_m: f64) -> (Vec2, Vec2) {
     (a + Vec2::new(inset, 0.0), b - Vec2::new(inset, 0.0))
 }
 
-/// `AIM_POINTS` points evenly across the mouth.
-fn aim_points(field: &Field, side: GoalSide, ball_radius_m: f64) -> Vec<Vec2> {
-    let (a, b) = mouth(field, side, ball_radius_m);
+/// `AIM_POINTS` points evenly from `a` to `b`.
+fn aim_points(a: Vec2, b: Vec2) -> Vec<Vec2> {
     (0..AIM_POINTS)
         .map(|k| a + (b - a) * (k as f64 / (AIM_POINTS - 1) as f64))
         .collect()
 }
 
-/// Length of the longest run of open points (clearance > 0).
-fn widest_open_run(clear: &[f64]) -> usize {
-    let (mut best, mut run) = (0, 0);
-    for c in clear {
-        run = if *c > 0.0 { run + 1 } else { 0 };
-        best = best.max(run);
+/// Each aim point's lane clearance from `from` (positive: open).
+fn clearances(from: Vec2, pts: &[Vec2], obstacles: &[Circle], ball_radius_m: f64) -> Vec<f64> {
+    pts.iter()
+        .map(|p| lane_clearance(from, *p, obstacles, ball_radius_m))
+        .collect()
+}
+
+/// The first of the longest runs of open points (clearance > 0), as (start, length); `None`
+/// when no point is open.
+fn widest_open_run(clear: &[f64]) -> Option<(usize, usize)> {
+    let (mut best, mut start) = (None, 0);
+    for (k, c) in clear.iter().enumerate() {
+        if *c <= 0.0 {
+            start = k + 1;
+            continue;
+        }
+        let len = k + 1 - start;
+        if best.is_none_or(|(_, l)| len > l) {
+            best = Some((start, len));
+        }
     }
     best
 }
 
-/// A shot at `aim` from `from` whose widest open run holds `open_points` of the aim points.
-fn rate_aim(from: Vec2, aim: Vec2, open_points: usize) -> ShotAim {
-    let best_len = open_points;
+/// A shot at `aim` from `from` whose widest open run holds `best_len` of the aim points.
+fn rate_aim(from: Vec2, aim: Vec2, best_len: usize) -> ShotAim {
     let dist = from.distance(aim);
     let range = ((SHOT_RANGE_M - dist) / (SHOT_RANGE_M - 2.0)).clamp(0.0, 1.0);
     let open_share = best_len as f64 / AIM_POINTS as f64;

@@ -56,12 +56,6 @@ pub struct GameReport {
     pub rejected: u32,
 }
 
-impl GameReport {
-    pub fn goal_difference(&self) -> i64 {
-        i64::from(self.score[0]) - i64::from(self.score[1])
-    }
-}
-
 /// Plays the game to END_GAME (or to a hard cap of two halves plus ten minutes of stoppages).
 pub fn play_game(scn: &Scenario, o: &GameOptions) -> GameReport {
     play_game_watched(scn, o, |_, _| {})

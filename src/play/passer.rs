@@ -259,24 +259,23 @@ impl Passer {
         } else {
             0
         };
-        let partner_ready = PushState::from_u8(partner.push.state) == Some(PushState::PreOriented)
-            && partner
-                .push
-                .intercept
-                .is_some_and(|i| Vec2::new(i[0], i[1]).distance(plan.intercept) < SAME_INTERCEPT_M);
+        let partner_state = PushState::from_u8(partner.push.state);
+        let same_intercept = partner
+            .push
+            .intercept
+            .is_some_and(|i| Vec2::new(i[0], i[1]).distance(plan.intercept) < SAME_INTERCEPT_M);
+        let partner_ready = partner_state == Some(PushState::PreOriented) && same_intercept;
         // In a game the pass cannot wait for the pusher to stand still at its spot (opponents
         // close the lane within a second: 157 of 164 plans lost it before then, 8 games): the
         // pass goes once the pusher, driving to that spot for the same intercept, can be there
         // before the ball, and it meets the rolling ball from where it is (`Pusher`).
-        let partner_on_way =
-            ctx.aim_open_goal
-                && PushState::from_u8(partner.push.state) == Some(PushState::DriveToPosition)
-                && partner.push.intercept.is_some_and(|i| {
-                    Vec2::new(i[0], i[1]).distance(plan.intercept) < SAME_INTERCEPT_M
-                })
-                && plan.pusher_plan.as_ref().is_some_and(|pp| {
-                    self.pusher_in_time(ctx, &plan, pp.wait_pose.pos, partner_pos)
-                });
+        let partner_on_way = ctx.aim_open_goal
+            && partner_state == Some(PushState::DriveToPosition)
+            && same_intercept
+            && plan
+                .pusher_plan
+                .as_ref()
+                .is_some_and(|pp| self.pusher_in_time(ctx, &plan, pp.wait_pose.pos, partner_pos));
         if (partner_ready || partner_on_way) && self.aligned_ticks >= AIM_TICKS {
             let effort = self.effort(ctx, &plan, partner_pos);
             let from = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);

@@ -511,7 +511,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
 /// The trace's publisher, once someone listens (≤ 5 s), the boot record, then a task that
 /// sends the motion loop's ticks in batches until the loop ends. Nothing is dropped: the bus's
 /// back-pressure blocks this task, never the motion thread (its queue is unbounded, and it
-/// wakes nobody: this task polls it every `outbox::POLL`).
+/// wakes nobody: this task polls it every millisecond, `shell::poll_interval`).
 async fn start_trace(
     session: &zenoh::Session,
     boot: &BootSpec,
@@ -547,7 +547,7 @@ async fn start_trace(
         let mut seq = 0u32;
         let mut batch = TraceBatch::default();
         let mut bytes = 0usize;
-        let mut tick = tokio::time::interval(outbox::POLL);
+        let mut tick = crate::shell::poll_interval();
         loop {
             tick.tick().await;
             let end = loop {

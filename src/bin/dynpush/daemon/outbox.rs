@@ -1,5 +1,5 @@
 //! What the motion thread hands out (its latest command, its shares), sent on the shell's own
-//! 1 ms clock. The motion thread only stores (`LatestSlot`, a std channel nobody blocks on), so
+//! 1 ms clock (`shell::poll_interval`). The motion thread only stores (`LatestSlot`, a std channel nobody blocks on), so
 //! a tick never pays for waking a tokio task (`dynpush::rt::latest_slot` has the measurement);
 //! the cost is at most one poll period (≤ 1 ms) more between the brain's command and the sim.
 
@@ -13,14 +13,10 @@ use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{encode, Envelope, RobotId, Team};
 use dynpush::rt::{LatestSlot, TeamClock};
-use tokio::time::MissedTickBehavior;
 
 use super::bus_state::BusState;
 use crate::shell::lock;
 use crate::shell::multicast::TeamGroup;
-
-/// How often the outbox looks for a new command: the motion loop's period.
-pub const POLL: Duration = Duration::from_millis(1);
 
 /// The motion thread's side of the outbox.
 pub struct OutboxIn {
@@ -119,7 +115,7 @@ impl Shares {
     }
 }
 
-/// Every `POLL`: the latest command if there is a new one, then every share queued, until the
+/// Every millisecond (`shell::poll_interval`): the latest command if there is a new one, then every share queued, until the
 /// motion thread has dropped its share sender (it has stopped).
 pub async fn run(
     slot: Arc<LatestSlot<RobotCommand>>,
@@ -127,8 +123,7 @@ pub async fn run(
     shares_in: Receiver<TeamShare>,
     mut shares: Shares,
 ) {
-    let mut tick = tokio::time::interval(POLL);
-    tick.set_missed_tick_behavior(MissedTickBehavior::Skip);
+    let mut tick = crate::shell::poll_interval();
     loop {
         tick.tick().await;
         if let Some(c) = slot.take() {

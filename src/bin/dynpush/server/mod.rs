@@ -164,8 +164,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
     // predict from each frame's capture stamp, not its arrival.
     let (out_tx, out_rx) = std::sync::mpsc::channel::<Out>();
     let publisher = tokio::spawn(async move {
-        let mut tick = tokio::time::interval(Duration::from_millis(1));
-        tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+        let mut tick = crate::shell::poll_interval();
         loop {
             tick.tick().await;
             loop {

@@ -56,6 +56,15 @@ pub fn lock<T>(m: &std::sync::Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     m.lock().unwrap_or_else(|e| e.into_inner())
 }
 
+/// The clock a shell task polls a real-time thread's queues on: every millisecond (the loops'
+/// period), a late wake not made up in a burst. The real-time threads only store, so they never
+/// pay for waking a task (`dynpush::rt::LatestSlot` has the measurement).
+pub fn poll_interval() -> tokio::time::Interval {
+    let mut tick = tokio::time::interval(std::time::Duration::from_millis(1));
+    tick.set_missed_tick_behavior(tokio::time::MissedTickBehavior::Skip);
+    tick
+}
+
 /// Resolves on SIGINT or SIGTERM.
 pub async fn shutdown_signal() {
     use tokio::signal::unix::{signal, SignalKind};
