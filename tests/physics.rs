@@ -454,3 +454,46 @@ fn nan_commands_halt_the_robot() {
     assert!(w.robots[0].vel.v_mps.norm() < 1e-9);
     assert!(w.robots[0].pose.pos.is_finite());
 }
+
+#[test]
+fn a_ball_pinched_between_two_closing_robots_moves_with_them_and_gains_no_speed() {
+    // Two robots drive their left faces at each other, the ball still between them: free, it
+    // would take (1 + e) of their closing speed at every bounce, a millisecond apart.
+    let params = WorldParams::default();
+    let r_ball = params.ball.radius_m;
+    let probe = world_with(
+        params.clone(),
+        &[Pose2::new(0.0, 0.0, 0.0)],
+        Vec2::ZERO,
+        Vec2::ZERO,
+    );
+    let face = probe.footprint().face_distance_m();
+    let gap = 2.0 * face + 2.0 * r_ball + 0.3;
+    let mut w = world_with(
+        params,
+        &[Pose2::new(0.0, 0.0, 0.0), Pose2::new(0.0, gap, PI)],
+        Vec2::new(0.0, gap / 2.0),
+        Vec2::ZERO,
+    );
+    let closing = RobotCommand {
+        vy_mps: 1.5,
+        ..RobotCommand::HALT
+    };
+    let mut fastest: f64 = 0.0;
+    let mut contacts = 0;
+    for _ in 0..1500 {
+        w.set_command(0, closing);
+        w.set_command(1, closing);
+        contacts += w
+            .step()
+            .iter()
+            .filter(|e| e.kind == EventKind::Contact)
+            .count();
+        fastest = fastest.max(w.ball.vel.norm());
+    }
+    assert!(contacts >= 2, "the ball was touched by both: {contacts}");
+    assert!(
+        fastest < (1.0 + E) * 1.5 + 0.3,
+        "the ball left faster than one bounce off one face gives: {fastest} m/s"
+    );
+}

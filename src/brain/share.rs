@@ -7,6 +7,7 @@ use dynpush_proto::team::{
 
 use super::{Brain, Role};
 use crate::clock::Micros;
+use crate::geom::Vec2;
 use crate::strategy::TeamRole;
 
 /// Inside what a receiver takes for a position (`Plausible`: within `MAX_POS_M` of the centre).
@@ -45,7 +46,16 @@ impl Brain {
         let mut push = match (self.partner_tag(), &self.passer, &self.pusher) {
             (Some(RoleTag::AttackerAssist), Some(p), _) => p.share(target),
             (Some(RoleTag::AttackerMain), _, Some(p)) => p.share(target),
-            _ => PushShare::new(0, 0, target.to_array()),
+            // No push running: the assist preparing our restart's set play proposes its spot
+            // (an intercept in `GoToStart`, attempt 0), which the passer tries first.
+            _ => PushShare {
+                intercept: self
+                    .team_play
+                    .as_ref()
+                    .and_then(|tp| tp.proposed_push_spot())
+                    .map(Vec2::to_array),
+                ..PushShare::new(0, 0, target.to_array())
+            },
         };
         // A point far off the field (an extrapolated intercept, a kick seen from afar) would
         // cost the whole share at every receiver (`off_field`): it is left out instead.

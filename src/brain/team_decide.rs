@@ -120,7 +120,18 @@ impl Brain {
                     self.push_attempts = self.push_attempts.wrapping_add(1);
                     let mut hs = Handshake::new(self.cfg.play.handshake);
                     hs.attempt = self.push_attempts;
-                    self.passer = Some(Passer::new(hs));
+                    let mut passer = Passer::new(hs);
+                    passer.proposal = self
+                        .team
+                        .fresh_mates(now)
+                        .find(|(_, s, _)| s.role == RoleTag::AttackerAssist)
+                        .and_then(|(_, s, _)| {
+                            (s.push.state == PushState::GoToStart as u8)
+                                .then_some(s.push.intercept)
+                                .flatten()
+                        })
+                        .map(|p| Vec2::new(p[0], p[1]));
+                    self.passer = Some(passer);
                     self.push_side = Some(TeamRole::AttackerMain);
                     self.push_started_us = now;
                     let side = TeamFrame::of(self.cfg.team).attacked_goal();

@@ -45,8 +45,6 @@ const MAX_REPOSITIONS: u32 = 3;
 const WALKING_MPS: f64 = 0.2;
 /// How many of the mu-field's best spots `dynpush` tries.
 const DYNPUSH_CANDIDATES: usize = 12;
-/// A pushed ball in a game should reach the goal line at least this fast.
-const GAME_GOAL_ARRIVAL_MPS: f64 = 5.0;
 /// In a game, the time a pusher still driving to its spot must have in hand when the pass goes:
 /// it turns to the face's heading and runs up on the way.
 const PUSHER_SPARE_S: f64 = 0.5;
@@ -82,6 +80,9 @@ pub struct Passer {
     search: BallSearch,
     /// After declining: a shot at the open part of the goal if there is one, else hold on.
     fallback: KickSkill,
+    /// The spot the pusher proposed before the push began (our restart's set play: it waits
+    /// there already), tried before the mu-field's spots.
+    pub proposal: Option<Vec2>,
 }
 
 impl Passer {
@@ -102,6 +103,7 @@ impl Passer {
             fallback: KickSkill::default(),
             search: BallSearch::default(),
             drift: ObstacleDrift::default(),
+            proposal: None,
         }
     }
 
@@ -389,26 +391,10 @@ impl Passer {
     }
 
     pub fn plan_geometry(ctx: &PlayContext) -> PlanGeometry {
-        let b = ctx.brain;
-        PlanGeometry {
-            face_distance_m: b.robot.face_distance_m,
-            ball_radius_m: b.ball_radius_m,
-            a_max_mps2: b.robot.a_max_mps2,
-            v_max_mps: b.robot.v_max_mps,
-            restitution: b.restitution,
-            friction_mu: b.friction_mu,
-            decel_mps2: ctx
-                .ball
-                .map_or(b.ball_filter.a_prior_mps2, |e| e.decel_mps2),
-            // A drill's goal is empty: 1 m/s at the line scores. In a game a keeper stands on
-            // its line and meets a ball that slow (8 pushes of 8 met by the keeper or a
-            // defender; README, *Five against five*, step 5).
-            goal_arrival_mps: if ctx.aim_open_goal {
-                GAME_GOAL_ARRIVAL_MPS
-            } else {
-                1.0
-            },
-        }
+        let decel = ctx
+            .ball
+            .map_or(ctx.brain.ball_filter.a_prior_mps2, |e| e.decel_mps2);
+        PlanGeometry::of(ctx.brain, decel, ctx.aim_open_goal)
     }
 
     /// The report's check (§3.5.1) for every planner; `dynpush` also checks the pusher's run-up,
@@ -499,7 +485,11 @@ impl Passer {
         };
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;
-        for peak in &top {
+        let proposed = self.proposal.map(|pos| Peak {
+            pos,
+            value: top.first().map_or(0.5, |p| p.value),
+        });
+        for peak in proposed.iter().chain(&top) {
             let Some(target) = q.aim_from(peak.pos) else {
                 continue;
             };

@@ -1,5 +1,6 @@
 //! Where the pusher waits and how it is oriented before the pass, for each planner.
 
+use crate::config::BrainConfig;
 use crate::geom::{Pose2, Vec2};
 use crate::push::arrival::start_speed_for;
 use crate::push::bounce_model::physics_model;
@@ -42,6 +43,28 @@ pub struct PlanGeometry {
     /// `dynpush` plans the slowest push whose ball still crosses the goal line this fast (the
     /// plan takes the fastest its face can give when none does).
     pub goal_arrival_mps: f64,
+}
+
+/// A pushed ball in a game should reach the goal line at least this fast.
+const GAME_GOAL_ARRIVAL_MPS: f64 = 5.0;
+
+impl PlanGeometry {
+    /// This robot's geometry, the ball slowing at `decel_mps2`, in a game or a drill.
+    pub fn of(b: &BrainConfig, decel_mps2: f64, game: bool) -> Self {
+        PlanGeometry {
+            face_distance_m: b.robot.face_distance_m,
+            ball_radius_m: b.ball_radius_m,
+            a_max_mps2: b.robot.a_max_mps2,
+            v_max_mps: b.robot.v_max_mps,
+            restitution: b.restitution,
+            friction_mu: b.friction_mu,
+            decel_mps2,
+            // A drill's goal is empty: 1 m/s at the line scores. In a game a keeper stands on
+            // its line and meets a ball that slow (8 pushes of 8 met by the keeper or a
+            // defender; README, *Five against five*, step 5).
+            goal_arrival_mps: if game { GAME_GOAL_ARRIVAL_MPS } else { 1.0 },
+        }
+    }
 }
 
 /// `dynpush`: the ball arrives at `intercept` from `ball` at `arrival_mps`; choose the smallest

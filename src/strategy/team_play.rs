@@ -16,6 +16,7 @@ use super::keeper::keeper_target;
 use super::positioning::{position_target, PositionField, PositionPlan};
 use super::restart::{Restart, SetPiece};
 use super::role_assignment::{Member, RoleAssigner};
+use super::set_play::{is_set_play, set_play, SetPlay, SET_PLAY_PERIOD_US};
 use super::{TeamFrame, TeamRole};
 use crate::clock::Micros;
 use crate::config::BrainConfig;
@@ -94,6 +95,8 @@ pub struct TeamPlay {
     pub ball_play: BallPlay,
     next_assign_us: Micros,
     plan: Option<(TeamRole, Micros, PositionPlan)>,
+    /// Our restart's push prepared (`set_play`): when searched, and the assist's waiting pose.
+    set_play: Option<(Micros, Option<SetPlay>)>,
     target: Option<Vec2>,
     /// After a push ends (done, declined, aborted) the ball player does not choose it again
     /// before this.
@@ -119,6 +122,11 @@ impl TeamPlay {
     /// The coarse mu-field grid of the last position plan (for a heat map).
     pub fn position_plan(&self) -> Option<(TeamRole, &PositionPlan)> {
         self.plan.as_ref().map(|(r, _, p)| (*r, p))
+    }
+
+    /// The spot this robot (the assist at our restart) waits to push from, for its share.
+    pub fn proposed_push_spot(&self) -> Option<Vec2> {
+        self.set_play.and_then(|(_, sp)| sp).map(|sp| sp.spot)
     }
 
     /// The team's roles as this robot assigned them.
@@ -263,13 +271,17 @@ impl TeamPlay {
             TeamRole::AttackerMain => {
                 if ball_free_play {
                     let must_pass = restart.is_some_and(|r| r.ours);
-                    let push_off =
-                        must_pass || !c.cfg.play.team.push_skill || c.now < self.no_push_until_us;
+                    // Our restart is a depth pass's best chance: the opponents stand 3 m off
+                    // the ball until it moves, where in open play they close the pass lane
+                    // before the pusher is ready. The push is a pass (the pusher touches the
+                    // ball before the goal), so the restart's rule holds.
+                    let push_off = !c.cfg.play.team.push_skill || c.now < self.no_push_until_us;
                     let push_chance = || {
                         if push_off {
                             0.0
                         } else {
-                            push_chance(c, frame)
+                            let set_play = restart.is_some_and(|r| r.ours && is_set_play(r.kind));
+                            push_chance(c, frame, set_play)
                         }
                     };
                     let out = self.ball(
@@ -329,7 +341,10 @@ impl TeamPlay {
                         attempt: m.push_attempt,
                     };
                 }
-                TeamAction::Act(self.position(c, frame, role, &spots, keep_off, face_ball))
+                TeamAction::Act(self.assist(c, frame, restart, &spots, keep_off, face_ball))
+            }
+            TeamRole::AttackerAssist => {
+                TeamAction::Act(self.assist(c, frame, restart, &spots, keep_off, face_ball))
             }
             _ => TeamAction::Act(self.position(c, frame, role, &spots, keep_off, face_ball)),
         }
@@ -373,6 +388,40 @@ impl TeamPlay {
             _ => c.pose.pos,
         });
         d.out
+    }
+
+    /// The attacker assist: at our restart (prepared or not yet taken) it waits where the
+    /// restart's push would go (`set_play`), else it takes its field's spot.
+    fn assist(
+        &mut self,
+        c: &TeamPlayInput,
+        frame: TeamFrame,
+        restart: Option<Restart>,
+        spots: &[Vec2; 3],
+        keep_off: f64,
+        face_ball: impl Fn(Vec2) -> f64,
+    ) -> PlayOutput {
+        let prepare = c.cfg.play.team.push_skill
+            && c.now >= self.no_push_until_us
+            && restart.is_some_and(|r| r.ours && is_set_play(r.kind));
+        if !prepare {
+            self.set_play = None;
+        } else if let Some(b) = &c.ball {
+            if self
+                .set_play
+                .is_none_or(|(t, _)| c.now >= t + SET_PLAY_PERIOD_US)
+            {
+                let anchor = spots[1];
+                let sp = set_play(c.cfg, b, anchor, c.pose, frame.attacked_goal(), c.obstacles);
+                self.set_play = Some((c.now, sp));
+            }
+            if let Some((_, Some(sp))) = self.set_play {
+                self.target = Some(sp.wait.pos);
+                return PlayOutput::goto(sp.wait, c.cfg.robot.v_max_mps, false);
+            }
+        }
+        let role = TeamRole::AttackerAssist;
+        self.position(c, frame, role, spots, keep_off, face_ball)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -434,14 +483,18 @@ impl TeamPlay {
 /// Without such a spot the passer declines after its budget and the ball has waited for nothing:
 /// in games the ball player is pressed, and of the pushes chosen on lanes to the assist alone 18
 /// of 19 were declined.
-fn push_chance(c: &TeamPlayInput, frame: TeamFrame) -> f64 {
+fn push_chance(c: &TeamPlayInput, frame: TeamFrame, restart: bool) -> f64 {
     let Some(b) = c.ball else {
         return 0.0;
     };
     let field = &c.cfg.field;
     let hl = field.half_length();
     let bt = frame.to_team(b.pos);
-    if !(-hl * 0.7..=hl * 0.25).contains(&bt.y) || bt.x.abs() > field.half_width() - 1.0 {
+    // A throw-in is taken on the side line; in open play a ball that near the line is pressed
+    // against it.
+    let line_m = if restart { 0.0 } else { 1.0 };
+    let far_y = if restart { hl } else { hl * 0.25 };
+    if !(-hl * 0.7..=far_y).contains(&bt.y) || bt.x.abs() > field.half_width() - line_m {
         return 0.0;
     }
     let Some(assist) = c
@@ -454,7 +507,7 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame) -> f64 {
     // The passer plans a spot the pusher reaches in time: it need not be there yet, only on its
     // way up (the family's pushers start anywhere in the attacking half, level with the ball).
     let at = frame.to_team(assist.pos);
-    if at.y < -1.0 || at.y - bt.y < 1.0 {
+    if !restart && (at.y < -1.0 || at.y - bt.y < 1.0) {
         return 0.0;
     }
     let marked = c
@@ -499,8 +552,11 @@ mod tests {
     }
 
     fn chance(obstacles: &[Circle], assist: Vec2) -> f64 {
+        chance_at(Vec2::new(-2.0, -2.0), obstacles, assist, false)
+    }
+
+    fn chance_at(ball: Vec2, obstacles: &[Circle], assist: Vec2, set_play: bool) -> f64 {
         let cfg = cfg();
-        let ball = Vec2::new(-2.0, -2.0);
         let mates = [MateInfo {
             id: 5,
             pos: assist,
@@ -533,7 +589,7 @@ mod tests {
             restart: None,
             pushing: None,
         };
-        push_chance(&input, TeamFrame::of(Team::A))
+        push_chance(&input, TeamFrame::of(Team::A), set_play)
     }
 
     fn robot(x: f64, y: f64) -> Circle {
@@ -565,5 +621,15 @@ mod tests {
             .collect();
         wall.push(keeper[0]);
         assert_eq!(chance(&wall, Vec2::new(2.5, 3.0)), 0.0);
+    }
+
+    #[test]
+    fn a_throw_in_on_the_line_is_a_push_chance_where_open_play_there_is_none() {
+        let keeper = [robot(0.0, 8.7)];
+        let on_line = Vec2::new(5.75, 3.0);
+        let assist = Vec2::new(3.75, 4.2);
+        assert_eq!(chance_at(on_line, &keeper, assist, false), 0.0);
+        let set_play = chance_at(on_line, &keeper, assist, true);
+        assert!(set_play > 0.3, "our throw-in, the assist free: {set_play}");
     }
 }

@@ -27,6 +27,17 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
     let r_ball = w.params.ball.radius_m;
     let t_s = w.t_us as f64 * 1e-6;
     let c = w.params.contact.clone();
+    // Housings touched (robot, normal, surface velocity), this step and the one before: a
+    // ball between two closing housings would take (1 + e) of their closing speed at every
+    // bounce, a millisecond apart, and leave at 11 m/s (seen in 5v5 games); pinched, it moves
+    // with them instead.
+    let mut housings: Vec<(usize, Vec2, Vec2)> = w
+        .last_housing
+        .filter(|h| w.t_us.saturating_sub(h.3) <= 2 * super::DT_US)
+        .map(|(i, n, v, _)| (i, n, v))
+        .into_iter()
+        .collect();
+    let before = housings.len();
     for i in 0..w.robots.len() {
         let robot = &w.robots[i];
         let p_robot = robot.pose.field_to_robot(w.ball.pos);
@@ -47,7 +58,14 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
             object: None,
             report_law: c.model == ContactModel::Report,
         };
+        housings.push((i, normal, touch.surface.velocity));
         hit(w, events, t_s, touch);
+    }
+    if housings.len() > before {
+        if let Some(v) = pinched(&housings) {
+            w.ball.vel = v;
+        }
+        w.last_housing = housings.last().map(|&(i, n, v)| (i, n, v, w.t_us));
     }
     let solid = |surface: Surface, restitution: f64, object: &'static str| Touch {
         surface,
@@ -108,6 +126,20 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
         }
     }
 }
+
+/// Two robots' housings pressing on the ball from opposite sides: the ball takes their mean
+/// velocity.
+fn pinched(housings: &[(usize, Vec2, Vec2)]) -> Option<Vec2> {
+    housings.iter().enumerate().find_map(|(k, &(ia, na, va))| {
+        housings[k + 1..]
+            .iter()
+            .find(|(ib, nb, _)| *ib != ia && na.dot(*nb) < PINCH_COS)
+            .map(|&(_, _, vb)| (va + vb) * 0.5)
+    })
+}
+
+/// Normals further apart than this (≈ 107°) press the ball from opposite sides.
+const PINCH_COS: f64 = -0.3;
 
 /// The net: two side walls from the posts back, and the back wall.
 fn net_segments(w: &World, side: GoalSide) -> [(Vec2, Vec2); 3] {

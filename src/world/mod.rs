@@ -46,6 +46,9 @@ pub struct World {
     pub robots: Vec<RobotBody>,
     pub obstacles: Vec<Obstacle>,
     t_us: Micros,
+    /// The last housing the free ball touched: robot, normal, surface velocity, when (a ball
+    /// pinched between two housings touches them on alternate steps).
+    last_housing: Option<(usize, Vec2, Vec2, Micros)>,
     /// This run's true rolling deceleration (the drawn factor applied): unknown to the robots.
     a_roll_mps2: f64,
     footprint: Footprint,
@@ -76,6 +79,7 @@ impl World {
                 in_play: true,
             },
             t_us: 0,
+            last_housing: None,
             a_roll_mps2,
             kick_rng: SimRng::new(seed, Stream::Kicker, 0),
             params,

@@ -60,6 +60,9 @@ struct SimStatus {
     tally: Option<TallyReport>,
     robots: Vec<RobotView>,
     world_loop: LoopStats,
+    /// World steps that found the inbox held by a command callback and left it for the next
+    /// step (a command then acts 1 ms later) rather than wait for the callback.
+    inbox_busy: u64,
 }
 
 /// What the command callback writes and the sim thread reads each tick.
@@ -315,23 +318,30 @@ fn world_loop(
     let epoch: Micros = clock.now_us();
     let end_us = w.duration_s.map(|s| (s * 1e6) as Micros);
     let mut decided_at: Option<Micros> = None;
+    let mut inbox_busy = 0u64;
     sensors.sample(&world, &mut in_flight);
     let mut pacer = Pacer::new(Duration::from_millis(1));
     while !w.stop.load(Ordering::Relaxed) {
         pacer.wait();
         let now_wall = clock.now_us();
         let t = world.now_us();
-        if let Ok(mut ib) = w.inbox.lock() {
-            if let Some(p) = ib.placement.take() {
-                world.place_ball(p);
-            }
-            for (i, wd) in ib.watchdogs.iter_mut().enumerate() {
-                let cmd = wd.command(now_wall);
-                if cmd.vx_mps != 0.0 || cmd.vy_mps != 0.0 || cmd.omega_radps != 0.0 {
-                    tally.robot_moved(t as f64 * 1e-6);
+        // A zenoh callback preempted while it holds the inbox would stall the world's step:
+        // the step goes on without it and takes the commands at the next one.
+        match w.inbox.try_lock() {
+            Ok(mut ib) => {
+                if let Some(p) = ib.placement.take() {
+                    world.place_ball(p);
                 }
-                world.set_command(i, cmd);
+                for (i, wd) in ib.watchdogs.iter_mut().enumerate() {
+                    let cmd = wd.command(now_wall);
+                    if cmd.vx_mps != 0.0 || cmd.vy_mps != 0.0 || cmd.omega_radps != 0.0 {
+                        tally.robot_moved(t as f64 * 1e-6);
+                    }
+                    world.set_command(i, cmd);
+                }
             }
+            Err(std::sync::TryLockError::WouldBlock) => inbox_busy += 1,
+            Err(std::sync::TryLockError::Poisoned(_)) => {}
         }
         let events = world.step();
         tally.observe(&events);
@@ -375,6 +385,7 @@ fn world_loop(
             if let (Ok(mut st), Ok(ib)) = (w.status.try_lock(), w.inbox.try_lock()) {
                 st.sim_time_s = world.now_us() as f64 * 1e-6;
                 st.tally = Some(tally.report());
+                st.inbox_busy = inbox_busy;
                 if k % 500 == 0 {
                     // Sorting the loop's samples costs; twice a second is plenty.
                     st.world_loop = pacer.stats();

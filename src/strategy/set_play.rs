@@ -1,0 +1,214 @@
+//! Our restart as a set play: the depth pass + dynamic push prepared while the referee waits.
+//!
+//! In open play the lane of a chosen push closes before the pusher is ready (157 of 164 plans
+//! dropped in 8 games lost their pass lane; README, *Five against five*). At our restart the
+//! opponents keep 3 m off the ball until it moves, and the seconds between the set piece and
+//! START are seconds the pusher can spend getting to where the pass will go. The assist runs
+//! the passer's own spot search (the same mu-field, the same spots a push can turn into the
+//! open goal, the same plan) from where it stands and waits at the waiting pose of the first
+//! spot that has a plan; from there the passer's search at START finds a spot the pusher
+//! reaches before the ball, so the pass goes at once (`Passer::pusher_in_time`).
+
+use crate::clock::Micros;
+use crate::config::{BrainConfig, Planner};
+use crate::field::GoalSide;
+use crate::fusion::BallEstimate;
+use crate::geom::{Circle, Pose2, Vec2};
+use crate::play::{
+    dynpush_plan, push_spots, report_plan, report_spots, PlanGeometry, SpotQuery, PASS_RUN_UP,
+};
+
+use super::SetPiece;
+
+/// The waiting pose is searched again this often while the restart is prepared.
+pub const SET_PLAY_PERIOD_US: Micros = 250_000;
+/// Spots tried for a plan, as the passer's own search does.
+const CANDIDATES: usize = 12;
+/// The farthest waiting pose the assist is sent to: the referee starts a restart 2 s after
+/// giving it once the distances are kept, and the passer declines a push not under way 3 s
+/// after choosing it (a robot covers ≈ 3 m from rest in 2 s at this machine's limits).
+const REACH_M: f64 = 3.0;
+
+/// The restarts prepared as a push: those taken in the field. Not the kick-off (every robot
+/// stays in its own half until START, and the push's spots are in theirs) nor the goal kick
+/// (the ball deep in our half, where no push is chosen).
+pub fn is_set_play(kind: SetPiece) -> bool {
+    matches!(
+        kind,
+        SetPiece::FreeKick | SetPiece::ThrowIn | SetPiece::Corner
+    )
+}
+
+/// The push a restart is prepared for: the spot the pass goes to and where the pusher waits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SetPlay {
+    pub spot: Vec2,
+    pub wait: Pose2,
+}
+
+/// The set play for the depth pass from `ball` to the assist standing at `pusher`, whose field
+/// spot is `anchor`, pushing at `attacked`'s goal past `obstacles`: the best spot with a plan
+/// whose waiting pose is within `REACH_M`; `None` when there is none. The search starts from the anchor, not from where the assist stands: from
+/// its waiting pose the mu-field (whose lane runs from the pusher to the goal) would find
+/// another spot, and the assist would chase it. The passer tries the shared spot first.
+pub fn set_play(
+    cfg: &BrainConfig,
+    ball: &BallEstimate,
+    anchor: Vec2,
+    pusher: Pose2,
+    attacked: GoalSide,
+    obstacles: &[Circle],
+) -> Option<SetPlay> {
+    let q = SpotQuery {
+        field: &cfg.field,
+        params: &cfg.play.depth_pass,
+        ball: ball.pos,
+        pusher: anchor,
+        push_target: cfg.field.goal_centre(attacked),
+        aim_open_goal: true,
+        obstacles,
+        ball_radius_m: cfg.ball_radius_m,
+    };
+    let geometry = PlanGeometry::of(cfg, ball.decel_mps2, true);
+    let dynpush = cfg.play.planner == Planner::Dynpush;
+    let (spots, _) = if dynpush {
+        push_spots(&q, CANDIDATES)
+    } else {
+        report_spots(&q, 5)
+    };
+    spots.iter().find_map(|s| {
+        let aim = q.aim_from(s.pos)?;
+        let plan = if dynpush {
+            dynpush_plan(
+                &geometry,
+                ball.pos,
+                s.pos,
+                cfg.play.dynpush_arrival_mps,
+                aim,
+                pusher.heading_rad,
+                PASS_RUN_UP,
+            )
+        } else {
+            report_plan(
+                ball.pos,
+                s.pos,
+                aim,
+                anchor,
+                cfg.play.report_standoff_m,
+                pusher.heading_rad,
+            )
+        };
+        plan.filter(|p| p.wait_pose.pos.distance(pusher.pos) <= REACH_M)
+            .map(|p| SetPlay {
+                spot: s.pos,
+                wait: p.wait_pose,
+            })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::Field;
+    use crate::params::WorldParams;
+    use crate::play::{PlayParams, MIN_DEFLECTION_RAD};
+    use crate::push::depth_pass::{deflection_rad, lane_clear};
+    use dynpush_proto::Team;
+
+    fn cfg() -> BrainConfig {
+        BrainConfig::on_hardware(
+            Team::A,
+            5,
+            Field::MSL2014,
+            &WorldParams::default(),
+            PlayParams::default(),
+        )
+    }
+
+    fn ball(x: f64, y: f64) -> BallEstimate {
+        BallEstimate {
+            pos: Vec2::new(x, y),
+            vel: Vec2::ZERO,
+            decel_mps2: 0.6,
+            pos_sigma_m: 0.02,
+            vel_sigma_mps: 0.02,
+            t_us: 0,
+        }
+    }
+
+    fn robot(x: f64, y: f64) -> Circle {
+        Circle {
+            centre: Vec2::new(x, y),
+            radius_m: 0.26,
+        }
+    }
+
+    // A throw-in on the right touch line level with the penalty area's top, team A attacking
+    // +y, the assist at its throw-in anchor (2 m in, 1.2 m up) and a keeper on the line.
+    const BALL: (f64, f64) = (5.75, 3.0);
+    const ANCHOR: Vec2 = Vec2::new(3.75, 4.2);
+
+    fn at(p: Vec2) -> Pose2 {
+        Pose2 {
+            pos: p,
+            heading_rad: std::f64::consts::FRAC_PI_2,
+        }
+    }
+
+    #[test]
+    fn a_throw_in_is_prepared_as_a_push_the_assist_can_reach() {
+        let cfg = cfg();
+        let b = ball(BALL.0, BALL.1);
+        let keeper = [robot(0.0, 8.7)];
+        let sp = set_play(&cfg, &b, ANCHOR, at(ANCHOR), GoalSide::PlusY, &keeper)
+            .expect("an open throw-in has a set play");
+        assert!(sp.spot.y > 0.0, "the spot is in their half: {:?}", sp.spot);
+        assert!(sp.wait.pos.distance(ANCHOR) <= REACH_M, "{:?}", sp.wait);
+        let aim = crate::lanes::shot_aim_past_keeper(
+            &cfg.field,
+            GoalSide::PlusY,
+            sp.spot,
+            &keeper,
+            cfg.ball_radius_m,
+        )
+        .expect("the goal is open from the spot")
+        .aim;
+        assert!(deflection_rad(b.pos, sp.spot, aim) >= MIN_DEFLECTION_RAD);
+        assert!(lane_clear(b.pos, sp.spot, &keeper, cfg.ball_radius_m));
+    }
+
+    #[test]
+    fn no_set_play_when_the_ball_is_walled_in_or_the_assist_is_far() {
+        let cfg = cfg();
+        let b = ball(BALL.0, BALL.1);
+        // Opponents ringing the ball's field side 0.8 m off: no lane into the field.
+        let mut wall: Vec<Circle> = (0..=4)
+            .map(|k| {
+                let a = std::f64::consts::FRAC_PI_2 + k as f64 * std::f64::consts::FRAC_PI_4;
+                robot(BALL.0 + 0.8 * a.cos(), BALL.1 + 0.8 * a.sin())
+            })
+            .collect();
+        wall.push(robot(0.0, 8.7));
+        assert_eq!(
+            set_play(&cfg, &b, ANCHOR, at(ANCHOR), GoalSide::PlusY, &wall),
+            None
+        );
+        // The assist still in our half: the spots from its anchor are out of its reach.
+        let far = at(Vec2::new(-3.0, -5.0));
+        assert_eq!(
+            set_play(&cfg, &b, ANCHOR, far, GoalSide::PlusY, &wall[5..]),
+            None
+        );
+    }
+
+    #[test]
+    fn only_restarts_taken_in_the_field_are_set_plays() {
+        assert!(is_set_play(SetPiece::ThrowIn));
+        assert!(is_set_play(SetPiece::FreeKick));
+        assert!(is_set_play(SetPiece::Corner));
+        assert!(!is_set_play(SetPiece::Kickoff));
+        assert!(!is_set_play(SetPiece::GoalKick));
+        assert!(!is_set_play(SetPiece::Penalty));
+        assert!(!is_set_play(SetPiece::DropBall));
+    }
+}
