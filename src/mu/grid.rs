@@ -21,21 +21,39 @@ pub struct MuGrid {
 
 impl MuGrid {
     pub fn evaluate(field: &MuField, min: Vec2, max: Vec2, step_m: f64) -> Self {
+        let mut g = Self::empty(min, max, step_m);
+        g.fill_rows(field, g.ny);
+        g
+    }
+
+    /// The grid over `min`..`max` with no row evaluated yet (`fill_rows` fills it).
+    pub fn empty(min: Vec2, max: Vec2, step_m: f64) -> Self {
         let nx = (((max.x - min.x) / step_m).floor() as usize + 1).max(1);
         let ny = (((max.y - min.y) / step_m).floor() as usize + 1).max(1);
-        let mut values = Vec::with_capacity(nx * ny);
-        for j in 0..ny {
-            for i in 0..nx {
-                values.push(field.value(min + Vec2::new(i as f64 * step_m, j as f64 * step_m)));
-            }
-        }
         MuGrid {
             min,
             step_m,
             nx,
             ny,
-            values,
+            values: Vec::with_capacity(nx * ny),
         }
+    }
+
+    /// Evaluates up to `rows` more rows; true once every row is (a search spread over several
+    /// ticks fills a few rows each).
+    pub fn fill_rows(&mut self, field: &MuField, rows: usize) -> bool {
+        let done = self.values.len() / self.nx;
+        for j in done..(done + rows).min(self.ny) {
+            for i in 0..self.nx {
+                let p = self.pos(i, j);
+                self.values.push(field.value(p));
+            }
+        }
+        self.is_full()
+    }
+
+    pub fn is_full(&self) -> bool {
+        self.values.len() == self.nx * self.ny
     }
 
     pub fn pos(&self, i: usize, j: usize) -> Vec2 {
@@ -51,13 +69,31 @@ impl MuGrid {
     /// `top` among the cells `keep` admits: a spot ruled out for a reason the field does not
     /// express (a push angle no push can make) does not use up one of the `k`.
     pub fn top_where(&self, k: usize, min_sep_m: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Peak> {
-        let mut order: Vec<usize> = (0..self.values.len()).collect();
-        order.sort_by(|&a, &b| self.values[b].total_cmp(&self.values[a]).then(a.cmp(&b)));
+        // Best first, ties to the lower index: a total order, so sorting only the best cells
+        // (partitioned off in O(n)) gives exactly the prefix a full sort would, and the search
+        // seldom looks past the first few dozen (a full sort of a half field's 2 806 cells was
+        // a quarter of the search).
+        let better =
+            |a: &usize, b: &usize| self.values[*b].total_cmp(&self.values[*a]).then(a.cmp(b));
+        let n = self.values.len();
+        let mut order: Vec<usize> = (0..n).collect();
+        let mut sorted = 0;
+        let mut chunk = (16 * k).max(64);
         let mut out: Vec<Peak> = Vec::with_capacity(k);
-        for idx in order {
-            if out.len() >= k {
-                break;
+        let mut next = 0;
+        while out.len() < k && next < n {
+            if next == sorted {
+                let end = (sorted + chunk).min(n);
+                let rest = &mut order[sorted..];
+                if end < n {
+                    rest.select_nth_unstable_by(end - sorted - 1, better);
+                }
+                order[sorted..end].sort_by(better);
+                sorted = end;
+                chunk *= 4;
             }
+            let idx = order[next];
+            next += 1;
             let p = self.pos(idx % self.nx, idx / self.nx);
             if out.iter().all(|q| q.pos.distance(p) >= min_sep_m) && keep(p) {
                 out.push(Peak {
@@ -67,5 +103,71 @@ impl MuGrid {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `top_where` as it was: every cell sorted.
+    fn full_sort_top(g: &MuGrid, k: usize, sep: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Peak> {
+        let mut order: Vec<usize> = (0..g.values.len()).collect();
+        order.sort_by(|&a, &b| g.values[b].total_cmp(&g.values[a]).then(a.cmp(&b)));
+        let mut out: Vec<Peak> = Vec::new();
+        for idx in order {
+            if out.len() >= k {
+                break;
+            }
+            let p = g.pos(idx % g.nx, idx / g.nx);
+            if out.iter().all(|q| q.pos.distance(p) >= sep) && keep(p) {
+                out.push(Peak {
+                    pos: p,
+                    value: g.values[idx],
+                });
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn top_where_is_the_full_sorts_prefix_and_rows_filled_in_steps_equal_one_go() {
+        let mut f = MuField::default();
+        for (k, (x, y, s)) in [(1.0, 2.0, 0.8), (-3.0, 4.0, 0.5), (2.5, 7.0, 1.5)]
+            .into_iter()
+            .enumerate()
+        {
+            f.add(
+                k as u8,
+                1.0 - 0.3 * k as f64,
+                crate::mu::Shape::Gauss {
+                    centre: Vec2::new(x, y),
+                    sigma_m: s,
+                },
+            );
+        }
+        let (min, max) = (Vec2::new(-6.0, 0.0), Vec2::new(6.0, 9.0));
+        let whole = MuGrid::evaluate(&f, min, max, 0.2);
+        let mut stepped = MuGrid::empty(min, max, 0.2);
+        let mut ticks = 0;
+        while !stepped.fill_rows(&f, 8) {
+            ticks += 1;
+        }
+        assert_eq!(ticks, whole.ny.div_ceil(8) - 1);
+        assert_eq!(stepped.values, whole.values);
+        // A flat stretch (ties everywhere) and a filter that rejects most of the best cells
+        // push the search past the first partition.
+        let mut flat = whole.clone();
+        flat.values.iter_mut().take(900).for_each(|v| *v = 0.5);
+        for g in [&whole, &flat] {
+            for k in [1, 5, 12, 40] {
+                assert_eq!(
+                    g.top_where(k, 0.6, |_| true),
+                    full_sort_top(g, k, 0.6, |_| true)
+                );
+                let far = |p: Vec2| p.distance(Vec2::new(1.0, 2.0)) > 3.0;
+                assert_eq!(g.top_where(k, 0.6, far), full_sort_top(g, k, 0.6, far));
+            }
+        }
     }
 }

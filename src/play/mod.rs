@@ -18,7 +18,9 @@ pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
 pub use obstacle_drift::ObstacleDrift;
 pub use passer::{PassPlan, Passer};
 pub use push_plan::{dynpush_plan, report_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
-pub use push_spots::{push_spots, report_spots, SpotQuery, MAX_PUSH_M, MIN_DEFLECTION_RAD};
+pub use push_spots::{
+    push_spots, report_spots, SpotQuery, SpotSearch, MAX_PUSH_M, MIN_DEFLECTION_RAD,
+};
 pub use pusher::Pusher;
 pub use skill_selector::{Skill, SkillSelector};
 

@@ -46,6 +46,13 @@ impl ObstacleDrift {
     }
 
     /// The obstacles of the last `observe`: each one's velocity.
+    /// The velocities again for `obstacles` as they are now, from the snapshots kept (no new
+    /// snapshot): a search that finishes a few ticks after its check lines the velocities up
+    /// with the obstacles it checks lanes against.
+    pub fn refit(&mut self, now: Micros, obstacles: &[Circle]) {
+        self.latest = self.fit(now, obstacles);
+    }
+
     pub fn velocities(&self) -> &[Vec2] {
         &self.latest
     }

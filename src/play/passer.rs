@@ -9,7 +9,7 @@ use super::handshake::{Handshake, PushState};
 use super::kick_skill::KickSkill;
 use super::obstacle_drift::ObstacleDrift;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
-use super::push_spots::{push_spots, report_spots, SpotQuery, LANE_MARGIN_M};
+use super::push_spots::{SpotQuery, SpotSearch, LANE_MARGIN_M};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
@@ -43,6 +43,10 @@ const MAX_REPOSITIONS: u32 = 3;
 /// 0.1 m/s read standing opponents as walking often enough to cost the five-opponent drill
 /// (86.3 % against 87.0 % over 300 trials; 0.3 m/s let walkers through on the family).
 const WALKING_MPS: f64 = 0.2;
+/// Grid rows a search evaluates per tick: a half field is 46 rows of 61 cells (2014 field,
+/// 0.2 m), 0.3–0.7 ms in one tick here; 8 rows make each tick's share ≈ 50–120 µs and the
+/// search 6–7 ticks long, against a check every 100 ms.
+const SEARCH_ROWS_PER_TICK: usize = 8;
 /// How many of the mu-field's best spots `dynpush` tries.
 const DYNPUSH_CANDIDATES: usize = 12;
 /// In a game, the time a pusher still driving to its spot must have in hand when the pass goes:
@@ -80,6 +84,8 @@ pub struct Passer {
     search: BallSearch,
     /// After declining: a shot at the open part of the goal if there is one, else hold on.
     fallback: KickSkill,
+    /// The spot search under way, if one is (it spans a few ticks).
+    job: Option<SpotSearch>,
     /// The spot the pusher proposed before the push began (our restart's set play: it waits
     /// there already), tried before the mu-field's spots.
     pub proposal: Option<Vec2>,
@@ -104,6 +110,7 @@ impl Passer {
             search: BallSearch::default(),
             drift: ObstacleDrift::default(),
             proposal: None,
+            job: None,
         }
     }
 
@@ -209,38 +216,54 @@ impl Passer {
             }
         }
 
-        if now >= self.next_check_us {
+        if now >= self.next_check_us && self.job.is_none() {
             self.next_check_us = now + CHECK_PERIOD_US;
             if !ctx.aim_open_goal {
                 self.drift.observe(now, ctx.obstacles);
             }
             let still_clear = self.plan.as_ref().is_some_and(|p| self.lanes_clear(ctx, p));
             if !still_clear {
-                let candidate = self.search(ctx, pusher_ref);
-                let push_chance = candidate
-                    .as_ref()
-                    .map_or(0.0, |c| 0.6 + 0.4 * c.value.clamp(0.0, 1.0));
-                let repos_chance = if self.repositions < MAX_REPOSITIONS {
-                    0.5
-                } else {
-                    0.0
-                };
-                match self.selector.choose([push_chance, repos_chance, 0.3]) {
-                    Skill::DepthPassPush => {
-                        self.plan = candidate;
-                        self.aligned_ticks = 0;
-                        self.hs.set(now, PushState::WaitForPass);
-                    }
-                    Skill::Reposition => {
-                        self.repositions += 1;
-                        self.plan = None;
-                        self.reposition_to = Some(self.reposition_spot(ctx, pusher_ref));
-                        self.hs.set(now, PushState::DriveToPosition);
-                    }
-                    Skill::Wait => {
-                        self.plan = None;
-                        self.hs.set(now, PushState::DriveToPosition);
-                    }
+                self.job = Some(SpotSearch::start(&Self::query(ctx, pusher_ref)));
+            }
+        }
+        // The search runs a few grid rows a tick (`SEARCH_ROWS_PER_TICK`); the tick after the
+        // grid is whole takes its spots and plans them.
+        let searched = match &mut self.job {
+            Some(job) if job.is_done() => self.job.take(),
+            Some(job) => {
+                job.advance(SEARCH_ROWS_PER_TICK);
+                None
+            }
+            None => None,
+        };
+        if let Some(job) = searched {
+            if !ctx.aim_open_goal {
+                self.drift.refit(now, ctx.obstacles);
+            }
+            let candidate = self.search(ctx, pusher_ref, job);
+            let push_chance = candidate
+                .as_ref()
+                .map_or(0.0, |c| 0.6 + 0.4 * c.value.clamp(0.0, 1.0));
+            let repos_chance = if self.repositions < MAX_REPOSITIONS {
+                0.5
+            } else {
+                0.0
+            };
+            match self.selector.choose([push_chance, repos_chance, 0.3]) {
+                Skill::DepthPassPush => {
+                    self.plan = candidate;
+                    self.aligned_ticks = 0;
+                    self.hs.set(now, PushState::WaitForPass);
+                }
+                Skill::Reposition => {
+                    self.repositions += 1;
+                    self.plan = None;
+                    self.reposition_to = Some(self.reposition_spot(ctx, pusher_ref));
+                    self.hs.set(now, PushState::DriveToPosition);
+                }
+                Skill::Wait => {
+                    self.plan = None;
+                    self.hs.set(now, PushState::DriveToPosition);
                 }
             }
         }
@@ -278,7 +301,11 @@ impl Passer {
                 .pusher_plan
                 .as_ref()
                 .is_some_and(|pp| self.pusher_in_time(ctx, &plan, pp.wait_pose.pos, partner_pos));
-        if (partner_ready || partner_on_way) && self.aligned_ticks >= AIM_TICKS {
+        // Not while a search runs: the lanes of this plan were found closed.
+        if (partner_ready || partner_on_way)
+            && self.aligned_ticks >= AIM_TICKS
+            && self.job.is_none()
+        {
             let effort = self.effort(ctx, &plan, partner_pos);
             let from = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
             let speed = ctx.brain.kicker.speed_for_effort(effort);
@@ -430,16 +457,18 @@ impl Passer {
         if ctx.aim_open_goal {
             return true;
         }
-        // Observed this check, before any lane of it is looked at: the same obstacles.
+        // Observed (or refitted) this tick, before any lane of it is looked at: the same
+        // obstacles; one the fit has not seen stands.
         let all = self.drift.velocities();
+        let vel = |i: usize| all.get(i).copied().unwrap_or(Vec2::ZERO);
         let walking: Vec<usize> = (0..ctx.obstacles.len())
-            .filter(|&i| all[i].norm() > WALKING_MPS)
+            .filter(|&i| vel(i).norm() > WALKING_MPS)
             .collect();
         if walking.is_empty() {
             return true;
         }
         let obstacles: Vec<Circle> = walking.iter().map(|&i| ctx.obstacles[i]).collect();
-        let vels: Vec<Vec2> = walking.iter().map(|&i| all[i]).collect();
+        let vels: Vec<Vec2> = walking.iter().map(|&i| vel(i)).collect();
         let g = Self::plan_geometry(ctx);
         let d_pass = ball.distance(plan.intercept);
         let pass = RollingLane {
@@ -464,24 +493,29 @@ impl Passer {
         moving_lane_clear(&push, &obstacles, &vels, r + 0.1)
     }
 
-    fn search(&mut self, ctx: &PlayContext, pusher: Vec2) -> Option<PassPlan> {
-        let ball = ctx.ball.map_or(ctx.pose.pos, |b| b.pos);
-        let q = SpotQuery {
+    fn query<'a>(ctx: &'a PlayContext, pusher: Vec2) -> SpotQuery<'a> {
+        SpotQuery {
             field: &ctx.brain.field,
             params: &ctx.brain.play.depth_pass,
-            ball,
+            ball: ctx.ball.map_or(ctx.pose.pos, |b| b.pos),
             pusher,
             push_target: ctx.push_target,
             aim_open_goal: ctx.aim_open_goal,
             obstacles: ctx.obstacles,
             ball_radius_m: ctx.brain.ball_radius_m,
-        };
+        }
+    }
+
+    /// The finished `job`'s spots, planned: the first whose lanes are clear now.
+    fn search(&mut self, ctx: &PlayContext, pusher: Vec2, job: SpotSearch) -> Option<PassPlan> {
+        let q = Self::query(ctx, pusher);
+        let ball = q.ball;
         // The report keeps the top five; `dynpush` also checks the run-up and the pushed lane,
         // which rules more spots out, so it looks further down the list.
         let (top, grid) = if ctx.brain.play.planner == Planner::Dynpush {
-            push_spots(&q, DYNPUSH_CANDIDATES)
+            job.spots(&q, DYNPUSH_CANDIDATES, true)
         } else {
-            report_spots(&q, 5)
+            job.spots(&q, 5, false)
         };
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;

@@ -6,9 +6,10 @@
 use crate::field::{Field, GoalSide};
 use crate::geom::{Circle, Vec2};
 use crate::lanes::shot_aim_past_keeper;
-use crate::mu::{MuGrid, Peak};
+use crate::mu::{MuField, MuGrid, Peak};
 use crate::push::depth_pass::{
-    best_spots, best_spots_where, deflection_rad, lane_clear, DepthPassInput, DepthPassParams,
+    best_spots, best_spots_where, deflection_rad, lane_clear, spot_grid, DepthPassInput,
+    DepthPassParams, SPOT_SEPARATION_M,
 };
 
 /// The least turn a `dynpush` push is planned for. Below 40° no plan exists at all (the planned
@@ -83,6 +84,44 @@ pub fn report_spots(q: &SpotQuery, k: usize) -> (Vec<Peak>, MuGrid) {
     with_input(q, |inp| best_spots(inp, q.params, k))
 }
 
+/// `push_spots` (or `report_spots`) spread over several ticks: the mu-field is the one of the
+/// query it started from; `advance` evaluates a few grid rows at a time (a whole half field is
+/// 0.3–0.7 ms here, more than a 1 kHz tick may spend), and `spots` takes the best, checked
+/// against the query of the tick that asks.
+#[derive(Debug, Clone)]
+pub struct SpotSearch {
+    field: MuField,
+    grid: MuGrid,
+}
+
+impl SpotSearch {
+    pub fn start(q: &SpotQuery) -> Self {
+        let (field, grid) = with_input(q, |inp| spot_grid(inp, q.params));
+        SpotSearch { field, grid }
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.grid.is_full()
+    }
+
+    /// Evaluates up to `rows` more rows; true once the grid is whole.
+    pub fn advance(&mut self, rows: usize) -> bool {
+        self.grid.fill_rows(&self.field, rows)
+    }
+
+    /// The `k` best spots: among those `push_spots` keeps when `filtered`, else the field's best
+    /// (`report_spots`). The grid must be whole.
+    pub fn spots(self, q: &SpotQuery, k: usize, filtered: bool) -> (Vec<Peak>, MuGrid) {
+        debug_assert!(self.grid.is_full());
+        let top = if filtered {
+            self.grid.top_where(k, SPOT_SEPARATION_M, |p| keep(q, p))
+        } else {
+            self.grid.top_where(k, SPOT_SEPARATION_M, |_| true)
+        };
+        (top, self.grid)
+    }
+}
+
 fn with_input<R>(q: &SpotQuery, f: impl FnOnce(&DepthPassInput) -> R) -> R {
     let opponents: Vec<Vec2> = q.obstacles.iter().map(|o| o.centre).collect();
     let mates = [q.pusher];
@@ -129,6 +168,37 @@ mod tests {
             aim_open_goal: false,
             obstacles,
             ball_radius_m: 0.11,
+        }
+    }
+
+    #[test]
+    fn a_search_spread_over_ticks_finds_what_one_search_finds() {
+        let field = Field::MSL2014;
+        let params = DepthPassParams::default();
+        let obstacles = [
+            Circle {
+                centre: Vec2::new(1.0, 3.0),
+                radius_m: 0.26,
+            },
+            Circle {
+                centre: Vec2::new(0.0, 8.6),
+                radius_m: 0.26,
+            },
+        ];
+        for game in [false, true] {
+            let mut q = query(&field, &params, &obstacles);
+            q.aim_open_goal = game;
+            let (top, grid) = push_spots(&q, 12);
+            let mut job = SpotSearch::start(&q);
+            while !job.advance(8) {}
+            assert!(job.is_done());
+            let (top2, grid2) = job.spots(&q, 12, true);
+            assert_eq!(top2, top);
+            assert_eq!(grid2.values, grid.values);
+            let (report, _) = report_spots(&q, 5);
+            let mut job = SpotSearch::start(&q);
+            while !job.advance(8) {}
+            assert_eq!(job.spots(&q, 5, false).0, report);
         }
     }
 

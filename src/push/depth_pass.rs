@@ -208,13 +208,24 @@ pub fn best_spots_where(
     k: usize,
     keep: impl Fn(Vec2) -> bool,
 ) -> (Vec<Peak>, MuGrid) {
+    let (f, mut grid) = spot_grid(inp, p);
+    grid.fill_rows(&f, grid.ny);
+    (grid.top_where(k, SPOT_SEPARATION_M, keep), grid)
+}
+
+/// The search's field and its grid over the attacked half, no row evaluated yet.
+pub fn spot_grid(inp: &DepthPassInput, p: &DepthPassParams) -> (MuField, MuGrid) {
     let f = depth_pass_field(inp, p);
     let (hx, hy) = (inp.field.half_width(), inp.field.half_length());
     let s = inp.target.y.signum();
     let (y0, y1) = if s >= 0.0 { (0.0, hy) } else { (-hy, 0.0) };
-    let grid = MuGrid::evaluate(&f, Vec2::new(-hx, y0), Vec2::new(hx, y1), p.grid_m);
-    (grid.top_where(k, 0.6, keep), grid)
+    let grid = MuGrid::empty(Vec2::new(-hx, y0), Vec2::new(hx, y1), p.grid_m);
+    (f, grid)
 }
+
+/// Separation of the best spots kept (§2.2.4's top five are distinct spots, not one peak's
+/// neighbouring cells).
+pub const SPOT_SEPARATION_M: f64 = 0.6;
 
 /// The angle the ball turns through at `intercept` on its way from `ball` to `target` (0: it
 /// goes straight on).
