@@ -269,8 +269,15 @@ impl Passer {
         }
 
         let Some(plan) = self.plan.clone() else {
-            let since = *self.searching_since_us.get_or_insert(now);
-            if self.reposition_to.is_none() && now.saturating_sub(since) > DECLINE_AFTER_US {
+            // The decline's clock starts when a search has found nothing, not while the first
+            // one is still running.
+            let since = if self.job.is_some() {
+                self.searching_since_us
+            } else {
+                Some(*self.searching_since_us.get_or_insert(now))
+            };
+            let waited = since.map_or(0, |t| now.saturating_sub(t));
+            if self.reposition_to.is_none() && waited > DECLINE_AFTER_US {
                 self.declined = true;
                 self.hs.set(now, PushState::Done);
                 return self.other_skill(ctx);
