@@ -107,7 +107,9 @@ pub struct PushShare {
     pub state: u8,
     /// Counts attempts, so a partner can tell a new attempt from an old one after an abort.
     pub attempt: u16,
-    /// The passer's chosen intercept point.
+    /// The passer's chosen intercept point (the pusher echoes it). Outside a push (state
+    /// `GoToStart`, attempt 0) it is the spot a teammate proposes for one: the assist preparing
+    /// its team's restart as a set play.
     pub intercept: Option<[f64; 2]>,
     /// Planned ball speed at the intercept.
     pub arrival_speed_mps: f64,
