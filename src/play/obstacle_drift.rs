@@ -45,7 +45,6 @@ impl ObstacleDrift {
         self.latest = self.fit(now, obstacles);
     }
 
-    /// The obstacles of the last `observe`: each one's velocity.
     /// The velocities again for `obstacles` as they are now, from the snapshots kept (no new
     /// snapshot): a search that finishes a few ticks after its check lines the velocities up
     /// with the obstacles it checks lanes against.
@@ -53,6 +52,7 @@ impl ObstacleDrift {
         self.latest = self.fit(now, obstacles);
     }
 
+    /// The obstacles of the last `observe` (or `refit`): each one's velocity.
     pub fn velocities(&self) -> &[Vec2] {
         &self.latest
     }

@@ -145,6 +145,7 @@ impl TeamPlay {
         let field = c.cfg.field;
         let ball_pos = c.ball.map(|b| b.pos);
         let restart = c.restart.filter(|r| !r.taken(c.now, ball_pos));
+        let our_set_play = restart.is_some_and(|r| r.ours && is_set_play(r.kind));
         let opponent_on_ball = c.ball.is_some_and(|b| {
             b.vel.norm() < 1.5
                 && c.obstacles
@@ -280,8 +281,7 @@ impl TeamPlay {
                         if push_off {
                             0.0
                         } else {
-                            let set_play = restart.is_some_and(|r| r.ours && is_set_play(r.kind));
-                            push_chance(c, frame, set_play)
+                            push_chance(c, frame, our_set_play)
                         }
                     };
                     let out = self.ball(
@@ -341,10 +341,10 @@ impl TeamPlay {
                         attempt: m.push_attempt,
                     };
                 }
-                TeamAction::Act(self.assist(c, frame, restart, &spots, keep_off, face_ball))
+                TeamAction::Act(self.assist(c, frame, our_set_play, &spots, keep_off, face_ball))
             }
             TeamRole::AttackerAssist => {
-                TeamAction::Act(self.assist(c, frame, restart, &spots, keep_off, face_ball))
+                TeamAction::Act(self.assist(c, frame, our_set_play, &spots, keep_off, face_ball))
             }
             _ => TeamAction::Act(self.position(c, frame, role, &spots, keep_off, face_ball)),
         }
@@ -396,14 +396,12 @@ impl TeamPlay {
         &mut self,
         c: &TeamPlayInput,
         frame: TeamFrame,
-        restart: Option<Restart>,
+        our_set_play: bool,
         spots: &[Vec2; 3],
         keep_off: f64,
         face_ball: impl Fn(Vec2) -> f64,
     ) -> PlayOutput {
-        let prepare = c.cfg.play.team.push_skill
-            && c.now >= self.no_push_until_us
-            && restart.is_some_and(|r| r.ours && is_set_play(r.kind));
+        let prepare = our_set_play && c.cfg.play.team.push_skill && c.now >= self.no_push_until_us;
         if !prepare {
             self.set_play = None;
         } else if let Some(b) = &c.ball {
