@@ -273,6 +273,14 @@ fn family_2023_open_and_with_defenders() {
 }
 
 #[test]
+fn family_walking_defenders() {
+    // 95.0 and 95.2 % of the pushes tried over 500 (98 and 95 of the first 100 at these seeds):
+    // at the edge of 95 %, so held to the 90 % of all trials only.
+    family("family-2014-movers.toml", false);
+    family("family-2023-movers.toml", false);
+}
+
+#[test]
 fn family_held_out_floors() {
     // 200 trials: the held-out drills sit nearer the floor (the 2023 one 93.2 % over 500), and
     // 100 trials at this seed are a sample a point either side of it (89 of the first 100,

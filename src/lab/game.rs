@@ -61,11 +61,12 @@ pub fn play_game(scn: &Scenario, o: &GameOptions) -> GameReport {
     play_game_watched(scn, o, |_, _| {})
 }
 
-/// `play_game`, with `watch` called after every step (a trace, a viewer).
+/// `play_game`, with `watch` called after every step (a trace, a viewer, a bench timing the
+/// brains); a watcher only looks, or the game is no longer the one its seed plays.
 pub fn play_game_watched(
     scn: &Scenario,
     o: &GameOptions,
-    mut watch: impl FnMut(&Lockstep, &GameState),
+    mut watch: impl FnMut(&mut Lockstep, &GameState),
 ) -> GameReport {
     let started = Instant::now();
     let mut ls = Lockstep::with_options(
@@ -93,7 +94,7 @@ pub fn play_game_watched(
         if step % sample_every == 0 && game.phase == Phase::Running {
             tally.sample(&ls.world, &ls.brains, SAMPLE_S);
         }
-        watch(&ls, &game);
+        watch(&mut ls, &game);
         if step % LOOK_EVERY_STEPS != 0 {
             continue;
         }

@@ -69,40 +69,87 @@ impl MuGrid {
     /// `top` among the cells `keep` admits: a spot ruled out for a reason the field does not
     /// express (a push angle no push can make) does not use up one of the `k`.
     pub fn top_where(&self, k: usize, min_sep_m: f64, keep: impl Fn(Vec2) -> bool) -> Vec<Peak> {
+        let mut rank = TopRanking::new(self, k, min_sep_m);
+        rank.step(self, usize::MAX, keep);
+        rank.into_peaks()
+    }
+}
+
+/// `MuGrid::top_where` as a job that can stop and go on: each `step` spends at most its budget
+/// of `keep` checks (each sorted chunk counts as a check per 16 cells), so a search whose checks
+/// are dear (a game's, with a lane and a goal to look at past ten robots) spreads over ticks.
+/// Any budget gives exactly the one-shot ranking.
+#[derive(Debug, Clone)]
+pub struct TopRanking {
+    k: usize,
+    min_sep_m: f64,
+    order: Vec<usize>,
+    sorted: usize,
+    chunk: usize,
+    next: usize,
+    out: Vec<Peak>,
+}
+
+/// A sorted chunk never grows past this, so one step's sort stays small.
+const MAX_CHUNK: usize = 512;
+
+impl TopRanking {
+    pub fn new(grid: &MuGrid, k: usize, min_sep_m: f64) -> Self {
+        TopRanking {
+            k,
+            min_sep_m,
+            order: (0..grid.values.len()).collect(),
+            sorted: 0,
+            chunk: (16 * k).clamp(64, MAX_CHUNK),
+            next: 0,
+            out: Vec::with_capacity(k),
+        }
+    }
+
+    pub fn is_done(&self) -> bool {
+        self.out.len() >= self.k || self.next >= self.order.len()
+    }
+
+    /// Ranks on for at most `budget` checks; true once done. `grid` is the one it was made for.
+    pub fn step(&mut self, grid: &MuGrid, budget: usize, keep: impl Fn(Vec2) -> bool) -> bool {
         // Best first, ties to the lower index: a total order, so sorting only the best cells
         // (partitioned off in O(n)) gives exactly the prefix a full sort would, and the search
         // seldom looks past the first few dozen (a full sort of a half field's 2 806 cells was
         // a quarter of the search).
-        let better =
-            |a: &usize, b: &usize| self.values[*b].total_cmp(&self.values[*a]).then(a.cmp(b));
-        let n = self.values.len();
-        let mut order: Vec<usize> = (0..n).collect();
-        let mut sorted = 0;
-        let mut chunk = (16 * k).max(64);
-        let mut out: Vec<Peak> = Vec::with_capacity(k);
-        let mut next = 0;
-        while out.len() < k && next < n {
-            if next == sorted {
-                let end = (sorted + chunk).min(n);
-                let rest = &mut order[sorted..];
+        let values = &grid.values;
+        let better = |a: &usize, b: &usize| values[*b].total_cmp(&values[*a]).then(a.cmp(b));
+        let n = self.order.len();
+        let mut spent = 0usize;
+        while !self.is_done() && spent < budget {
+            if self.next == self.sorted {
+                let end = (self.sorted + self.chunk).min(n);
+                let rest = &mut self.order[self.sorted..];
                 if end < n {
-                    rest.select_nth_unstable_by(end - sorted - 1, better);
+                    rest.select_nth_unstable_by(end - self.sorted - 1, better);
                 }
-                order[sorted..end].sort_by(better);
-                sorted = end;
-                chunk *= 4;
+                self.order[self.sorted..end].sort_by(better);
+                spent += (end - self.sorted) / 16;
+                self.sorted = end;
+                self.chunk = (self.chunk * 4).min(MAX_CHUNK);
             }
-            let idx = order[next];
-            next += 1;
-            let p = self.pos(idx % self.nx, idx / self.nx);
-            if out.iter().all(|q| q.pos.distance(p) >= min_sep_m) && keep(p) {
-                out.push(Peak {
-                    pos: p,
-                    value: self.values[idx],
-                });
+            let idx = self.order[self.next];
+            self.next += 1;
+            let p = grid.pos(idx % grid.nx, idx / grid.nx);
+            if self.out.iter().all(|q| q.pos.distance(p) >= self.min_sep_m) {
+                spent += 1;
+                if keep(p) {
+                    self.out.push(Peak {
+                        pos: p,
+                        value: values[idx],
+                    });
+                }
             }
         }
-        out
+        self.is_done()
+    }
+
+    pub fn into_peaks(self) -> Vec<Peak> {
+        self.out
     }
 }
 
@@ -167,6 +214,17 @@ mod tests {
                 );
                 let far = |p: Vec2| p.distance(Vec2::new(1.0, 2.0)) > 3.0;
                 assert_eq!(g.top_where(k, 0.6, far), full_sort_top(g, k, 0.6, far));
+                // The same ranking three checks at a time, over as many steps as it takes.
+                let mut rank = TopRanking::new(g, k, 0.6);
+                let mut steps = 1;
+                while !rank.step(g, 3, far) {
+                    steps += 1;
+                }
+                assert!(
+                    k == 1 || steps > 1,
+                    "k {k}: done in one step of three checks"
+                );
+                assert_eq!(rank.into_peaks(), full_sort_top(g, k, 0.6, far));
             }
         }
     }

@@ -4,7 +4,7 @@
 mod grid;
 mod shape;
 
-pub use grid::{MuGrid, Peak};
+pub use grid::{MuGrid, Peak, TopRanking};
 pub use shape::Shape;
 
 use crate::geom::Vec2;

@@ -19,7 +19,8 @@ pub use obstacle_drift::ObstacleDrift;
 pub use passer::{PassPlan, Passer};
 pub use push_plan::{dynpush_plan, report_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 pub use push_spots::{
-    push_spots, report_spots, SpotQuery, SpotSearch, MAX_PUSH_M, MIN_DEFLECTION_RAD,
+    push_spots, report_spots, SlicedSpots, SpotQuery, SpotSearch, GAME_CHECKS_PER_TICK,
+    GAME_ROWS_PER_TICK, MAX_PUSH_M, MIN_DEFLECTION_RAD, SEARCH_ROWS_PER_TICK,
 };
 pub use pusher::Pusher;
 pub use skill_selector::{Skill, SkillSelector};

@@ -9,7 +9,7 @@ use super::handshake::{Handshake, PushState};
 use super::kick_skill::KickSkill;
 use super::obstacle_drift::ObstacleDrift;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
-use super::push_spots::{SpotQuery, SpotSearch, LANE_MARGIN_M};
+use super::push_spots::{SpotQuery, SpotSearch, LANE_MARGIN_M, SEARCH_ROWS_PER_TICK};
 use super::skill_selector::{Skill, SkillSelector};
 use super::{Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
 use crate::clock::Micros;
@@ -43,12 +43,17 @@ const MAX_REPOSITIONS: u32 = 3;
 /// 0.1 m/s read standing opponents as walking often enough to cost the five-opponent drill
 /// (86.3 % against 87.0 % over 300 trials; 0.3 m/s let walkers through on the family).
 const WALKING_MPS: f64 = 0.2;
-/// Grid rows a search evaluates per tick: a half field is 46 rows of 61 cells (2014 field,
-/// 0.2 m), 0.3–0.7 ms in one tick here; 8 rows make each tick's share ≈ 50–120 µs and the
-/// search 6–7 ticks long, against a check every 100 ms.
-const SEARCH_ROWS_PER_TICK: usize = 8;
-/// How many of the mu-field's best spots `dynpush` tries.
+/// In a game, the ranking's candidate checks a tick (each a lane and a view of the goal past
+/// nine robots, 2–4 µs; a whole ranking was up to 2 ms in one tick, `dynpush bench`). More than
+/// the team play's background searches take (`GAME_CHECKS_PER_TICK`): no pass is kicked while
+/// this search runs, and at 12 a tick it ran 60–80 ms (ten games against itself: 18 pushes
+/// tried and 56 declined, against 20 and 42 before it was sliced, and 26 and 52 at 48).
+const GAME_RANK_CHECKS_PER_TICK: usize = 48;
+/// How many of the mu-field's best spots `dynpush` tries: the report keeps the top five;
+/// `dynpush` also checks the run-up and the pushed lane, which rules more spots out, so it looks
+/// further down the list.
 const DYNPUSH_CANDIDATES: usize = 12;
+
 /// In a game, the time a pusher still driving to its spot must have in hand when the pass goes:
 /// it turns to the face's heading and runs up on the way.
 const PUSHER_SPARE_S: f64 = 0.5;
@@ -226,21 +231,37 @@ impl Passer {
                 self.job = Some(SpotSearch::start(&Self::query(ctx, pusher_ref)));
             }
         }
-        // The search runs a few grid rows a tick (`SEARCH_ROWS_PER_TICK`); the tick after the
-        // grid is whole takes its spots and plans them.
+        // The search runs a few grid rows a tick (`SEARCH_ROWS_PER_TICK`); once the grid is
+        // whole the ranking takes its spots (in a game a share a tick,
+        // `GAME_RANK_CHECKS_PER_TICK`), and the tick it ends plans them.
+        let (k, filtered) = if ctx.brain.play.planner == Planner::Dynpush {
+            (DYNPUSH_CANDIDATES, true)
+        } else {
+            (5, false)
+        };
+        let checks = if ctx.aim_open_goal {
+            GAME_RANK_CHECKS_PER_TICK
+        } else {
+            usize::MAX
+        };
         let searched = match &mut self.job {
-            Some(job) if job.is_done() => self.job.take(),
+            Some(job) if job.is_done() => {
+                match job.rank(&Self::query(ctx, pusher_ref), k, filtered, checks) {
+                    Some(top) => self.job.take().map(|job| (top, job)),
+                    None => None,
+                }
+            }
             Some(job) => {
                 job.advance(SEARCH_ROWS_PER_TICK);
                 None
             }
             None => None,
         };
-        if let Some(job) = searched {
+        if let Some((top, job)) = searched {
             if !ctx.aim_open_goal {
                 self.drift.refit(now, ctx.obstacles);
             }
-            let candidate = self.search(ctx, pusher_ref, job);
+            let candidate = self.search(ctx, pusher_ref, top, job.into_grid());
             let push_chance = candidate
                 .as_ref()
                 .map_or(0.0, |c| 0.6 + 0.4 * c.value.clamp(0.0, 1.0));
@@ -513,17 +534,17 @@ impl Passer {
         }
     }
 
-    /// The finished `job`'s spots, planned: the first whose lanes are clear now.
-    fn search(&mut self, ctx: &PlayContext, pusher: Vec2, job: SpotSearch) -> Option<PassPlan> {
+    /// The finished search's spots `top` (from `grid`), planned: the first whose lanes are
+    /// clear now.
+    fn search(
+        &mut self,
+        ctx: &PlayContext,
+        pusher: Vec2,
+        top: Vec<Peak>,
+        grid: MuGrid,
+    ) -> Option<PassPlan> {
         let q = Self::query(ctx, pusher);
         let ball = q.ball;
-        // The report keeps the top five; `dynpush` also checks the run-up and the pushed lane,
-        // which rules more spots out, so it looks further down the list.
-        let (top, grid) = if ctx.brain.play.planner == Planner::Dynpush {
-            job.spots(&q, DYNPUSH_CANDIDATES, true)
-        } else {
-            job.spots(&q, 5, false)
-        };
         let geometry = Self::plan_geometry(ctx);
         let mut found = None;
         let proposed = self.proposal.map(|pos| Peak {

@@ -6,7 +6,7 @@
 use crate::field::{Field, GoalSide};
 use crate::geom::{Circle, Vec2};
 use crate::lanes::shot_aim_past_keeper;
-use crate::mu::{MuField, MuGrid, Peak};
+use crate::mu::{MuField, MuGrid, Peak, TopRanking};
 use crate::push::depth_pass::{
     best_spots, best_spots_where, deflection_rad, lane_clear, spot_grid, DepthPassInput,
     DepthPassParams, SPOT_SEPARATION_M,
@@ -30,6 +30,17 @@ pub const GAME_LANE_SLACK_M: f64 = 0.3;
 /// In a game, the longest push planned: a keeper on its line needs ≈ 0.6 s to step 0.4 m
 /// across onto the pushed ball's path, in which a ball pushed at 5–6 m/s rolls 3–3.5 m.
 pub const GAME_MAX_PUSH_M: f64 = 4.0;
+/// Grid rows the passer's search evaluates per tick: a half field is 46 rows of 61
+/// cells (2014 field, 0.2 m), 0.3–0.7 ms in one tick here; 8 rows make each tick's share
+/// ≈ 50–120 µs and the grid 6–7 ticks long, against a check every 100 ms.
+pub const SEARCH_ROWS_PER_TICK: usize = 8;
+/// The team play's searches in a game (the ball player's look for a push, the set play) run in
+/// the background all the time: their candidate checks per tick (each a lane and a view of the
+/// goal past nine robots, 2–4 µs; a whole ranking was up to 2 ms in one tick, `dynpush bench`)
+/// ...
+pub const GAME_CHECKS_PER_TICK: usize = 12;
+/// ... and their grid rows per tick, so that each tick's share stays a few tens of µs.
+pub const GAME_ROWS_PER_TICK: usize = 4;
 
 /// What the search looks at.
 #[derive(Debug, Clone, Copy)]
@@ -92,12 +103,18 @@ pub fn report_spots(q: &SpotQuery, k: usize) -> (Vec<Peak>, MuGrid) {
 pub struct SpotSearch {
     field: MuField,
     grid: MuGrid,
+    /// The ranking under way once the grid is whole (`rank`).
+    ranking: Option<TopRanking>,
 }
 
 impl SpotSearch {
     pub fn start(q: &SpotQuery) -> Self {
         let (field, grid) = with_input(q, |inp| spot_grid(inp, q.params));
-        SpotSearch { field, grid }
+        SpotSearch {
+            field,
+            grid,
+            ranking: None,
+        }
     }
 
     pub fn is_done(&self) -> bool {
@@ -111,14 +128,115 @@ impl SpotSearch {
 
     /// The `k` best spots: among those `push_spots` keeps when `filtered`, else the field's best
     /// (`report_spots`). The grid must be whole.
-    pub fn spots(self, q: &SpotQuery, k: usize, filtered: bool) -> (Vec<Peak>, MuGrid) {
-        debug_assert!(self.grid.is_full());
-        let top = if filtered {
-            self.grid.top_where(k, SPOT_SEPARATION_M, |p| keep(q, p))
-        } else {
-            self.grid.top_where(k, SPOT_SEPARATION_M, |_| true)
-        };
+    pub fn spots(mut self, q: &SpotQuery, k: usize, filtered: bool) -> (Vec<Peak>, MuGrid) {
+        let top = self.rank(q, k, filtered, usize::MAX).unwrap_or_default();
         (top, self.grid)
+    }
+
+    /// `spots` a share at a time: up to `checks` candidate checks against `q` (the asking
+    /// tick's), the spots on the call that ends the ranking. The grid must be whole.
+    pub fn rank(
+        &mut self,
+        q: &SpotQuery,
+        k: usize,
+        filtered: bool,
+        checks: usize,
+    ) -> Option<Vec<Peak>> {
+        debug_assert!(self.grid.is_full());
+        let mut ranking = self
+            .ranking
+            .take()
+            .unwrap_or_else(|| TopRanking::new(&self.grid, k, SPOT_SEPARATION_M));
+        if ranking.step(&self.grid, checks, |p| !filtered || keep(q, p)) {
+            return Some(ranking.into_peaks());
+        }
+        self.ranking = Some(ranking);
+        None
+    }
+
+    /// The mu-field's grid (whole once `is_done`).
+    pub fn into_grid(self) -> MuGrid {
+        self.grid
+    }
+}
+
+/// A whole spot search spread over ticks, both its parts, against the query it started from
+/// (the moment it looked): the grid a few rows a tick, then the ranking a few checks a tick.
+/// The team play's searches (is there a push at all, our restart's set play) run this way: in a
+/// game each whole search took 2–7 ms (`dynpush bench`: every candidate's lane and view of the
+/// goal checked past nine robots), several ticks' worth of a 1 kHz loop.
+#[derive(Debug, Clone)]
+pub struct SlicedSpots {
+    search: SpotSearch,
+    k: usize,
+    filtered: bool,
+    query: OwnedQuery,
+}
+
+/// A `SpotQuery`'s own values (the field and the parameters are the brain's, given each time).
+#[derive(Debug, Clone)]
+struct OwnedQuery {
+    ball: Vec2,
+    pusher: Vec2,
+    push_target: Vec2,
+    aim_open_goal: bool,
+    obstacles: Vec<Circle>,
+    ball_radius_m: f64,
+}
+
+impl OwnedQuery {
+    fn get<'a>(&'a self, field: &'a Field, params: &'a DepthPassParams) -> SpotQuery<'a> {
+        SpotQuery {
+            field,
+            params,
+            ball: self.ball,
+            pusher: self.pusher,
+            push_target: self.push_target,
+            aim_open_goal: self.aim_open_goal,
+            obstacles: &self.obstacles,
+            ball_radius_m: self.ball_radius_m,
+        }
+    }
+}
+
+impl SlicedSpots {
+    /// `push_spots(q, k)` when `filtered`, else `report_spots(q, k)`, begun.
+    pub fn start(q: &SpotQuery, k: usize, filtered: bool) -> Self {
+        SlicedSpots {
+            search: SpotSearch::start(q),
+            k,
+            filtered,
+            query: OwnedQuery {
+                ball: q.ball,
+                pusher: q.pusher,
+                push_target: q.push_target,
+                aim_open_goal: q.aim_open_goal,
+                obstacles: q.obstacles.to_vec(),
+                ball_radius_m: q.ball_radius_m,
+            },
+        }
+    }
+
+    /// The query this search answers (`field` and `params` as it was started with).
+    pub fn query<'a>(&'a self, field: &'a Field, params: &'a DepthPassParams) -> SpotQuery<'a> {
+        self.query.get(field, params)
+    }
+
+    /// One tick's share: up to `rows` grid rows, else up to `checks` of the ranking. The
+    /// spots, best first, on the tick the ranking ends (exactly the one-shot search's).
+    pub fn step(
+        &mut self,
+        field: &Field,
+        params: &DepthPassParams,
+        rows: usize,
+        checks: usize,
+    ) -> Option<Vec<Peak>> {
+        if !self.search.is_done() {
+            self.search.advance(rows);
+            return None;
+        }
+        let q = self.query.get(field, params);
+        self.search.rank(&q, self.k, self.filtered, checks)
     }
 }
 
@@ -199,6 +317,20 @@ mod tests {
             let mut job = SpotSearch::start(&q);
             while !job.advance(8) {}
             assert_eq!(job.spots(&q, 5, false).0, report);
+            // Both parts a share a tick, against the query it began with.
+            for (k, filtered, want) in [(12, true, &top), (5, false, &report)] {
+                let mut sliced = SlicedSpots::start(&q, k, filtered);
+                let mut ticks = 1;
+                let found = loop {
+                    if let Some(f) = sliced.step(&field, &params, 4, 3) {
+                        break f;
+                    }
+                    ticks += 1;
+                };
+                assert_eq!(&found, want, "game {game}, k {k}");
+                assert!(ticks > grid.ny / 4, "{ticks} ticks");
+                assert_eq!(sliced.query(&field, &params).ball, q.ball);
+            }
         }
     }
 

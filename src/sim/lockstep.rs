@@ -79,6 +79,9 @@ pub struct Lockstep {
     /// Each brain's tick, wall-clock µs, when asked for (`time_brains`, for `dynpush bench`):
     /// measured, never decided on.
     pub brain_cost_us: Option<Vec<crate::rt::Percentiles>>,
+    /// Each brain's last tick, wall-clock µs, while `time_brains` is on (a game's bench files
+    /// it under the role the robot plays at that tick).
+    pub last_brain_us: Vec<f64>,
 }
 
 /// Per robot, every tick's inputs and outputs: the very record a traced daemon publishes
@@ -124,6 +127,7 @@ impl Lockstep {
             events: Vec::new(),
             recording: None,
             brain_cost_us: None,
+            last_brain_us: vec![0.0; n],
         };
         ls.sensors.sample(&ls.world, &mut ls.in_flight);
         ls
@@ -200,7 +204,9 @@ impl Lockstep {
         let started = self.brain_cost_us.is_some().then(Instant::now);
         let out = self.inboxes[i].tick(&mut self.brains[i], now);
         if let (Some(t), Some(c)) = (started, &mut self.brain_cost_us) {
-            c[i].add(t.elapsed().as_secs_f64() * 1e6);
+            let us = t.elapsed().as_secs_f64() * 1e6;
+            c[i].add(us);
+            self.last_brain_us[i] = us;
         }
         if let Some(r) = &mut self.recording {
             let tick = r.ticks[i].len() as u64;

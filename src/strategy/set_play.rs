@@ -14,8 +14,10 @@ use crate::config::{BrainConfig, Planner};
 use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, Pose2, Vec2};
+use crate::mu::Peak;
 use crate::play::{
-    dynpush_plan, push_spots, report_plan, report_spots, PlanGeometry, SpotQuery, PASS_RUN_UP,
+    dynpush_plan, push_spots, report_plan, report_spots, PlanGeometry, SlicedSpots, SpotQuery,
+    PASS_RUN_UP,
 };
 
 use super::SetPiece;
@@ -59,7 +61,77 @@ pub fn set_play(
     attacked: GoalSide,
     obstacles: &[Circle],
 ) -> Option<SetPlay> {
-    let q = SpotQuery {
+    let q = set_play_query(cfg, ball, anchor, attacked, obstacles);
+    let (spots, _) = if cfg.play.planner == Planner::Dynpush {
+        push_spots(&q, CANDIDATES)
+    } else {
+        report_spots(&q, 5)
+    };
+    set_play_of(cfg, ball, pusher, &q, &spots)
+}
+
+/// `set_play` spread over ticks: the spot search a few grid rows or checks a tick
+/// (`SlicedSpots`), then its spots planned `PLANS_PER_TICK` a tick (planning all twelve took up
+/// to 0.3 ms in one tick in a game, `dynpush bench`). It answers for the moment it began.
+#[derive(Debug, Clone)]
+pub struct SetPlaySearch {
+    spots: SlicedSpots,
+    /// The search's spots and the next one to plan, once it has them.
+    found: Option<(Vec<Peak>, usize)>,
+}
+
+/// Spots planned a tick (each an aim at the open goal and a push plan, 10–30 µs).
+const PLANS_PER_TICK: usize = 3;
+
+impl SetPlaySearch {
+    pub fn start(
+        cfg: &BrainConfig,
+        ball: &BallEstimate,
+        anchor: Vec2,
+        attacked: GoalSide,
+        obstacles: &[Circle],
+    ) -> Self {
+        let q = set_play_query(cfg, ball, anchor, attacked, obstacles);
+        let spots = if cfg.play.planner == Planner::Dynpush {
+            SlicedSpots::start(&q, CANDIDATES, true)
+        } else {
+            SlicedSpots::start(&q, 5, false)
+        };
+        SetPlaySearch { spots, found: None }
+    }
+
+    /// One tick's share of the search (`rows` grid rows or `checks` candidate checks) or of
+    /// the planning, for the assist at `pusher`; once done, `Some`: the set play, or `None`
+    /// when no spot has one (exactly what `set_play` gives).
+    pub fn step(
+        &mut self,
+        cfg: &BrainConfig,
+        ball: &BallEstimate,
+        pusher: Pose2,
+        rows: usize,
+        checks: usize,
+    ) -> Option<Option<SetPlay>> {
+        let (field, params) = (&cfg.field, &cfg.play.depth_pass);
+        let Some((spots, next)) = &mut self.found else {
+            self.found = self.spots.step(field, params, rows, checks).map(|f| (f, 0));
+            return None;
+        };
+        let end = (*next + PLANS_PER_TICK).min(spots.len());
+        let q = self.spots.query(field, params);
+        let sp = set_play_of(cfg, ball, pusher, &q, &spots[*next..end]);
+        *next = end;
+        (sp.is_some() || end == spots.len()).then_some(sp)
+    }
+}
+
+fn set_play_query<'a>(
+    cfg: &'a BrainConfig,
+    ball: &BallEstimate,
+    anchor: Vec2,
+    attacked: GoalSide,
+    obstacles: &'a [Circle],
+) -> SpotQuery<'a> {
+    SpotQuery {
         field: &cfg.field,
         params: &cfg.play.depth_pass,
         ball: ball.pos,
@@ -68,20 +140,26 @@ pub fn set_play(
         aim_open_goal: true,
         obstacles,
         ball_radius_m: cfg.ball_radius_m,
-    };
+    }
+}
+
+/// The first of the search's `spots` (for query `q`) with a plan whose waiting pose the
+/// assist at `pusher` reaches within `REACH_M`.
+fn set_play_of(
+    cfg: &BrainConfig,
+    ball: &BallEstimate,
+    pusher: Pose2,
+    q: &SpotQuery,
+    spots: &[Peak],
+) -> Option<SetPlay> {
     let geometry = PlanGeometry::of(cfg, ball.decel_mps2, true);
     let dynpush = cfg.play.planner == Planner::Dynpush;
-    let (spots, _) = if dynpush {
-        push_spots(&q, CANDIDATES)
-    } else {
-        report_spots(&q, 5)
-    };
     spots.iter().find_map(|s| {
         let aim = q.aim_from(s.pos)?;
         let plan = if dynpush {
             dynpush_plan(
                 &geometry,
-                ball.pos,
+                q.ball,
                 s.pos,
                 cfg.play.dynpush_arrival_mps,
                 aim,
@@ -90,10 +168,10 @@ pub fn set_play(
             )
         } else {
             report_plan(
-                ball.pos,
+                q.ball,
                 s.pos,
                 aim,
-                anchor,
+                q.pusher,
                 cfg.play.report_standoff_m,
                 pusher.heading_rad,
             )
@@ -155,12 +233,33 @@ mod tests {
         }
     }
 
+    /// `set_play`, after checking that the search spread over ticks finds the same.
+    fn set_play_both_ways(
+        cfg: &BrainConfig,
+        b: &BallEstimate,
+        pusher: Pose2,
+        obstacles: &[Circle],
+    ) -> Option<SetPlay> {
+        let one_go = set_play(cfg, b, ANCHOR, pusher, GoalSide::PlusY, obstacles);
+        let mut job = SetPlaySearch::start(cfg, b, ANCHOR, GoalSide::PlusY, obstacles);
+        let mut ticks = 1;
+        let stepped = loop {
+            if let Some(sp) = job.step(cfg, b, pusher, 4, 12) {
+                break sp;
+            }
+            ticks += 1;
+        };
+        assert_eq!(stepped, one_go);
+        assert!(ticks > 10, "{ticks} ticks");
+        one_go
+    }
+
     #[test]
     fn a_throw_in_is_prepared_as_a_push_the_assist_can_reach() {
         let cfg = cfg();
         let b = ball(BALL.0, BALL.1);
         let keeper = [robot(0.0, 8.7)];
-        let sp = set_play(&cfg, &b, ANCHOR, at(ANCHOR), GoalSide::PlusY, &keeper)
+        let sp = set_play_both_ways(&cfg, &b, at(ANCHOR), &keeper)
             .expect("an open throw-in has a set play");
         assert!(sp.spot.y > 0.0, "the spot is in their half: {:?}", sp.spot);
         assert!(sp.wait.pos.distance(ANCHOR) <= REACH_M, "{:?}", sp.wait);
@@ -189,16 +288,10 @@ mod tests {
             })
             .collect();
         wall.push(robot(0.0, 8.7));
-        assert_eq!(
-            set_play(&cfg, &b, ANCHOR, at(ANCHOR), GoalSide::PlusY, &wall),
-            None
-        );
+        assert_eq!(set_play_both_ways(&cfg, &b, at(ANCHOR), &wall), None);
         // The assist still in our half: the spots from its anchor are out of its reach.
         let far = at(Vec2::new(-3.0, -5.0));
-        assert_eq!(
-            set_play(&cfg, &b, ANCHOR, far, GoalSide::PlusY, &wall[5..]),
-            None
-        );
+        assert_eq!(set_play_both_ways(&cfg, &b, far, &wall[5..]), None);
     }
 
     #[test]

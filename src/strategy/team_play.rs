@@ -16,7 +16,7 @@ use super::keeper::keeper_target;
 use super::positioning::{position_target, PositionField, PositionPlan};
 use super::restart::{Restart, SetPiece};
 use super::role_assignment::{Member, RoleAssigner};
-use super::set_play::{is_set_play, set_play, SetPlay, SET_PLAY_PERIOD_US};
+use super::set_play::{is_set_play, SetPlay, SetPlaySearch, SET_PLAY_PERIOD_US};
 use super::{TeamFrame, TeamRole};
 use crate::clock::Micros;
 use crate::config::BrainConfig;
@@ -24,10 +24,17 @@ use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::MotionLimits;
-use crate::play::{push_spots, PlayOutput, PushState, SpotQuery};
+use crate::play::{
+    PlayOutput, PushState, SlicedSpots, SpotQuery, GAME_CHECKS_PER_TICK, GAME_ROWS_PER_TICK,
+};
 
 const ASSIGN_PERIOD_US: Micros = 20_000;
 const POSITION_PERIOD_US: Micros = 100_000;
+/// The ball player looks for a push's spot again this often while one may be chosen (its skill
+/// selector chooses every 400 ms) ...
+const CHANCE_PERIOD_US: Micros = 100_000;
+/// ... and a spot found longer ago than this says nothing of now.
+const CHANCE_STALE_US: Micros = 250_000;
 /// An opponent this close to the ball (centre to ball edge) is on it.
 const ON_BALL_M: f64 = 0.45;
 /// The taker waits this far behind the ball until START (it may not touch it before).
@@ -97,6 +104,13 @@ pub struct TeamPlay {
     plan: Option<(TeamRole, Micros, PositionPlan)>,
     /// Our restart's push prepared (`set_play`): when searched, and the assist's waiting pose.
     set_play: Option<(Micros, Option<SetPlay>)>,
+    /// The set play's search under way (it spans ticks).
+    set_play_job: Option<SetPlaySearch>,
+    /// The ball player's last look for a push's spot: when, and the best spot's value (none
+    /// found: `None`).
+    chance: Option<(Micros, Option<f64>)>,
+    /// That look under way.
+    chance_job: Option<SlicedSpots>,
     target: Option<Vec2>,
     /// After a push ends (done, declined, aborted) the ball player does not choose it again
     /// before this.
@@ -210,6 +224,9 @@ impl TeamPlay {
                 }
                 self.role = role;
                 self.plan = None;
+                // A search begun in the old role answers nothing in the new one.
+                (self.chance, self.chance_job) = (None, None);
+                (self.set_play, self.set_play_job) = (None, None);
             }
         }
         let Some(role) = self.role else {
@@ -277,12 +294,17 @@ impl TeamPlay {
                     // before the pusher is ready. The push is a pass (the pusher touches the
                     // ball before the goal), so the restart's rule holds.
                     let push_off = !c.cfg.play.team.push_skill || c.now < self.no_push_until_us;
+                    let gate = (!push_off)
+                        .then(|| push_gate(c, frame, our_set_play))
+                        .flatten();
+                    self.look_for_push(c, gate.as_ref().map(|(_, q)| q));
+                    let found = self
+                        .chance
+                        .filter(|(t, _)| c.now <= t + CHANCE_STALE_US)
+                        .and_then(|(_, v)| v);
                     let push_chance = || {
-                        if push_off {
-                            0.0
-                        } else {
-                            push_chance(c, frame, our_set_play)
-                        }
+                        gate.as_ref()
+                            .map_or(0.0, |(free, _)| chance_of(*free, found))
                     };
                     let out = self.ball(
                         c,
@@ -350,6 +372,31 @@ impl TeamPlay {
         }
     }
 
+    /// The ball player's look for a push's spot, a share of it each tick (`SlicedSpots`): a
+    /// new look every `CHANCE_PERIOD_US` while `query` (the gate of `push_gate`) is open; none,
+    /// and nothing kept, while it is shut.
+    fn look_for_push(&mut self, c: &TeamPlayInput, query: Option<&SpotQuery>) {
+        let Some(q) = query else {
+            self.chance = None;
+            self.chance_job = None;
+            return;
+        };
+        if self.chance_job.is_none()
+            && self
+                .chance
+                .is_none_or(|(t, _)| c.now >= t + CHANCE_PERIOD_US)
+        {
+            self.chance_job = Some(SlicedSpots::start(q, 1, true));
+        }
+        if let Some(job) = &mut self.chance_job {
+            let (field, params) = (&c.cfg.field, &c.cfg.play.depth_pass);
+            if let Some(found) = job.step(field, params, GAME_ROWS_PER_TICK, GAME_CHECKS_PER_TICK) {
+                self.chance = Some((c.now, found.first().map(|p| p.value)));
+                self.chance_job = None;
+            }
+        }
+    }
+
     fn ball(
         &mut self,
         c: &TeamPlayInput,
@@ -404,14 +451,23 @@ impl TeamPlay {
         let prepare = our_set_play && c.cfg.play.team.push_skill && c.now >= self.no_push_until_us;
         if !prepare {
             self.set_play = None;
+            self.set_play_job = None;
         } else if let Some(b) = &c.ball {
-            if self
-                .set_play
-                .is_none_or(|(t, _)| c.now >= t + SET_PLAY_PERIOD_US)
+            // The search spans ticks; till it ends the assist keeps to the last one's pose.
+            if self.set_play_job.is_none()
+                && self
+                    .set_play
+                    .is_none_or(|(t, _)| c.now >= t + SET_PLAY_PERIOD_US)
             {
-                let anchor = spots[1];
-                let sp = set_play(c.cfg, b, anchor, c.pose, frame.attacked_goal(), c.obstacles);
+                let (anchor, goal) = (spots[1], frame.attacked_goal());
+                self.set_play_job = Some(SetPlaySearch::start(c.cfg, b, anchor, goal, c.obstacles));
+            }
+            let done = self.set_play_job.as_mut().and_then(|job| {
+                job.step(c.cfg, b, c.pose, GAME_ROWS_PER_TICK, GAME_CHECKS_PER_TICK)
+            });
+            if let Some(sp) = done {
                 self.set_play = Some((c.now, sp));
+                self.set_play_job = None;
             }
             if let Some((_, Some(sp))) = self.set_play {
                 self.target = Some(sp.wait.pos);
@@ -473,18 +529,26 @@ impl TeamPlay {
     }
 }
 
-/// The chance a depth pass + dynamic push works from here (the lab's drill family: 97–98 % of
+/// Whether a depth pass + dynamic push may work from here (the lab's drill family: 97–98 % of
 /// the pushes tried with the passer in its own half or midfield, the pusher ahead, up to three
 /// defenders about): the ball in the passer's region, the assist in or near the attacking half
-/// and not marked, and a spot the passer's own search would take now (`push_spots`: a lane past
-/// the opponents standing now, a turn the push can make, an open part of the goal from it).
-/// Without such a spot the passer declines after its budget and the ball has waited for nothing:
-/// in games the ball player is pressed, and of the pushes chosen on lanes to the assist alone 18
-/// of 19 were declined.
-fn push_chance(c: &TeamPlayInput, frame: TeamFrame, restart: bool) -> f64 {
-    let Some(b) = c.ball else {
-        return 0.0;
-    };
+/// and not marked. Gives how free the assist is (0–1) and the query of the spot search that
+/// must also find a spot the passer's own search would take (`push_spots`: a lane past the
+/// opponents standing now, a turn the push can make, an open part of the goal from it; run
+/// beside the ticks by `TeamPlay::look_for_push`). The chance is then
+/// 0.9 · free · (0.6 + 0.4 · the spot's value). Without such a spot the passer declines after
+/// its budget and the ball has waited for nothing: in games the ball player is pressed, and of
+/// the pushes chosen on lanes to the assist alone 18 of 19 were declined.
+fn chance_of(free: f64, best_spot_value: Option<f64>) -> f64 {
+    best_spot_value.map_or(0.0, |v| 0.9 * free * (0.6 + 0.4 * v.clamp(0.0, 1.0)))
+}
+
+fn push_gate<'a>(
+    c: &TeamPlayInput<'a>,
+    frame: TeamFrame,
+    restart: bool,
+) -> Option<(f64, SpotQuery<'a>)> {
+    let b = c.ball?;
     let field = &c.cfg.field;
     let hl = field.half_length();
     let bt = frame.to_team(b.pos);
@@ -493,20 +557,17 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, restart: bool) -> f64 {
     let line_m = if restart { 0.0 } else { 1.0 };
     let far_y = if restart { hl } else { hl * 0.25 };
     if !(-hl * 0.7..=far_y).contains(&bt.y) || bt.x.abs() > field.half_width() - line_m {
-        return 0.0;
+        return None;
     }
-    let Some(assist) = c
+    let assist = c
         .mates
         .iter()
-        .find(|m| m.role == Some(TeamRole::AttackerAssist))
-    else {
-        return 0.0;
-    };
+        .find(|m| m.role == Some(TeamRole::AttackerAssist))?;
     // The passer plans a spot the pusher reaches in time: it need not be there yet, only on its
     // way up (the family's pushers start anywhere in the attacking half, level with the ball).
     let at = frame.to_team(assist.pos);
     if !restart && (at.y < -1.0 || at.y - bt.y < 1.0) {
-        return 0.0;
+        return None;
     }
     let marked = c
         .obstacles
@@ -515,7 +576,7 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, restart: bool) -> f64 {
         .fold(f64::INFINITY, f64::min);
     let free = ((marked - 0.4) / 1.0).clamp(0.0, 1.0);
     if free == 0.0 {
-        return 0.0;
+        return None;
     }
     let q = SpotQuery {
         field,
@@ -527,16 +588,14 @@ fn push_chance(c: &TeamPlayInput, frame: TeamFrame, restart: bool) -> f64 {
         obstacles: c.obstacles,
         ball_radius_m: c.cfg.ball_radius_m,
     };
-    let (top, _) = push_spots(&q, 1);
-    top.first()
-        .map_or(0.0, |s| 0.9 * free * (0.6 + 0.4 * s.value.clamp(0.0, 1.0)))
+    Some((free, q))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::params::WorldParams;
-    use crate::play::PlayParams;
+    use crate::play::{push_spots, PlayParams};
     use dynpush_proto::Team;
 
     fn cfg() -> BrainConfig {
@@ -587,7 +646,24 @@ mod tests {
             restart: None,
             pushing: None,
         };
-        push_chance(&input, TeamFrame::of(Team::A), set_play)
+        let frame = TeamFrame::of(Team::A);
+        let one_go = push_gate(&input, frame, set_play).map_or(0.0, |(free, q)| {
+            chance_of(free, push_spots(&q, 1).0.first().map(|p| p.value))
+        });
+        // The team play's own look, a share a tick, finds the same.
+        let mut tp = TeamPlay::default();
+        let gate = push_gate(&input, frame, set_play);
+        let mut ticks = 0;
+        while tp.chance.is_none() && ticks < 10_000 {
+            tp.look_for_push(&input, gate.as_ref().map(|(_, q)| q));
+            ticks += 1;
+        }
+        let sliced = gate.map_or(0.0, |(free, _)| {
+            assert!(ticks > 1, "a look in one tick");
+            chance_of(free, tp.chance.and_then(|(_, v)| v))
+        });
+        assert_eq!(sliced, one_go);
+        one_go
     }
 
     fn robot(x: f64, y: f64) -> Circle {

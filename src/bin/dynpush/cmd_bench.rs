@@ -47,6 +47,9 @@ pos = [1.0, 1.0]
 /// The push play's drill (report chapter 3): passer and pusher, the brains the lab runs.
 const PUSH_SCENARIO: &str = include_str!("../../../deploy/scenarios/push-no-obstacles.toml");
 
+/// The whole-game scenario (issue 12): ten brains, two teams, refereed.
+const MATCH_SCENARIO: &str = include_str!("../../../deploy/scenarios/match-5v5.toml");
+
 #[derive(Serialize)]
 struct BenchReport {
     machine: Machine,
@@ -61,6 +64,17 @@ struct BenchReport {
     /// The motion loop's snapshot of each brain (status, team view, plan view), built every
     /// `SNAPSHOT_EVERY` ticks inside a tick in the daemon: wall-clock µs by role.
     snapshot_us: Vec<RoleCost>,
+    /// A headless 5v5 game (dynpush against itself), every tick filed under the team role the
+    /// robot played then.
+    game: GameBench,
+}
+
+#[derive(Serialize)]
+struct GameBench {
+    half_s: f64,
+    /// Ten brains, world and referee in lockstep: sim seconds per wall second.
+    realtime_factor: f64,
+    brain_tick_us: Vec<RoleCost>,
 }
 
 #[derive(Serialize)]
@@ -165,6 +179,46 @@ pub fn machine() -> (String, usize, String) {
     (cpu, cores, std::env::consts::OS.to_string())
 }
 
+/// One game of 2 × `half_s` (dynpush both sides, the scenario's seed), its brains timed.
+fn measure_game(half_s: f64) -> anyhow::Result<GameBench> {
+    use dynpush::lab::{play_game_watched, GameOptions};
+    let file = ScenarioFile::parse("match-5v5", MATCH_SCENARIO)?;
+    let scn = file.resolve(file.seed);
+    let opts = GameOptions {
+        half_s,
+        teams: [dynpush::config::TeamSetup::default(); 2],
+        faults: Default::default(),
+    };
+    let mut by_role: std::collections::BTreeMap<&'static str, dynpush::rt::Percentiles> =
+        Default::default();
+    let t0 = Instant::now();
+    let report = play_game_watched(&scn, &opts, |ls, _| {
+        if ls.brain_cost_us.is_none() {
+            ls.time_brains();
+            return;
+        }
+        for (b, us) in ls.brains.iter().zip(&ls.last_brain_us) {
+            by_role
+                .entry(b.role_now())
+                .or_insert_with(|| dynpush::rt::Percentiles::new(1 << 16))
+                .add(*us);
+        }
+    });
+    let wall = t0.elapsed().as_secs_f64();
+    Ok(GameBench {
+        half_s,
+        realtime_factor: report.sim_time_s / wall,
+        brain_tick_us: by_role
+            .into_iter()
+            .map(|(role, p)| RoleCost {
+                scenario: "5v5 game",
+                role: role.to_string(),
+                us: p.summary(),
+            })
+            .collect(),
+    })
+}
+
 pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
     let file = ScenarioFile::parse("<bench>", BENCH_SCENARIO)?;
     let mut scn = file.resolve(file.seed);
@@ -190,6 +244,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
         },
         brain_tick_us: costs,
         snapshot_us,
+        game: measure_game(a.seconds.max(1.0))?,
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
@@ -214,6 +269,17 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
             100.0 * p.ratio
         );
         for c in &r.brain_tick_us {
+            println!(
+                "  brain tick, {} / {}: p50 {:.1} µs, p99 {:.1} µs, max {:.0} µs",
+                c.scenario, c.role, c.us.p50, c.us.p99, c.us.max
+            );
+        }
+        let g = &r.game;
+        println!(
+            "5v5 game (2 × {:.0} s, ten brains, refereed): {:.1}× real time",
+            g.half_s, g.realtime_factor
+        );
+        for c in &g.brain_tick_us {
             println!(
                 "  brain tick, {} / {}: p50 {:.1} µs, p99 {:.1} µs, max {:.0} µs",
                 c.scenario, c.role, c.us.p50, c.us.p99, c.us.max
