@@ -53,7 +53,6 @@ const GAME_RANK_CHECKS_PER_TICK: usize = 48;
 /// `dynpush` also checks the run-up and the pushed lane, which rules more spots out, so it looks
 /// further down the list.
 const DYNPUSH_CANDIDATES: usize = 12;
-
 /// In a game, the time a pusher still driving to its spot must have in hand when the pass goes:
 /// it turns to the face's heading and runs up on the way.
 const PUSHER_SPARE_S: f64 = 0.5;
