@@ -25,7 +25,7 @@ pub use keeper::keeper_target;
 pub use positioning::{position_target, PositionField, PositionPlan};
 pub use restart::{Restart, SetPiece, RESTART_TAKE_US};
 pub use role_assignment::{intercept, Intercept, Member, RoleAssigner};
-pub use set_play::{is_set_play, set_play, SetPlay, SetPlaySearch, SET_PLAY_PERIOD_US};
+pub use set_play::{is_set_play, SetPlay, SetPlaySearch, SET_PLAY_PERIOD_US};
 pub use team_frame::TeamFrame;
 pub use team_play::{MateInfo, TeamAction, TeamPlay, TeamPlayInput, TeamPlayStatus};
 pub use team_role::TeamRole;

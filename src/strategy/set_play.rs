@@ -15,10 +15,7 @@ use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, Pose2, Vec2};
 use crate::mu::Peak;
-use crate::play::{
-    dynpush_plan, push_spots, report_plan, report_spots, PlanGeometry, SlicedSpots, SpotQuery,
-    PASS_RUN_UP,
-};
+use crate::play::{dynpush_plan, report_plan, PlanGeometry, SlicedSpots, SpotQuery, PASS_RUN_UP};
 
 use super::SetPiece;
 
@@ -50,29 +47,14 @@ pub struct SetPlay {
 
 /// The set play for the depth pass from `ball` to the assist standing at `pusher`, whose field
 /// spot is `anchor`, pushing at `attacked`'s goal past `obstacles`: the best spot with a plan
-/// whose waiting pose is within `REACH_M`; `None` when there is none. The search starts from the anchor, not from where the assist stands: from
-/// its waiting pose the mu-field (whose lane runs from the pusher to the goal) would find
-/// another spot, and the assist would chase it. The passer tries the shared spot first.
-pub fn set_play(
-    cfg: &BrainConfig,
-    ball: &BallEstimate,
-    anchor: Vec2,
-    pusher: Pose2,
-    attacked: GoalSide,
-    obstacles: &[Circle],
-) -> Option<SetPlay> {
-    let q = set_play_query(cfg, ball, anchor, attacked, obstacles);
-    let (spots, _) = if cfg.play.planner == Planner::Dynpush {
-        push_spots(&q, CANDIDATES)
-    } else {
-        report_spots(&q, 5)
-    };
-    set_play_of(cfg, ball, pusher, &q, &spots)
-}
-
-/// `set_play` spread over ticks: the spot search a few grid rows or checks a tick
-/// (`SlicedSpots`), then its spots planned `PLANS_PER_TICK` a tick (planning all twelve took up
-/// to 0.3 ms in one tick in a game, `dynpush bench`). It answers for the moment it began.
+/// whose waiting pose is within `REACH_M`; `None` when there is none. The search starts from the
+/// anchor, not from where the assist stands: from its waiting pose the mu-field (whose lane runs
+/// from the pusher to the goal) would find another spot, and the assist would chase it. The
+/// passer tries the shared spot first.
+///
+/// It runs beside the ticks: the spot search a few grid rows or checks a tick (`SlicedSpots`),
+/// then its spots planned `PLANS_PER_TICK` a tick (planning all twelve took up to 0.3 ms in one
+/// tick in a game, `dynpush bench`). It answers for the moment it began.
 #[derive(Debug, Clone)]
 pub struct SetPlaySearch {
     spots: SlicedSpots,
@@ -189,7 +171,7 @@ mod tests {
     use super::*;
     use crate::field::Field;
     use crate::params::WorldParams;
-    use crate::play::{PlayParams, MIN_DEFLECTION_RAD};
+    use crate::play::{push_spots, report_spots, PlayParams, MIN_DEFLECTION_RAD};
     use crate::push::depth_pass::{deflection_rad, lane_clear};
     use dynpush_proto::Team;
 
@@ -231,6 +213,24 @@ mod tests {
             pos: p,
             heading_rad: std::f64::consts::FRAC_PI_2,
         }
+    }
+
+    /// The search in one go (what `SetPlaySearch` finds over its ticks).
+    fn set_play(
+        cfg: &BrainConfig,
+        ball: &BallEstimate,
+        anchor: Vec2,
+        pusher: Pose2,
+        attacked: GoalSide,
+        obstacles: &[Circle],
+    ) -> Option<SetPlay> {
+        let q = set_play_query(cfg, ball, anchor, attacked, obstacles);
+        let (spots, _) = if cfg.play.planner == Planner::Dynpush {
+            push_spots(&q, CANDIDATES)
+        } else {
+            report_spots(&q, 5)
+        };
+        set_play_of(cfg, ball, pusher, &q, &spots)
     }
 
     /// `set_play`, after checking that the search spread over ticks finds the same.
