@@ -48,6 +48,54 @@ impl Drop for Project {
             .stdout(Stdio::null())
             .stderr(Stdio::null())
             .status();
+        sweep_networks(|project| project == self.name);
+    }
+}
+
+fn docker_text(args: &[&str]) -> Option<String> {
+    let out = Command::new("docker")
+        .args(args)
+        .stderr(Stdio::null())
+        .output()
+        .ok()?;
+    out.status
+        .success()
+        .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// Removes the networks of the compose projects `owned` names. An engine can keep a network
+/// after `down` with an endpoint whose container is gone ("has active endpoints"); a later
+/// test's subnet then overlaps it and its project cannot start. Such an endpoint is detached by
+/// force first. Only this test's projects (`dynpush-test…`) are ever touched.
+fn sweep_networks(owned: impl Fn(&str) -> bool) {
+    let Some(list) = docker_text(&[
+        "network",
+        "ls",
+        "--filter",
+        "label=com.docker.compose.project",
+        "--format",
+        "{{.Name}} {{.Label \"com.docker.compose.project\"}}",
+    ]) else {
+        return;
+    };
+    for (network, project) in list.lines().filter_map(|l| l.split_once(' ')) {
+        if !project.starts_with("dynpush-test") || !owned(project) {
+            continue;
+        }
+        let endpoints = docker_text(&[
+            "network",
+            "inspect",
+            "--format",
+            "{{range .Containers}}{{.Name}} {{end}}",
+            network,
+        ])
+        .unwrap_or_default();
+        for endpoint in endpoints.split_whitespace() {
+            let _ = docker_text(&["network", "disconnect", "--force", network, endpoint]);
+        }
+        if docker_text(&["network", "rm", network]).is_none() {
+            eprintln!("could not remove the leftover network {network}");
+        }
     }
 }
 
@@ -74,6 +122,16 @@ fn docker_ready() -> Option<PathBuf> {
         eprintln!("skipped: no docker engine or docker-compose here");
         return None;
     }
+    // What an earlier run of these tests left on this engine (an interrupted run, or an
+    // endpoint the engine kept): its subnets would overlap this run's.
+    // A project whose test process still runs (another checkout's) is left alone.
+    sweep_networks(|project| {
+        let pid = project
+            .rsplit('-')
+            .next()
+            .and_then(|p| p.parse::<u32>().ok());
+        pid.is_some_and(|pid| !Path::new(&format!("/proc/{pid}")).exists())
+    });
     let root = repo();
     build_image(&root);
     Some(root)
@@ -137,7 +195,8 @@ impl Up {
     }
 }
 
-/// The two compose projects use the same subnets and the same image: one at a time.
+/// The two compose projects share the image (built by each test) and the host's CPU: one at a
+/// time.
 static DOCKER: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 #[test]

@@ -19,7 +19,10 @@ for lib in $(ldd "$bin" | grep -o '/[^ ]*'); do
   cp -L "$lib" "$ctx/rootfs$lib"
 done
 cp deploy/scenarios/*.toml "$ctx/rootfs/scenarios/"
+# Each compose file has its own subnet (tests run them one after another, and an engine may keep a
+# network a moment after `down`), so each has its own team table of base-station addresses.
 cp deploy/docker/teams.json "$ctx/rootfs/etc/dynpush-teams.json"
+cp deploy/docker/teams-5v5.json "$ctx/rootfs/etc/dynpush-teams-5v5.json"
 cp deploy/docker/zenoh-multicast.json5 "$ctx/rootfs/etc/dynpush-zenoh-multicast.json5"
 cp deploy/docker/Dockerfile "$ctx/"
 docker build --quiet --tag dynpush:local "$ctx"

@@ -2,7 +2,7 @@
 # game, a base station per team and ten robot daemons, every process its own container.
 #
 # Three networks, as on a real field: `field` carries the sim I/O and the referee (zenoh with
-# explicit 10.77.0.x endpoints, multicast scouting off); each team has its own team network,
+# explicit 10.79.0.x endpoints, multicast scouting off); each team has its own team network,
 # where its robots and its base station share their worldmodels on the team's multicast group
 # (A: 224.16.32.127 on 10.78.1.0/24, B: 224.16.32.128 on 10.78.2.0/24; TTL 1). A robot names
 # its team network's address as its team interface (`--team-iface 10.78.1.21`), so the group
@@ -26,26 +26,26 @@ services:
   sim:
     image: dynpush:local
     command: [sim, --scenario, /scenarios/match-5v5.toml,
-              --listen, "tcp/10.77.0.2:7447", --duration, "600", --json]
-    networks: { field: { ipv4_address: 10.77.0.2 } }
+              --listen, "tcp/10.79.0.2:7447", --duration, "600", --json]
+    networks: { field: { ipv4_address: 10.79.0.2 } }
 
   refbox:
     image: dynpush:local
     depends_on: [sim]
     command: [refbox, --auto, --game, --half-s, "${HALF_S:-30}", --exit-after-game,
-              --field, msl2014, --bind, 10.77.0.3,
-              --teams, /etc/dynpush-teams.json, --control-port, "0",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.0.3:7447"]
-    networks: { field: { ipv4_address: 10.77.0.3 } }
+              --field, msl2014, --bind, 10.79.0.3,
+              --teams, /etc/dynpush-teams-5v5.json, --control-port, "0",
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.0.3:7447"]
+    networks: { field: { ipv4_address: 10.79.0.3 } }
 
   basestation-a:
     image: dynpush:local
     depends_on: [refbox]
-    command: [basestation, --team, A, --refbox, "10.77.0.3:28097",
+    command: [basestation, --team, A, --refbox, "10.79.0.3:28097",
               --team-iface, 10.78.1.11, --team-port, "7450",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.0.11:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.0.11:7447"]
     networks:
-      field: { ipv4_address: 10.77.0.11 }
+      field: { ipv4_address: 10.79.0.11 }
       teama: { ipv4_address: 10.78.1.11 }
 
   robot-a1:
@@ -53,9 +53,9 @@ services:
     command: [robot, --team, A, --id, "1", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.21, --team-port, "7450",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.1.21:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.1.21:7447"]
     networks:
-      field: { ipv4_address: 10.77.1.21 }
+      field: { ipv4_address: 10.79.1.21 }
       teama: { ipv4_address: 10.78.1.21 }
 
   robot-a2:
@@ -63,9 +63,9 @@ services:
     command: [robot, --team, A, --id, "2", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.22, --team-port, "7450",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.1.22:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.1.22:7447"]
     networks:
-      field: { ipv4_address: 10.77.1.22 }
+      field: { ipv4_address: 10.79.1.22 }
       teama: { ipv4_address: 10.78.1.22 }
 
   robot-a3:
@@ -73,9 +73,9 @@ services:
     command: [robot, --team, A, --id, "3", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.23, --team-port, "7450",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.1.23:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.1.23:7447"]
     networks:
-      field: { ipv4_address: 10.77.1.23 }
+      field: { ipv4_address: 10.79.1.23 }
       teama: { ipv4_address: 10.78.1.23 }
 
   robot-a4:
@@ -83,9 +83,9 @@ services:
     command: [robot, --team, A, --id, "4", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.24, --team-port, "7450",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.1.24:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.1.24:7447"]
     networks:
-      field: { ipv4_address: 10.77.1.24 }
+      field: { ipv4_address: 10.79.1.24 }
       teama: { ipv4_address: 10.78.1.24 }
 
   robot-a5:
@@ -93,19 +93,19 @@ services:
     command: [robot, --team, A, --id, "5", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.25, --team-port, "7450",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.1.25:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.1.25:7447"]
     networks:
-      field: { ipv4_address: 10.77.1.25 }
+      field: { ipv4_address: 10.79.1.25 }
       teama: { ipv4_address: 10.78.1.25 }
 
   basestation-b:
     image: dynpush:local
     depends_on: [refbox]
-    command: [basestation, --team, B, --refbox, "10.77.0.3:28097",
+    command: [basestation, --team, B, --refbox, "10.79.0.3:28097",
               --team-iface, 10.78.2.12, --team-port, "7451",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.0.12:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.0.12:7447"]
     networks:
-      field: { ipv4_address: 10.77.0.12 }
+      field: { ipv4_address: 10.79.0.12 }
       teamb: { ipv4_address: 10.78.2.12 }
 
   robot-b1:
@@ -113,9 +113,9 @@ services:
     command: [robot, --team, B, --id, "1", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.21, --team-port, "7451",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.2.21:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.2.21:7447"]
     networks:
-      field: { ipv4_address: 10.77.2.21 }
+      field: { ipv4_address: 10.79.2.21 }
       teamb: { ipv4_address: 10.78.2.21 }
 
   robot-b2:
@@ -123,9 +123,9 @@ services:
     command: [robot, --team, B, --id, "2", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.22, --team-port, "7451",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.2.22:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.2.22:7447"]
     networks:
-      field: { ipv4_address: 10.77.2.22 }
+      field: { ipv4_address: 10.79.2.22 }
       teamb: { ipv4_address: 10.78.2.22 }
 
   robot-b3:
@@ -133,9 +133,9 @@ services:
     command: [robot, --team, B, --id, "3", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.23, --team-port, "7451",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.2.23:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.2.23:7447"]
     networks:
-      field: { ipv4_address: 10.77.2.23 }
+      field: { ipv4_address: 10.79.2.23 }
       teamb: { ipv4_address: 10.78.2.23 }
 
   robot-b4:
@@ -143,9 +143,9 @@ services:
     command: [robot, --team, B, --id, "4", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.24, --team-port, "7451",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.2.24:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.2.24:7447"]
     networks:
-      field: { ipv4_address: 10.77.2.24 }
+      field: { ipv4_address: 10.79.2.24 }
       teamb: { ipv4_address: 10.78.2.24 }
 
   robot-b5:
@@ -153,9 +153,9 @@ services:
     command: [robot, --team, B, --id, "5", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.25, --team-port, "7451",
-              --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.2.25:7447"]
+              --connect, "tcp/10.79.0.2:7447", --listen, "tcp/10.79.2.25:7447"]
     networks:
-      field: { ipv4_address: 10.77.2.25 }
+      field: { ipv4_address: 10.79.2.25 }
       teamb: { ipv4_address: 10.78.2.25 }
 
 networks:
@@ -164,7 +164,7 @@ networks:
       com.docker.network.bridge.enable_ip_masquerade: "false"
     ipam:
       config:
-        - subnet: 10.77.0.0/16
+        - subnet: 10.79.0.0/16
   teama:
     driver_opts:
       com.docker.network.bridge.enable_ip_masquerade: "false"
