@@ -15,6 +15,13 @@ const LANE_MARGIN_PER_M: f64 = 0.06;
 const AIM_POINTS: usize = 11;
 /// Shots from farther than this do not go in often enough (the keeper has time to move).
 pub const SHOT_RANGE_M: f64 = 7.5;
+/// A shot whose aimed-at mouth spans a smaller angle than it does from this far straight in front
+/// of the goal rates lower in proportion: from beside the goal line the mouth is a sliver a
+/// keeper on the line from the ball to the goal centre covers with one step, and its aim points,
+/// evenly spread across the mouth, would rate it as open as a shot from the penalty spot (games:
+/// a dynpush ball player shot 25 times to the other side's 8 in 10 games, most from beside the
+/// goal line near the corners, and scored fewer).
+const FULL_MOUTH_FROM_M: f64 = 5.0;
 
 /// Clearance of the lane from `a` to `b`: the smallest gap (m) between the ball's swept path and
 /// an obstacle, less the lane's margin. Positive: open.
@@ -56,7 +63,7 @@ pub fn shot_aim(
     let (start, len) = widest_open_run(&clear)?;
     let mid = (start + start + len - 1) as f64 / 2.0;
     let aim = a + (b - a) * (mid / (AIM_POINTS - 1) as f64);
-    Some(rate_aim(from, aim, len))
+    Some(rate_aim(from, (a, b), aim, len))
 }
 
 /// Like `shot_aim`, but at the open point whose path passes farthest from every obstacle
@@ -80,7 +87,7 @@ pub fn shot_aim_past_keeper(
         .enumerate()
         .filter(|(_, c)| **c > 0.0)
         .max_by(|x, y| x.1.total_cmp(y.1))?;
-    Some(rate_aim(from, pts[k], len))
+    Some(rate_aim(from, (a, b), pts[k], len))
 }
 
 /// The ends of the aimed-at part of the goal mouth: inset from the posts by the post, the ball
@@ -123,14 +130,19 @@ fn widest_open_run(clear: &[f64]) -> Option<(usize, usize)> {
     best
 }
 
-/// A shot at `aim` from `from` whose widest open run holds `best_len` of the aim points.
-fn rate_aim(from: Vec2, aim: Vec2, best_len: usize) -> ShotAim {
+/// A shot at `aim` from `from` whose widest open run holds `best_len` of the aim points across
+/// the aimed-at mouth `(a, b)`.
+fn rate_aim(from: Vec2, (a, b): (Vec2, Vec2), aim: Vec2, best_len: usize) -> ShotAim {
     let dist = from.distance(aim);
     let range = ((SHOT_RANGE_M - dist) / (SHOT_RANGE_M - 2.0)).clamp(0.0, 1.0);
     let open_share = best_len as f64 / AIM_POINTS as f64;
+    let (u, v) = (a - from, b - from);
+    let spans = u.cross(v).atan2(u.dot(v)).abs();
+    let full = 2.0 * (a.distance(b) / 2.0).atan2(FULL_MOUTH_FROM_M);
+    let width = (spans / full).min(1.0);
     ShotAim {
         aim,
-        chance: (0.3 + 0.7 * open_share) * range,
+        chance: (0.3 + 0.7 * open_share) * range * width,
         open_share,
     }
 }
@@ -223,6 +235,24 @@ mod tests {
         assert!(gap(far.aim) > gap(mid.aim) + 0.1, "{far:?} {mid:?}");
         let wall: Vec<Circle> = (-2..=2).map(|k| robot(k as f64 * 0.45, 7.0)).collect();
         assert!(shot_aim_past_keeper(&f, GoalSide::PlusY, from, &wall, 0.11).is_none());
+    }
+
+    #[test]
+    fn a_shot_from_beside_the_goal_line_rates_below_one_from_in_front() {
+        let f = Field::MSL2014;
+        let line = f.half_length();
+        let front = Vec2::new(0.0, line - 3.0);
+        let beside = Vec2::new(3.0, line - 0.4);
+        let rate = |from| shot_aim(&f, GoalSide::PlusY, from, &[], 0.11).unwrap();
+        let (front, beside) = (rate(front), rate(beside));
+        // Both see the whole mouth open and about as far.
+        assert_eq!(front.open_share, 1.0);
+        assert_eq!(beside.open_share, 1.0);
+        assert!(beside.chance < 0.5 * front.chance, "{beside:?} {front:?}");
+        // From 5 m in front the mouth spans the full angle: only range counts there.
+        let five = rate(Vec2::new(0.0, line - 5.0));
+        let range = (SHOT_RANGE_M - 5.0) / (SHOT_RANGE_M - 2.0);
+        assert!((five.chance - range).abs() < 0.02, "{five:?}");
     }
 
     #[test]

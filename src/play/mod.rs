@@ -5,6 +5,7 @@ mod ball_search;
 mod handshake;
 mod kick_skill;
 mod obstacle_drift;
+mod pass_race;
 mod passer;
 mod push_plan;
 mod push_spots;
@@ -16,6 +17,7 @@ pub use ball_search::BallSearch;
 pub use handshake::{Handshake, PartnerView, PushState};
 pub use kick_skill::{fetch_ball, KickPhase, KickSkill};
 pub use obstacle_drift::ObstacleDrift;
+pub use pass_race::PassRace;
 pub use passer::{PassPlan, Passer};
 pub use push_plan::{dynpush_plan, report_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 pub use push_spots::{

@@ -8,6 +8,7 @@ use super::fetch_ball;
 use super::handshake::{Handshake, PushState};
 use super::kick_skill::KickSkill;
 use super::obstacle_drift::ObstacleDrift;
+use super::pass_race::PassRace;
 use super::push_plan::{dynpush_plan, PlanGeometry, PushPlan, PASS_RUN_UP};
 use super::push_spots::{SpotQuery, SpotSearch, LANE_MARGIN_M, SEARCH_ROWS_PER_TICK};
 use super::skill_selector::{Skill, SkillSelector};
@@ -530,6 +531,7 @@ impl Passer {
             aim_open_goal: ctx.aim_open_goal,
             obstacles: ctx.obstacles,
             ball_radius_m: ctx.brain.ball_radius_m,
+            race: ctx.aim_open_goal.then(|| PassRace::of(ctx.brain)),
         }
     }
 

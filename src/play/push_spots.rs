@@ -3,6 +3,7 @@
 //! The passer searches them; the team play's skill selector asks whether there is one at all
 //! before it chooses the push (a chance of zero is a push the passer would decline).
 
+use super::pass_race::PassRace;
 use crate::field::{Field, GoalSide};
 use crate::geom::{Circle, Vec2};
 use crate::lanes::shot_aim_past_keeper;
@@ -30,6 +31,8 @@ pub const GAME_LANE_SLACK_M: f64 = 0.3;
 /// In a game, the longest push planned: a keeper on its line needs ≈ 0.6 s to step 0.4 m
 /// across onto the pushed ball's path, in which a ball pushed at 5–6 m/s rolls 3–3.5 m.
 pub const GAME_MAX_PUSH_M: f64 = 4.0;
+/// An opponent this near the attacked goal line, in front of the goal, is its keeper.
+const KEEPER_ZONE_M: f64 = 1.2;
 /// Grid rows the passer's search evaluates per tick: a half field is 46 rows of 61
 /// cells (2014 field, 0.2 m), 0.3–0.7 ms in one tick here; 8 rows make each tick's share
 /// ≈ 50–120 µs and the grid 6–7 ticks long, against a check every 100 ms.
@@ -56,6 +59,8 @@ pub struct SpotQuery<'a> {
     pub aim_open_goal: bool,
     pub obstacles: &'a [Circle],
     pub ball_radius_m: f64,
+    /// In a game: a spot some opponent reaches the pass's path before the ball is left out.
+    pub race: Option<PassRace>,
 }
 
 impl SpotQuery<'_> {
@@ -182,6 +187,7 @@ struct OwnedQuery {
     aim_open_goal: bool,
     obstacles: Vec<Circle>,
     ball_radius_m: f64,
+    race: Option<PassRace>,
 }
 
 impl OwnedQuery {
@@ -195,6 +201,7 @@ impl OwnedQuery {
             aim_open_goal: self.aim_open_goal,
             obstacles: &self.obstacles,
             ball_radius_m: self.ball_radius_m,
+            race: self.race,
         }
     }
 }
@@ -213,6 +220,7 @@ impl SlicedSpots {
                 aim_open_goal: q.aim_open_goal,
                 obstacles: q.obstacles.to_vec(),
                 ball_radius_m: q.ball_radius_m,
+                race: q.race,
             },
         }
     }
@@ -265,7 +273,17 @@ fn keep(q: &SpotQuery, p: Vec2) -> bool {
             MAX_PUSH_M
         };
         deflection_rad(q.ball, p, t) >= MIN_DEFLECTION_RAD && p.distance(t) <= max_push
+    }) && q.race.is_none_or(|r| {
+        let chasers = q.obstacles.iter().filter(|o| !in_keeper_zone(q, o.centre));
+        !r.opponent_first(q.ball, p, chasers, q.ball_radius_m)
     })
+}
+
+/// Where the keeper of the attacked goal stands: it keeps to its line (`strategy::keeper`), so it
+/// does not run out after a pass; the push's aim past it is its part.
+fn in_keeper_zone(q: &SpotQuery, p: Vec2) -> bool {
+    let line = q.field.goal_centre(q.attacked_side());
+    (p.y - line.y).abs() <= KEEPER_ZONE_M && p.x.abs() <= q.field.goal_width_m / 2.0 + 0.5
 }
 
 #[cfg(test)]
@@ -286,6 +304,7 @@ mod tests {
             aim_open_goal: false,
             obstacles,
             ball_radius_m: 0.11,
+            race: None,
         }
     }
 

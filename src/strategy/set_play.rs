@@ -15,7 +15,9 @@ use crate::field::GoalSide;
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, Pose2, Vec2};
 use crate::mu::Peak;
-use crate::play::{dynpush_plan, report_plan, PlanGeometry, SlicedSpots, SpotQuery, PASS_RUN_UP};
+use crate::play::{
+    dynpush_plan, report_plan, PassRace, PlanGeometry, SlicedSpots, SpotQuery, PASS_RUN_UP,
+};
 
 use super::SetPiece;
 
@@ -122,6 +124,7 @@ fn set_play_query<'a>(
         aim_open_goal: true,
         obstacles,
         ball_radius_m: cfg.ball_radius_m,
+        race: Some(PassRace::of(cfg)),
     }
 }
 

@@ -25,7 +25,8 @@ use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::MotionLimits;
 use crate::play::{
-    PlayOutput, PushState, SlicedSpots, SpotQuery, GAME_CHECKS_PER_TICK, GAME_ROWS_PER_TICK,
+    PassRace, PlayOutput, PushState, SlicedSpots, SpotQuery, GAME_CHECKS_PER_TICK,
+    GAME_ROWS_PER_TICK,
 };
 
 const ASSIGN_PERIOD_US: Micros = 20_000;
@@ -587,6 +588,7 @@ fn push_gate<'a>(
         aim_open_goal: true,
         obstacles: c.obstacles,
         ball_radius_m: c.cfg.ball_radius_m,
+        race: Some(PassRace::of(c.cfg)),
     };
     Some((free, q))
 }
