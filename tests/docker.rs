@@ -32,7 +32,30 @@ struct Project {
     file: PathBuf,
 }
 
+/// Every project these tests start is named `dynpush-test[-kind]-{pid}`: the sweep below knows
+/// them, and their test process, by it.
+const PROJECT_PREFIX: &str = "dynpush-test";
+
+/// The pid of the test process that started `project`, if it is one of these tests' projects.
+fn test_pid(project: &str) -> Option<u32> {
+    project
+        .strip_prefix(PROJECT_PREFIX)?
+        .rsplit('-')
+        .next()?
+        .parse()
+        .ok()
+}
+
 impl Project {
+    fn new(kind: Option<&str>, file: PathBuf) -> Self {
+        let pid = std::process::id();
+        let name = match kind {
+            Some(k) => format!("{PROJECT_PREFIX}-{k}-{pid}"),
+            None => format!("{PROJECT_PREFIX}-{pid}"),
+        };
+        Project { name, file }
+    }
+
     fn compose(&self) -> Command {
         let mut c = Command::new("docker-compose");
         c.arg("-p").arg(&self.name).arg("-f").arg(&self.file);
@@ -66,7 +89,7 @@ fn docker_text(args: &[&str]) -> Option<String> {
 /// Removes the networks of the compose projects `owned` names. An engine can keep a network
 /// after `down` with an endpoint whose container is gone ("has active endpoints"); a later
 /// test's subnet then overlaps it and its project cannot start. Such an endpoint is detached by
-/// force first. Only this test's projects (`dynpush-test…`) are ever touched.
+/// force first. Only these tests' projects (`PROJECT_PREFIX`) are ever touched.
 fn sweep_networks(owned: impl Fn(&str) -> bool) {
     let Some(list) = docker_text(&[
         "network",
@@ -79,7 +102,7 @@ fn sweep_networks(owned: impl Fn(&str) -> bool) {
         return;
     };
     for (network, project) in list.lines().filter_map(|l| l.split_once(' ')) {
-        if !project.starts_with("dynpush-test") || !owned(project) {
+        if test_pid(project).is_none() || !owned(project) {
             continue;
         }
         let endpoints = docker_text(&[
@@ -126,11 +149,7 @@ fn docker_ready() -> Option<PathBuf> {
     // endpoint the engine kept): its subnets would overlap this run's.
     // A project whose test process still runs (another checkout's) is left alone.
     sweep_networks(|project| {
-        let pid = project
-            .rsplit('-')
-            .next()
-            .and_then(|p| p.parse::<u32>().ok());
-        pid.is_some_and(|pid| !Path::new(&format!("/proc/{pid}")).exists())
+        test_pid(project).is_some_and(|pid| !Path::new(&format!("/proc/{pid}")).exists())
     });
     let root = repo();
     build_image(&root);
@@ -205,10 +224,7 @@ fn a_refereed_match_in_containers_scores() {
     let Some(root) = docker_ready() else {
         return;
     };
-    let project = Project {
-        name: format!("dynpush-test-{}", std::process::id()),
-        file: root.join("deploy/docker/compose.yml"),
-    };
+    let project = Project::new(None, root.join("deploy/docker/compose.yml"));
     let up = project.up("sim", &[]);
     // The match ends by itself 2.5 s after the push is decided (18 s at most); the bound is for
     // a broken deployment, which then fails here instead of hanging.
@@ -325,10 +341,7 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end() {
     let Some(root) = docker_ready() else {
         return;
     };
-    let project = Project {
-        name: format!("dynpush-test-5v5-{}", std::process::id()),
-        file: root.join("deploy/docker/compose-5v5.yml"),
-    };
+    let project = Project::new(Some("5v5"), root.join("deploy/docker/compose-5v5.yml"));
     // Two halves of 15 s and their stoppages; the bound is for a broken deployment.
     let (status, up_text) = project
         .up("refbox", &[("HALF_S", "15")])

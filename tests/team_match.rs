@@ -64,6 +64,10 @@ fn a_whole_game_runs_through_both_halves_with_every_role_played() {
         .map(|f| f.shots + f.passes_tried + f.pushes_tried)
         .sum();
     assert!(kicks > 0, "{:?}", r.figures);
+    // Every push tried has exactly one fate.
+    for f in &r.figures {
+        assert_eq!(f.push_fates.values().sum::<u32>(), f.pushes_tried, "{f:?}");
+    }
     // The team agrees on its ball player nearly always, though every robot decides alone.
     for f in &r.figures {
         assert!(
@@ -122,6 +126,8 @@ fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
     let pushes = g[0].figures[0].pushes_tried + g[1].figures[1].pushes_tried;
     assert_eq!(r.a.pushes_tried, pushes);
     assert_eq!(r.b.pushes_tried, 0, "nopush never pushes, on either side");
+    assert_eq!(r.a.push_fates.values().sum::<u32>(), r.a.pushes_tried);
+    assert!(r.b.push_fates.is_empty());
     let diff = |a: u32, b: u32| f64::from(a) - f64::from(b);
     let mean = (diff(g[0].score[0], g[0].score[1]) + diff(g[1].score[1], g[1].score[0])) / 2.0;
     assert_eq!(r.goal_difference, mean);

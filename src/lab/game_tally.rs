@@ -8,6 +8,7 @@ use std::collections::BTreeMap;
 use dynpush_proto::Team;
 use serde::Serialize;
 
+use super::push_fate::{self, PushFate, PushFollower, Touch};
 use crate::brain::Brain;
 use crate::strategy::{BallSkill, TeamRole};
 use crate::world::{Event, EventKind, World};
@@ -27,6 +28,8 @@ pub struct TeamFigures {
     pub pushes_scored: u32,
     /// Pushes the passer declined (no clear depth pass in time), not counted as tried.
     pub pushes_declined: u32,
+    /// What became of each push tried (`push_fate.rs`): intercepted, scored, saved, ...
+    pub push_fates: BTreeMap<&'static str, u32>,
     /// Seconds of running play with the ball held, or last held, by this team.
     pub possession_s: f64,
     pub possession_share: f64,
@@ -51,6 +54,9 @@ impl TeamFigures {
         self.pushes_tried += o.pushes_tried;
         self.pushes_scored += o.pushes_scored;
         self.pushes_declined += o.pushes_declined;
+        for (k, n) in &o.push_fates {
+            *self.push_fates.entry(k).or_insert(0) += n;
+        }
         self.possession_s += o.possession_s;
         self.set_pieces += o.set_pieces;
         self.role_conflicts += o.role_conflicts;
@@ -77,6 +83,7 @@ pub struct GameTally {
     last_possessor: Option<Team>,
     open_pass: Option<(Team, usize)>,
     open_push: Option<(Team, f64)>,
+    push_follower: PushFollower,
     in_conflict: [bool; 2],
     pub running_s: f64,
     /// The team that touched the ball last (kick, contact, handler).
@@ -98,6 +105,7 @@ impl GameTally {
             last_possessor: None,
             open_pass: None,
             open_push: None,
+            push_follower: PushFollower::default(),
             in_conflict: [false; 2],
             running_s: 0.0,
             last_touch: None,
@@ -106,6 +114,20 @@ impl GameTally {
 
     fn index_of(&self, name: &str) -> Option<usize> {
         self.names.iter().position(|n| n == name)
+    }
+
+    fn push_fate(&mut self, fate: Option<(Team, PushFate)>) {
+        if let Some((team, f)) = fate {
+            push_fate::count(&mut self.teams[ti(team)].push_fates, f);
+        }
+    }
+
+    fn touch(&self, i: usize, brains: &[Brain]) -> Touch {
+        Touch {
+            robot: i,
+            team: self.teams_of[i],
+            keeper: brains[i].team_play().and_then(|tp| tp.role) == Some(TeamRole::Keeper),
+        }
     }
 
     /// The events of one step, with the brains as they were when they decided it.
@@ -122,8 +144,12 @@ impl GameTally {
                         self.teams[ti(team)].pushes_tried += 1;
                         self.open_push = Some((team, t_s));
                         self.open_pass = None;
+                        let ended = self.push_follower.kicked(team, i, t_s);
+                        self.push_fate(ended);
                         continue;
                     }
+                    let ended = self.push_follower.touched(self.touch(i, brains));
+                    self.push_fate(ended);
                     let skill = b
                         .team_play()
                         .and_then(|tp| tp.ball_play.last_kick)
@@ -142,10 +168,14 @@ impl GameTally {
                 EventKind::Contact => {
                     if let Some(i) = who {
                         self.last_touch = Some(self.teams_of[i]);
+                        let ended = self.push_follower.touched(self.touch(i, brains));
+                        self.push_fate(ended);
                     }
                 }
                 EventKind::Goal => {
                     let Some(team) = e.team else { continue };
+                    let ended = self.push_follower.goal(team);
+                    self.push_fate(ended);
                     self.teams[ti(team)].goals += 1;
                     if let Some((pt, t0)) = self.open_push {
                         if pt == team && t_s - t0 <= PUSH_GOAL_WINDOW_S {
@@ -156,6 +186,8 @@ impl GameTally {
                     self.open_pass = None;
                 }
                 EventKind::Out => {
+                    let ended = self.push_follower.out();
+                    self.push_fate(ended);
                     self.open_pass = None;
                     self.open_push = None;
                 }
@@ -167,9 +199,13 @@ impl GameTally {
         {
             self.open_push = None;
         }
+        let ended = self.push_follower.tick(t_s, world.ball.in_play);
+        self.push_fate(ended);
         let holder = world.ball.held_by;
         if holder != self.last_holder {
             if let Some(h) = holder {
+                let ended = self.push_follower.touched(self.touch(h, brains));
+                self.push_fate(ended);
                 let team = self.teams_of[h];
                 self.last_touch = Some(team);
                 self.last_possessor = Some(team);
@@ -230,6 +266,8 @@ impl GameTally {
     }
 
     pub fn finish(&mut self) -> Vec<RobotFigures> {
+        let ended = self.push_follower.end();
+        self.push_fate(ended);
         let total: f64 = self.teams.iter().map(|t| t.possession_s).sum();
         for t in &mut self.teams {
             t.possession_share = if total > 0.0 {

@@ -34,6 +34,8 @@ pub struct SideSummary {
     pub pushes_tried: u32,
     pub pushes_scored: u32,
     pub pushes_declined: u32,
+    /// What became of the pushes tried, by fate (`push_fate.rs`).
+    pub push_fates: std::collections::BTreeMap<&'static str, u32>,
     pub possession_share: f64,
     pub set_pieces: u32,
     pub role_conflicts: u32,
@@ -115,6 +117,7 @@ fn side(setup: TeamSetup, games: &[GameReport], s: usize) -> SideSummary {
         pushes_tried: f.pushes_tried,
         pushes_scored: f.pushes_scored,
         pushes_declined: f.pushes_declined,
+        push_fates: f.push_fates.clone(),
         possession_share: poss / n,
         set_pieces: f.set_pieces,
         role_conflicts: f.role_conflicts,

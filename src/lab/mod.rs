@@ -9,6 +9,7 @@ mod match_eval;
 mod match_tally;
 mod outcome;
 mod plot;
+mod push_fate;
 mod trial;
 mod trial_mcap;
 mod wilson;
@@ -22,6 +23,7 @@ pub use match_eval::{evaluate_matches, MatchEvalOptions, MatchEvalReport, SideSu
 pub use match_tally::{push_roles, Decision, MatchTally, TallyReport};
 pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;
+pub use push_fate::{PushFate, PushFollower, Touch, PUSH_FOLLOW_S};
 pub use trial::{
     run_trial, run_trial_observed, trial_seed, TrialObserver, TrialRecord, TrialResult,
 };

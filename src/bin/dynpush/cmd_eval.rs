@@ -161,6 +161,14 @@ fn run_matches(a: &EvalArgs, path: &std::path::Path) -> anyhow::Result<ExitCode>
             s.setup, s.shots, s.passes_completed, s.passes_tried, s.pushes_scored, s.pushes_tried,
             100.0 * s.possession_share, s.set_pieces, s.role_conflicts_per_min, 100.0 * s.conflict_share
         );
+        if !s.push_fates.is_empty() {
+            let fates: Vec<String> = s
+                .push_fates
+                .iter()
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect();
+            println!("{name} pushes by fate: {}", fates.join(", "));
+        }
     }
     println!(
         "referee: {} stuck games, {} stuck drop balls, {} late restarts, {} forced starts, {} dribble fouls, {} rejected",

@@ -1,0 +1,231 @@
+//! What became of each depth pass of a game's push (issue 12): in the drills a push fails by a
+//! class the judge names (`outcome.rs`), in a game nobody judges, and "3 scored of 58 tried"
+//! says nothing of where the other 55 went. Followed from the world's touches: the pass is
+//! either met by a teammate (the push) or first touched by an opponent; a pushed ball either
+//! scores, or is next touched by the opponents' keeper or another opponent, or leaves the field.
+
+use std::collections::BTreeMap;
+
+use dynpush_proto::Team;
+
+/// How long a push is followed after its depth pass (the same window `pushes_scored` uses).
+pub const PUSH_FOLLOW_S: f64 = 8.0;
+
+/// One push's fate, named as the game's JSON counts it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum PushFate {
+    /// An opponent touched the depth pass before any teammate did.
+    Intercepted,
+    /// The pass left the field or play stopped before anyone met it.
+    PassLost,
+    /// Nobody met the pass within the window (it rolled on, or the passer took it back).
+    NotMet,
+    /// Pushed, and in the goal before anyone else touched it.
+    Scored,
+    /// Pushed, and next touched by the opponents' keeper.
+    Saved,
+    /// Pushed, and next touched by an opponent other than the keeper.
+    Blocked,
+    /// Pushed, and out of the field (wide of the goal or over the line beside it).
+    PushedOut,
+    /// Pushed, and nothing more within the window, or play stopped (a referee's whistle).
+    PushedLost,
+}
+
+impl PushFate {
+    pub fn name(self) -> &'static str {
+        match self {
+            PushFate::Intercepted => "intercepted",
+            PushFate::PassLost => "pass_lost",
+            PushFate::NotMet => "not_met",
+            PushFate::Scored => "scored",
+            PushFate::Saved => "saved",
+            PushFate::Blocked => "blocked",
+            PushFate::PushedOut => "pushed_out",
+            PushFate::PushedLost => "pushed_lost",
+        }
+    }
+}
+
+/// A touch of the ball as the follower needs it: who, of which team, keeper or not.
+#[derive(Debug, Clone, Copy)]
+pub struct Touch {
+    pub robot: usize,
+    pub team: Team,
+    pub keeper: bool,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Open {
+    team: Team,
+    passer: usize,
+    kicked_s: f64,
+    pushed: bool,
+}
+
+/// Follows at most one push at a time (a team's next depth pass ends the one before).
+#[derive(Debug, Clone, Default)]
+pub struct PushFollower {
+    open: Option<Open>,
+}
+
+impl PushFollower {
+    /// The depth pass of a push, kicked by `passer` of `team` at `t_s`. Returns the fate of a
+    /// push still followed, which this one ends.
+    pub fn kicked(&mut self, team: Team, passer: usize, t_s: f64) -> Option<(Team, PushFate)> {
+        let before = self.open.take().map(|o| (o.team, lost(o)));
+        self.open = Some(Open {
+            team,
+            passer,
+            kicked_s: t_s,
+            pushed: false,
+        });
+        before
+    }
+
+    /// Some robot touched the ball (a contact, a kick, or it took hold of it).
+    pub fn touched(&mut self, t: Touch) -> Option<(Team, PushFate)> {
+        let o = self.open.as_mut()?;
+        if t.team == o.team {
+            if t.robot != o.passer {
+                o.pushed = true;
+            }
+            return None;
+        }
+        let fate = match (o.pushed, t.keeper) {
+            (false, _) => PushFate::Intercepted,
+            (true, true) => PushFate::Saved,
+            (true, false) => PushFate::Blocked,
+        };
+        let team = o.team;
+        self.open = None;
+        Some((team, fate))
+    }
+
+    /// A goal for `team`.
+    pub fn goal(&mut self, team: Team) -> Option<(Team, PushFate)> {
+        let o = self.open.take()?;
+        Some(if o.team == team && o.pushed {
+            (o.team, PushFate::Scored)
+        } else {
+            (o.team, lost(o))
+        })
+    }
+
+    /// The ball left the field.
+    pub fn out(&mut self) -> Option<(Team, PushFate)> {
+        let o = self.open.take()?;
+        Some((
+            o.team,
+            if o.pushed {
+                PushFate::PushedOut
+            } else {
+                PushFate::PassLost
+            },
+        ))
+    }
+
+    /// The game is over: a push still followed ends as lost (so every push tried has a fate).
+    pub fn end(&mut self) -> Option<(Team, PushFate)> {
+        self.open.take().map(|o| (o.team, lost(o)))
+    }
+
+    /// Called every step: ends a push whose window ran out or whose play was stopped.
+    pub fn tick(&mut self, t_s: f64, in_play: bool) -> Option<(Team, PushFate)> {
+        let o = self.open?;
+        if in_play && t_s - o.kicked_s <= PUSH_FOLLOW_S {
+            return None;
+        }
+        self.open = None;
+        Some((o.team, lost(o)))
+    }
+}
+
+fn lost(o: Open) -> PushFate {
+    if o.pushed {
+        PushFate::PushedLost
+    } else {
+        PushFate::NotMet
+    }
+}
+
+/// The fates counted by name, as `TeamFigures` carries them.
+pub fn count(into: &mut BTreeMap<&'static str, u32>, fate: PushFate) {
+    *into.entry(fate.name()).or_insert(0) += 1;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn touch(robot: usize, team: Team, keeper: bool) -> Touch {
+        Touch {
+            robot,
+            team,
+            keeper,
+        }
+    }
+
+    #[test]
+    fn a_pushed_ball_in_the_goal_scored_and_one_the_keeper_met_saved() {
+        let mut f = PushFollower::default();
+        assert!(f.kicked(Team::A, 2, 1.0).is_none());
+        assert!(
+            f.touched(touch(2, Team::A, false)).is_none(),
+            "the passer's own touch"
+        );
+        assert!(f.touched(touch(3, Team::A, false)).is_none(), "the push");
+        assert_eq!(f.goal(Team::A), Some((Team::A, PushFate::Scored)));
+        f.kicked(Team::A, 2, 10.0);
+        f.touched(touch(3, Team::A, false));
+        assert_eq!(
+            f.touched(touch(6, Team::B, true)),
+            Some((Team::A, PushFate::Saved))
+        );
+        assert!(f.goal(Team::A).is_none(), "followed no more after the save");
+    }
+
+    #[test]
+    fn an_opponent_first_on_the_pass_intercepted_it() {
+        let mut f = PushFollower::default();
+        f.kicked(Team::B, 7, 0.0);
+        assert_eq!(
+            f.touched(touch(1, Team::A, false)),
+            Some((Team::B, PushFate::Intercepted))
+        );
+    }
+
+    #[test]
+    fn the_window_and_the_lines_end_a_push() {
+        let mut f = PushFollower::default();
+        f.kicked(Team::A, 2, 0.0);
+        assert!(f.tick(PUSH_FOLLOW_S, true).is_none());
+        assert_eq!(
+            f.tick(PUSH_FOLLOW_S + 0.001, true),
+            Some((Team::A, PushFate::NotMet))
+        );
+        f.kicked(Team::A, 2, 0.0);
+        f.touched(touch(4, Team::A, false));
+        assert_eq!(f.out(), Some((Team::A, PushFate::PushedOut)));
+        f.kicked(Team::A, 2, 0.0);
+        assert_eq!(f.out(), Some((Team::A, PushFate::PassLost)));
+        f.kicked(Team::A, 2, 0.0);
+        f.touched(touch(4, Team::A, false));
+        assert_eq!(f.tick(1.0, false), Some((Team::A, PushFate::PushedLost)));
+        f.kicked(Team::A, 2, 0.0);
+        f.touched(touch(4, Team::A, false));
+        assert_eq!(
+            f.kicked(Team::A, 2, 3.0),
+            Some((Team::A, PushFate::PushedLost)),
+            "a second depth pass ends the first push"
+        );
+        assert_eq!(
+            f.goal(Team::B),
+            Some((Team::A, PushFate::NotMet)),
+            "their goal is not ours"
+        );
+        f.kicked(Team::B, 7, 0.0);
+        assert_eq!(f.end(), Some((Team::B, PushFate::NotMet)));
+        assert!(f.end().is_none());
+    }
+}
