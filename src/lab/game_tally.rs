@@ -13,8 +13,9 @@ use crate::brain::Brain;
 use crate::strategy::{BallSkill, TeamRole};
 use crate::world::{Event, EventKind, World};
 
-/// A push counts as scored when its team's goal comes this soon after the depth pass.
-const PUSH_GOAL_WINDOW_S: f64 = 8.0;
+/// A push counts as scored when its team's goal comes this soon after the depth pass, whatever
+/// touched the ball between (its fate, `push_fate`, is followed as long).
+const PUSH_GOAL_WINDOW_S: f64 = push_fate::PUSH_FOLLOW_S;
 /// Roles and conflicts are sampled this often (sim seconds).
 pub const SAMPLE_S: f64 = 0.1;
 

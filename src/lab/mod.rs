@@ -23,7 +23,7 @@ pub use match_eval::{evaluate_matches, MatchEvalOptions, MatchEvalReport, SideSu
 pub use match_tally::{push_roles, Decision, MatchTally, TallyReport};
 pub use outcome::{FailureClass, Outcome, OutcomeTracker};
 pub use plot::write_svg;
-pub use push_fate::{PushFate, PushFollower, Touch, PUSH_FOLLOW_S};
+pub use push_fate::PushFate;
 pub use trial::{
     run_trial, run_trial_observed, trial_seed, TrialObserver, TrialRecord, TrialResult,
 };

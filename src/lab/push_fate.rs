@@ -16,9 +16,10 @@ pub const PUSH_FOLLOW_S: f64 = 8.0;
 pub enum PushFate {
     /// An opponent touched the depth pass before any teammate did.
     Intercepted,
-    /// The pass left the field or play stopped before anyone met it.
+    /// The pass left the field before anyone met it.
     PassLost,
-    /// Nobody met the pass within the window (it rolled on, or the passer took it back).
+    /// Nobody met the pass within the window (it rolled on, or the passer took it back), or
+    /// play stopped first (a referee's whistle, the game's end).
     NotMet,
     /// Pushed, and in the goal before anyone else touched it.
     Scored,
