@@ -53,6 +53,9 @@ fn run(
             a_prior_mps2: params.ball.a_roll_mps2,
             ..BallFilterParams::default()
         },
+        &Field::MSL2014,
+        params.robot.body_radius_m(),
+        params.ball.radius_m,
     );
     let mut in_flight = InFlight::default();
     let mut truth: Vec<Vec2> = vec![];

@@ -116,7 +116,13 @@ impl Brain {
     pub fn new(cfg: BrainConfig, role: Role) -> Self {
         let hs = Handshake::new(cfg.play.handshake);
         Brain {
-            fusion: Fusion::new(cfg.vision_model.clone(), cfg.ball_filter.clone()),
+            fusion: Fusion::new(
+                cfg.vision_model.clone(),
+                cfg.ball_filter.clone(),
+                &cfg.field,
+                cfg.robot.body_radius_m(),
+                cfg.ball_radius_m,
+            ),
             goto: GotoController::new(MotionLimits::from_robot(&cfg.robot)),
             kick: KickSkill::default(),
             passer: matches!(role, Role::AttackerMain).then(|| Passer::new(hs.clone())),

@@ -5,8 +5,10 @@
 //! The motion model is constant deceleration along the velocity. A bounce or kick shows up as
 //! innovations that keep pointing one way: two large ones in a row, or a running bias of
 //! moderate ones (a slow bounce hides in a steady lag of ~2σ per frame, under any per-frame
-//! gate). The frames since are then replayed with the velocity freed. A single wild frame is
-//! dropped; a run of them restarts the filter at the measurement.
+//! gate). The frames since are then replayed with the velocity freed — but only where the ball
+//! can have met something: a rolling ball changes its velocity at a body (a robot, an obstacle,
+//! a post), never in open floor. A single wild frame is dropped; a run of them restarts the
+//! filter at the measurement.
 
 use std::collections::VecDeque;
 
@@ -14,7 +16,7 @@ use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
 use crate::clock::Micros;
-use crate::geom::Vec2;
+use crate::geom::{segment_distance, Circle, Vec2};
 
 type V5 = SVector<f64, 5>;
 type M5 = SMatrix<f64, 5, 5>;
@@ -78,6 +80,9 @@ pub struct BallFilterStats {
     pub outliers: u64,
     pub resets: u64,
     pub manoeuvres: u64,
+    /// Runs of innovations that looked like a manoeuvre with no body in the ball's reach: the
+    /// camera's noise (its range is ±0.3 m a frame at 3 m), kept as ordinary frames.
+    pub manoeuvres_out_of_reach: u64,
     pub injections: u64,
     pub out_of_order: u64,
 }
@@ -91,6 +96,13 @@ struct Recent {
 }
 
 const RECENT_FRAMES: usize = 8;
+/// A manoeuvre is a bounce or a kick only when the ball's path came this near touching a body:
+/// a robot can drive 0.3 m in the up to `RECENT_FRAMES` frames (≈ 120 ms) a bounce takes to
+/// show, and the estimate has a few centimetres of error. In the drills a false manoeuvre freed
+/// the velocity in mid-pass in about one pass in twelve (noise in the range, two 99 % frames in
+/// a row or a biased run), and the pusher, re-timing on the wild estimate, missed 10–20 % of
+/// those passes: every `pusher_late` of the two open family drills over 500 trials each.
+const BOUNCE_REACH_M: f64 = 0.35;
 /// Weight of the newest innovation in the running bias test.
 const BIAS_LAMBDA: f64 = 0.3;
 
@@ -274,7 +286,9 @@ impl BallFilter {
     }
 
     /// A ball seen at `z` at `t_us`; `ray` is the unit viewing direction from the camera, with
-    /// the camera's 1-σ along and across it.
+    /// the camera's 1-σ along and across it. `bodies` are what the ball can bounce off now (the
+    /// robots and obstacles in view, the observer itself, the posts), each radius grown by the
+    /// ball's: the ball's centre touches one at that distance.
     pub fn update(
         &mut self,
         t_us: Micros,
@@ -282,6 +296,7 @@ impl BallFilter {
         ray: Vec2,
         sigma_along: f64,
         sigma_across: f64,
+        bodies: &[Circle],
     ) {
         let across = ray.perp();
         let (sa, sc) = (sigma_along.powi(2), sigma_across.powi(2));
@@ -329,8 +344,13 @@ impl BallFilter {
             inn.d2 > self.params.manoeuvre_chi2 && self.last_d2 > self.params.manoeuvre_chi2;
         self.last_d2 = inn.d2;
         if bias_chi2 > self.params.bias_chi2 || twice {
-            self.replay_manoeuvre();
-            return;
+            if self.within_reach(t_us, z, bodies) {
+                self.replay_manoeuvre();
+                return;
+            }
+            self.stats.manoeuvres_out_of_reach += 1;
+            self.bias = nalgebra::Vector2::zeros();
+            self.last_d2 = 0.0;
         }
         if inn.d2 > self.params.gate_chi2 {
             self.stats.outliers += 1;
@@ -348,6 +368,23 @@ impl BallFilter {
                 self.stats.resets += 1;
             }
         }
+    }
+
+    /// Whether the ball can have met a body in the recent frames: the path the filter had it
+    /// on before the oldest of them (one of which is the first after a bounce, if there was
+    /// one), carried straight on to `t_us`, or where it is seen now, comes within
+    /// `BOUNCE_REACH_M` of touching a body. A ball that bounced off a body was headed into it.
+    fn within_reach(&self, t_us: Micros, z: Vec2, bodies: &[Circle]) -> bool {
+        let Some(oldest) = self.recent.front() else {
+            return true;
+        };
+        let (t0, x0, _) = oldest.before;
+        let from = Vec2::new(x0[0], x0[1]);
+        let to = from + Vec2::new(x0[2], x0[3]) * (t_us.saturating_sub(t0) as f64 * 1e-6);
+        let reach = |b: &Circle| b.radius_m + BOUNCE_REACH_M;
+        bodies.iter().any(|b| {
+            segment_distance(b.centre, from, to) < reach(b) || b.centre.distance(z) < reach(b)
+        })
     }
 
     /// The ball was bounced or kicked: the latest frames whose innovations all point the same
@@ -508,9 +545,9 @@ mod tests {
     fn the_kept_prediction_is_the_plain_one_bit_for_bit() {
         let mut f = BallFilter::new(BallFilterParams::default());
         let ray = Vec2::new(1.0, 0.0);
-        f.update(1_000_000, Vec2::new(0.0, 0.0), ray, 0.02, 0.01);
-        f.update(1_016_000, Vec2::new(0.05, 0.01), ray, 0.02, 0.01);
-        f.update(1_032_000, Vec2::new(0.10, 0.02), ray, 0.02, 0.01);
+        f.update(1_000_000, Vec2::new(0.0, 0.0), ray, 0.02, 0.01, &[]);
+        f.update(1_016_000, Vec2::new(0.05, 0.01), ray, 0.02, 0.01, &[]);
+        f.update(1_032_000, Vec2::new(0.10, 0.02), ray, 0.02, 0.01, &[]);
         let plain = |f: &BallFilter, now: Micros| {
             let (mut x, mut p) = (f.x, f.p);
             BallFilter::predict(
@@ -532,8 +569,51 @@ mod tests {
             assert_eq!(e.pos_sigma_m.to_bits(), sigma.to_bits(), "{now}");
         }
         // A new frame starts a new chain.
-        f.update(1_048_000, Vec2::new(0.16, 0.03), ray, 0.02, 0.01);
+        f.update(1_048_000, Vec2::new(0.16, 0.03), ray, 0.02, 0.01, &[]);
         let e = f.estimate_at(1_300_000).unwrap();
         assert_eq!(e.pos.y.to_bits(), plain(&f, 1_300_000).0[1].to_bits());
+    }
+
+    /// A ball rolling along +x at 2.5 m/s slowing at 0.6 m/s², seen exactly every 15 ms except
+    /// three frames in a row 0.4 m short along the ray (8σ): the pattern of a bounce. `body` is
+    /// what the ball could bounce off (none: open floor). The filter's velocity at the end, and
+    /// its stats.
+    fn run_with_a_wild_run(body: Option<Circle>) -> (Vec2, BallFilterStats) {
+        let mut f = BallFilter::new(BallFilterParams::default());
+        let ray = Vec2::new(1.0, 0.0);
+        let bodies: Vec<Circle> = body.into_iter().collect();
+        let truth = |t: f64| Vec2::new(2.5 * t - 0.3 * t * t, 0.0);
+        for k in 0..60 {
+            let t = k as f64 * 0.015;
+            let short = if (30..33).contains(&k) { 0.4 } else { 0.0 };
+            let z = truth(t) - ray * short;
+            f.update(1_000_000 + k * 15_000, z, ray, 0.05, 0.02, &bodies);
+        }
+        (f.estimate_at(1_000_000 + 59 * 15_000).unwrap().vel, f.stats)
+    }
+
+    #[test]
+    fn a_run_of_wild_frames_in_open_floor_is_noise_not_a_bounce() {
+        // At 0.9 s the ball is at x ≈ 2.0 m, rolling at 2.0 m/s.
+        let (v, stats) = run_with_a_wild_run(None);
+        assert_eq!(stats.manoeuvres, 0, "{stats:?}");
+        assert!(stats.manoeuvres_out_of_reach >= 1, "{stats:?}");
+        assert!((v.x - (2.5 - 0.6 * 0.885)).abs() < 0.1, "{v:?}");
+        // The same frames with a robot on the ball's path there: it can have bounced, and the
+        // velocity is freed to follow the frames.
+        let robot = Circle {
+            centre: Vec2::new(1.6, 0.0),
+            radius_m: 0.36,
+        };
+        let (_, stats) = run_with_a_wild_run(Some(robot));
+        assert!(stats.manoeuvres >= 1, "{stats:?}");
+        assert_eq!(stats.manoeuvres_out_of_reach, 0, "{stats:?}");
+        // A robot 1.5 m beside the path is out of the ball's reach.
+        let beside = Circle {
+            centre: Vec2::new(1.6, 1.5),
+            radius_m: 0.36,
+        };
+        let (_, stats) = run_with_a_wild_run(Some(beside));
+        assert_eq!(stats.manoeuvres, 0, "{stats:?}");
     }
 }
