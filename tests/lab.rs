@@ -240,7 +240,7 @@ fn experiment_obstacles_in_the_pushers_path_meets_95_percent() {
 
 /// A drill of the family (issue 14) at 100 trials against the issue's targets: at least 90 %
 /// of all trials pushed in, and of the pushes tried at least 95 % where `attempted_target`
-/// says that is met (the held-out 2023 drill, never tuned on, is not: README says so).
+/// says that holds for this sample (the held-out 2023 drill's first 200 do not: README says so).
 fn family(file: &str, attempted_target: bool) {
     family_of(file, 100, attempted_target);
 }
@@ -274,17 +274,17 @@ fn family_2023_open_and_with_defenders() {
 
 #[test]
 fn family_walking_defenders() {
-    // 95.0 and 95.2 % of the pushes tried over 500 (98 and 95 of the first 100 at these seeds):
-    // at the edge of 95 %, so held to the 90 % of all trials only.
-    family("family-2014-movers.toml", false);
-    family("family-2023-movers.toml", false);
+    // 96.8 and 95.4 % of the pushes tried over 500 (99 and 96 of the first 100 at these seeds)
+    // since the ball filter sees no bounce in open floor (95.0 and 95.2 % before).
+    family("family-2014-movers.toml", true);
+    family("family-2023-movers.toml", true);
 }
 
 #[test]
 fn family_held_out_floors() {
-    // 200 trials: the held-out drills sit nearer the floor (the 2023 one 93.2 % over 500), and
-    // 100 trials at this seed are a sample a point either side of it (89 of the first 100,
-    // 184 of 200 since the passer's search spans ticks).
+    // 200 trials: the held-out drills sit nearer the floor. The 2023 one scores 95.0 % of the
+    // pushes tried over 500 and 95.5 % over 2 000, but its first 200 at this seed 93.5 %
+    // (186 of 199 tried): held to the 90 % of all trials only.
     family_of("held-out/heldout-2014-wings.toml", 200, true);
     family_of("held-out/heldout-2023-deep.toml", 200, false);
 }
