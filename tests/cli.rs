@@ -87,6 +87,25 @@ fn static_bounce_comes_back_mirrored_times_e() {
 }
 
 #[test]
+fn the_robots_own_filter_follows_the_bounce_off_its_face() {
+    // The ball bounces off the robot that watches it: a body in the ball's reach, so the
+    // filter frees the velocity and ends with the ball going back the way it came.
+    let r = sim_json(&scenario("static-bounce.toml"), None);
+    let status = &r["final"]["robots"][0]["status"];
+    let stats = &status["ball_filter"];
+    assert!(stats["manoeuvres"].as_u64().unwrap() >= 1, "{stats}");
+    assert_eq!(stats["manoeuvres_out_of_reach"], 0, "{stats}");
+    assert!(stats["updates"].as_u64().unwrap() > 50, "{stats}");
+    // The estimate is a `Vec2` ({x, y}); the truth an array.
+    let vel_y = status["ball"]["vel"]["y"].as_f64().unwrap();
+    let truth = v2(&r["final"]["ball"]["vel"]);
+    assert!(
+        truth[1] < -0.5 && (vel_y - truth[1]).abs() < 0.2,
+        "{vel_y} vs {truth:?}"
+    );
+}
+
+#[test]
 fn oblique_bounce_loses_energy_within_friction() {
     let r = sim_json(&scenario("oblique-bounce.toml"), None);
     let c = contacts(&r);

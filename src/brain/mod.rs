@@ -24,7 +24,7 @@ use dynpush_proto::RobotId;
 use serde::Serialize;
 
 use crate::clock::Micros;
-use crate::fusion::{BallEstimate, Fusion};
+use crate::fusion::{BallEstimate, BallFilterStats, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
@@ -61,6 +61,9 @@ pub struct BrainStatus {
     pub phase: &'static str,
     pub pose: [f64; 3],
     pub ball: Option<BallEstimate>,
+    /// The ball filter's frames: taken, dropped as outliers, restarts, bounces followed, and
+    /// runs that looked like a bounce with no body in reach (kept as ordinary frames).
+    pub ball_filter: BallFilterStats,
     pub ball_held: bool,
     pub obstacles: usize,
     pub aborts: u32,
@@ -643,6 +646,7 @@ impl Brain {
             },
             pose: self.fusion.pose(now).to_array(),
             ball: self.ball(now),
+            ball_filter: self.fusion.ball.stats,
             ball_held: self.fusion.ball_held,
             obstacles: self.obstacles(now).len(),
             aborts: hs.map_or(0, |h| h.aborts),
