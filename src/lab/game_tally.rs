@@ -13,9 +13,6 @@ use crate::brain::Brain;
 use crate::strategy::{BallSkill, TeamRole};
 use crate::world::{Event, EventKind, World};
 
-/// A push counts as scored when its team's goal comes this soon after the depth pass, whatever
-/// touched the ball between (its fate, `push_fate`, is followed as long).
-const PUSH_GOAL_WINDOW_S: f64 = push_fate::PUSH_FOLLOW_S;
 /// Roles and conflicts are sampled this often (sim seconds).
 pub const SAMPLE_S: f64 = 0.1;
 
@@ -83,7 +80,6 @@ pub struct GameTally {
     last_holder: Option<usize>,
     last_possessor: Option<Team>,
     open_pass: Option<(Team, usize)>,
-    open_push: Option<(Team, f64)>,
     push_follower: PushFollower,
     in_conflict: [bool; 2],
     pub running_s: f64,
@@ -105,7 +101,6 @@ impl GameTally {
             last_holder: None,
             last_possessor: None,
             open_pass: None,
-            open_push: None,
             push_follower: PushFollower::default(),
             in_conflict: [false; 2],
             running_s: 0.0,
@@ -143,7 +138,6 @@ impl GameTally {
                     let b = &brains[i];
                     if b.push_side() == Some(TeamRole::AttackerMain) {
                         self.teams[ti(team)].pushes_tried += 1;
-                        self.open_push = Some((team, t_s));
                         self.open_pass = None;
                         let ended = self.push_follower.kicked(team, i, t_s);
                         self.push_fate(ended);
@@ -175,30 +169,20 @@ impl GameTally {
                 }
                 EventKind::Goal => {
                     let Some(team) = e.team else { continue };
-                    let ended = self.push_follower.goal(team);
+                    let (ended, push_goal) = self.push_follower.goal(team, t_s);
                     self.push_fate(ended);
                     self.teams[ti(team)].goals += 1;
-                    if let Some((pt, t0)) = self.open_push {
-                        if pt == team && t_s - t0 <= PUSH_GOAL_WINDOW_S {
-                            self.teams[ti(team)].pushes_scored += 1;
-                        }
+                    if push_goal {
+                        self.teams[ti(team)].pushes_scored += 1;
                     }
-                    self.open_push = None;
                     self.open_pass = None;
                 }
                 EventKind::Out => {
                     let ended = self.push_follower.out();
                     self.push_fate(ended);
                     self.open_pass = None;
-                    self.open_push = None;
                 }
             }
-        }
-        if self
-            .open_push
-            .is_some_and(|(_, t0)| t_s - t0 > PUSH_GOAL_WINDOW_S)
-        {
-            self.open_push = None;
         }
         let ended = self.push_follower.tick(t_s, world.ball.in_play);
         self.push_fate(ended);

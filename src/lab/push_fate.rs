@@ -68,6 +68,10 @@ struct Open {
 #[derive(Debug, Clone, Default)]
 pub struct PushFollower {
     open: Option<Open>,
+    /// The last depth pass, for `pushes_scored`: a goal of its team within `PUSH_FOLLOW_S`
+    /// counts whatever touched the ball between (a rebound off the keeper too), where the
+    /// fate (`open`) ends at the first opponent's touch.
+    window: Option<(Team, f64)>,
 }
 
 impl PushFollower {
@@ -75,6 +79,7 @@ impl PushFollower {
     /// push still followed, which this one ends.
     pub fn kicked(&mut self, team: Team, passer: usize, t_s: f64) -> Option<(Team, PushFate)> {
         let before = self.open.take().map(|o| (o.team, lost(o)));
+        self.window = Some((team, t_s));
         self.open = Some(Open {
             team,
             passer,
@@ -103,18 +108,26 @@ impl PushFollower {
         Some((team, fate))
     }
 
-    /// A goal for `team`.
-    pub fn goal(&mut self, team: Team) -> Option<(Team, PushFate)> {
-        let o = self.open.take()?;
-        Some(if o.team == team && o.pushed {
-            (o.team, PushFate::Scored)
-        } else {
-            (o.team, lost(o))
-        })
+    /// A goal for `team` at `t_s`: the fate of a push still followed, and whether the goal
+    /// counts for the last push (its team's, within the window).
+    pub fn goal(&mut self, team: Team, t_s: f64) -> (Option<(Team, PushFate)>, bool) {
+        let push_goal = self
+            .window
+            .take()
+            .is_some_and(|(pt, t0)| pt == team && t_s - t0 <= PUSH_FOLLOW_S);
+        let fate = self.open.take().map(|o| {
+            if o.team == team && o.pushed {
+                (o.team, PushFate::Scored)
+            } else {
+                (o.team, lost(o))
+            }
+        });
+        (fate, push_goal)
     }
 
     /// The ball left the field.
     pub fn out(&mut self) -> Option<(Team, PushFate)> {
+        self.window = None;
         let o = self.open.take()?;
         Some((
             o.team,
@@ -133,6 +146,9 @@ impl PushFollower {
 
     /// Called every step: ends a push whose window ran out or whose play was stopped.
     pub fn tick(&mut self, t_s: f64, in_play: bool) -> Option<(Team, PushFate)> {
+        if self.window.is_some_and(|(_, t0)| t_s - t0 > PUSH_FOLLOW_S) {
+            self.window = None;
+        }
         let o = self.open?;
         if in_play && t_s - o.kicked_s <= PUSH_FOLLOW_S {
             return None;
@@ -176,14 +192,21 @@ mod tests {
             "the passer's own touch"
         );
         assert!(f.touched(touch(3, Team::A, false)).is_none(), "the push");
-        assert_eq!(f.goal(Team::A), Some((Team::A, PushFate::Scored)));
+        assert_eq!(
+            f.goal(Team::A, 2.0),
+            (Some((Team::A, PushFate::Scored)), true)
+        );
         f.kicked(Team::A, 2, 10.0);
         f.touched(touch(3, Team::A, false));
         assert_eq!(
             f.touched(touch(6, Team::B, true)),
             Some((Team::A, PushFate::Saved))
         );
-        assert!(f.goal(Team::A).is_none(), "followed no more after the save");
+        assert_eq!(
+            f.goal(Team::A, 12.0),
+            (None, true),
+            "the fate is the save; the rebound's goal still counts for the push"
+        );
     }
 
     #[test]
@@ -221,12 +244,44 @@ mod tests {
             "a second depth pass ends the first push"
         );
         assert_eq!(
-            f.goal(Team::B),
-            Some((Team::A, PushFate::NotMet)),
+            f.goal(Team::B, 3.5),
+            (Some((Team::A, PushFate::NotMet)), false),
             "their goal is not ours"
         );
         f.kicked(Team::B, 7, 0.0);
         assert_eq!(f.end(), Some((Team::B, PushFate::NotMet)));
         assert!(f.end().is_none());
+    }
+
+    #[test]
+    fn a_goal_counts_for_the_push_only_within_the_window_and_with_the_ball_kept_in() {
+        let mut f = PushFollower::default();
+        f.kicked(Team::A, 2, 0.0);
+        assert_eq!(
+            f.touched(touch(6, Team::B, false)),
+            Some((Team::A, PushFate::Intercepted))
+        );
+        assert!(f.tick(PUSH_FOLLOW_S, true).is_none());
+        assert_eq!(
+            f.goal(Team::A, PUSH_FOLLOW_S),
+            (None, true),
+            "at the window's end"
+        );
+        f.kicked(Team::A, 2, 0.0);
+        f.touched(touch(6, Team::B, false));
+        f.tick(PUSH_FOLLOW_S + 0.001, true);
+        assert_eq!(
+            f.goal(Team::A, PUSH_FOLLOW_S + 0.001),
+            (None, false),
+            "past it"
+        );
+        f.kicked(Team::A, 2, 0.0);
+        f.touched(touch(6, Team::B, false));
+        f.out();
+        assert_eq!(
+            f.goal(Team::A, 1.0),
+            (None, false),
+            "the ball went out between"
+        );
     }
 }
