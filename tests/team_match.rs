@@ -64,9 +64,18 @@ fn a_whole_game_runs_through_both_halves_with_every_role_played() {
         .map(|f| f.shots + f.passes_tried + f.pushes_tried)
         .sum();
     assert!(kicks > 0, "{:?}", r.figures);
-    // Every push tried has exactly one fate.
+    // Every push tried has exactly one fate, and every push made (its pass met) its touch.
     for f in &r.figures {
         assert_eq!(f.push_fates.values().sum::<u32>(), f.pushes_tried, "{f:?}");
+        let made: u32 = ["scored", "saved", "blocked", "pushed_out", "pushed_lost"]
+            .iter()
+            .filter_map(|k| f.push_fates.get(k))
+            .sum();
+        assert_eq!(f.push_touches.len() as u32, made, "{f:?}");
+        for t in &f.push_touches {
+            assert!(f.push_fates.contains_key(t.fate), "{t:?}");
+            assert!(t.after_pass_s > 0.0 && t.pushed_mps > 0.0, "{t:?}");
+        }
     }
     // The team agrees on its ball player nearly always, though every robot decides alone.
     for f in &r.figures {
@@ -131,4 +140,25 @@ fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
     let diff = |a: u32, b: u32| f64::from(a) - f64::from(b);
     let mean = (diff(g[0].score[0], g[0].score[1]) + diff(g[1].score[1], g[1].score[0])) / 2.0;
     assert_eq!(r.goal_difference, mean);
+}
+
+#[test]
+fn a_push_made_in_a_game_carries_the_world_at_its_touch() {
+    // A seed whose first half has a push made (found with `dynpush eval --half-s 40`).
+    let r = game(40.0, 12_131_356_545_342_783_789);
+    let touches: Vec<_> = r.figures.iter().flat_map(|f| &f.push_touches).collect();
+    assert!(!touches.is_empty(), "no push made: {:?}", r.figures);
+    for t in touches {
+        // Pushed toward the goal it attacks, from within the push's reach of its line, the
+        // other side's keeper seen.
+        assert!(t.pushed_mps > 1.0, "{t:?}");
+        let to_line = t.to_line_m.expect("a push heads for the goal line");
+        assert!(to_line > 0.5 && to_line < 8.0, "{t:?}");
+        assert!(t.line_x_m.is_some_and(|x| x.abs() < 3.0), "{t:?}");
+        assert!(
+            t.keeper_along_m.is_some() && t.keeper_beside_m.is_some(),
+            "{t:?}"
+        );
+        assert!(!t.fate.is_empty());
+    }
 }

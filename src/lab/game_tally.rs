@@ -8,9 +8,9 @@ use std::collections::BTreeMap;
 use dynpush_proto::Team;
 use serde::Serialize;
 
-use super::push_fate::{self, PushFate, PushFollower, Touch};
+use super::push_fate::{self, PushFate, PushFollower, PushTouch, Touch};
 use crate::brain::Brain;
-use crate::strategy::{BallSkill, TeamRole};
+use crate::strategy::{BallSkill, TeamFrame, TeamRole};
 use crate::world::{Event, EventKind, World};
 
 /// Roles and conflicts are sampled this often (sim seconds).
@@ -28,6 +28,8 @@ pub struct TeamFigures {
     pub pushes_declined: u32,
     /// What became of each push tried (`push_fate.rs`): intercepted, scored, saved, ...
     pub push_fates: BTreeMap<&'static str, u32>,
+    /// Every push made (its pass met by a teammate): the world at the touch and its fate.
+    pub push_touches: Vec<PushTouch>,
     /// Seconds of running play with the ball held, or last held, by this team.
     pub possession_s: f64,
     pub possession_share: f64,
@@ -55,6 +57,7 @@ impl TeamFigures {
         for (k, n) in &o.push_fates {
             *self.push_fates.entry(k).or_insert(0) += n;
         }
+        self.push_touches.extend_from_slice(&o.push_touches);
         self.possession_s += o.possession_s;
         self.set_pieces += o.set_pieces;
         self.role_conflicts += o.role_conflicts;
@@ -81,6 +84,8 @@ pub struct GameTally {
     last_possessor: Option<Team>,
     open_pass: Option<(Team, usize)>,
     push_follower: PushFollower,
+    /// The touch of the push followed, until its fate is known.
+    pending_touch: Option<PushTouch>,
     in_conflict: [bool; 2],
     pub running_s: f64,
     /// The team that touched the ball last (kick, contact, handler).
@@ -102,6 +107,7 @@ impl GameTally {
             last_possessor: None,
             open_pass: None,
             push_follower: PushFollower::default(),
+            pending_touch: None,
             in_conflict: [false; 2],
             running_s: 0.0,
             last_touch: None,
@@ -112,10 +118,52 @@ impl GameTally {
         self.names.iter().position(|n| n == name)
     }
 
+    /// Counts a push's fate, with its touch when it was made.
     fn push_fate(&mut self, fate: Option<(Team, PushFate)>) {
         if let Some((team, f)) = fate {
             push_fate::count(&mut self.teams[ti(team)].push_fates, f);
+            if let Some(mut t) = self.pending_touch.take() {
+                t.fate = f.name();
+                self.teams[ti(team)].push_touches.push(t);
+            }
         }
+    }
+
+    /// One call of the push follower: when the push's pass was met in it, the world then is
+    /// the push's touch; a fate it ended is counted.
+    fn follow(
+        &mut self,
+        world: &World,
+        brains: &[Brain],
+        t_s: f64,
+        call: impl FnOnce(&mut PushFollower) -> Option<(Team, PushFate)>,
+    ) {
+        let before = self.push_follower.pushed();
+        let ended = call(&mut self.push_follower);
+        if before.is_none() {
+            if let Some((team, kicked_s)) = self.push_follower.pushed() {
+                let keeper = (0..brains.len())
+                    .find(|&i| {
+                        self.teams_of[i] != team
+                            && brains[i].team_play().and_then(|tp| tp.role)
+                                == Some(TeamRole::Keeper)
+                    })
+                    .map(|i| world.robots[i].pose.pos);
+                let line_y = world
+                    .field
+                    .goal_centre(TeamFrame::of(team).attacked_goal())
+                    .y;
+                self.pending_touch = Some(PushTouch::at(
+                    t_s,
+                    t_s - kicked_s,
+                    world.ball.pos,
+                    world.ball.vel,
+                    line_y,
+                    keeper,
+                ));
+            }
+        }
+        self.push_fate(ended);
     }
 
     fn touch(&self, i: usize, brains: &[Brain]) -> Touch {
@@ -139,12 +187,11 @@ impl GameTally {
                     if b.push_side() == Some(TeamRole::AttackerMain) {
                         self.teams[ti(team)].pushes_tried += 1;
                         self.open_pass = None;
-                        let ended = self.push_follower.kicked(team, i, t_s);
-                        self.push_fate(ended);
+                        self.follow(world, brains, t_s, |f| f.kicked(team, i, t_s));
                         continue;
                     }
-                    let ended = self.push_follower.touched(self.touch(i, brains));
-                    self.push_fate(ended);
+                    let touch = self.touch(i, brains);
+                    self.follow(world, brains, t_s, |f| f.touched(touch));
                     let skill = b
                         .team_play()
                         .and_then(|tp| tp.ball_play.last_kick)
@@ -163,14 +210,18 @@ impl GameTally {
                 EventKind::Contact => {
                     if let Some(i) = who {
                         self.last_touch = Some(self.teams_of[i]);
-                        let ended = self.push_follower.touched(self.touch(i, brains));
-                        self.push_fate(ended);
+                        let touch = self.touch(i, brains);
+                        self.follow(world, brains, t_s, |f| f.touched(touch));
                     }
                 }
                 EventKind::Goal => {
                     let Some(team) = e.team else { continue };
-                    let (ended, push_goal) = self.push_follower.goal(team, t_s);
-                    self.push_fate(ended);
+                    let mut push_goal = false;
+                    self.follow(world, brains, t_s, |f| {
+                        let (ended, counts) = f.goal(team, t_s);
+                        push_goal = counts;
+                        ended
+                    });
                     self.teams[ti(team)].goals += 1;
                     if push_goal {
                         self.teams[ti(team)].pushes_scored += 1;
@@ -178,19 +229,17 @@ impl GameTally {
                     self.open_pass = None;
                 }
                 EventKind::Out => {
-                    let ended = self.push_follower.out();
-                    self.push_fate(ended);
+                    self.follow(world, brains, t_s, PushFollower::out);
                     self.open_pass = None;
                 }
             }
         }
-        let ended = self.push_follower.tick(t_s, world.ball.in_play);
-        self.push_fate(ended);
+        self.follow(world, brains, t_s, |f| f.tick(t_s, world.ball.in_play));
         let holder = world.ball.held_by;
         if holder != self.last_holder {
             if let Some(h) = holder {
-                let ended = self.push_follower.touched(self.touch(h, brains));
-                self.push_fate(ended);
+                let touch = self.touch(h, brains);
+                self.follow(world, brains, t_s, |f| f.touched(touch));
                 let team = self.teams_of[h];
                 self.last_touch = Some(team);
                 self.last_possessor = Some(team);

@@ -7,6 +7,9 @@
 use std::collections::BTreeMap;
 
 use dynpush_proto::Team;
+use serde::Serialize;
+
+use crate::geom::Vec2;
 
 /// How long a push is followed after its depth pass (the same window `pushes_scored` uses).
 pub const PUSH_FOLLOW_S: f64 = 8.0;
@@ -44,6 +47,59 @@ impl PushFate {
             PushFate::Blocked => "blocked",
             PushFate::PushedOut => "pushed_out",
             PushFate::PushedLost => "pushed_lost",
+        }
+    }
+}
+
+/// The world at a push's touch (its depth pass met by a teammate), field frame, with the fate
+/// it came to: where the pushed ball went and where the other side's keeper stood, so that why
+/// a push was saved can be read off a game's JSON (README, *Five against five*, step 16).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PushTouch {
+    pub t_s: f64,
+    /// Since the depth pass was kicked.
+    pub after_pass_s: f64,
+    pub ball: [f64; 2],
+    pub pushed_mps: f64,
+    /// Where the pushed ball's straight path crosses the attacked goal line, and how far that
+    /// is from the touch; `None` when it does not head for the line.
+    pub line_x_m: Option<f64>,
+    pub to_line_m: Option<f64>,
+    /// The other side's keeper: how far down the pushed ball's path it stood, and how far
+    /// beside it (centre to path).
+    pub keeper_along_m: Option<f64>,
+    pub keeper_beside_m: Option<f64>,
+    /// The push's fate, by name (`PushFate::name`); empty until it has one.
+    pub fate: &'static str,
+}
+
+impl PushTouch {
+    /// The ball at `ball` moving `vel` just after the touch, the attacked goal line at
+    /// `line_y_m`, the other side's keeper at `keeper`.
+    pub fn at(
+        t_s: f64,
+        after_pass_s: f64,
+        ball: Vec2,
+        vel: Vec2,
+        line_y_m: f64,
+        keeper: Option<Vec2>,
+    ) -> Self {
+        let dir = vel.normalized();
+        let to_line = dir
+            .filter(|d| d.y * (line_y_m - ball.y) > 1e-9)
+            .map(|d| (line_y_m - ball.y) / d.y);
+        let rel = |k: Vec2| dir.map(|d| ((k - ball).dot(d), (k - ball).dot(d.perp()).abs()));
+        let k = keeper.and_then(rel);
+        PushTouch {
+            t_s,
+            after_pass_s,
+            ball: ball.to_array(),
+            pushed_mps: vel.norm(),
+            line_x_m: to_line.zip(dir).map(|(s, d)| ball.x + d.x * s),
+            to_line_m: to_line,
+            keeper_along_m: k.map(|k| k.0),
+            keeper_beside_m: k.map(|k| k.1),
+            fate: "",
         }
     }
 }
@@ -106,6 +162,12 @@ impl PushFollower {
         let team = o.team;
         self.open = None;
         Some((team, fate))
+    }
+
+    /// The push followed, once its pass has been met by a teammate: its team and when its
+    /// pass was kicked.
+    pub fn pushed(&self) -> Option<(Team, f64)> {
+        self.open.filter(|o| o.pushed).map(|o| (o.team, o.kicked_s))
     }
 
     /// A goal for `team` at `t_s`: the fate of a push still followed, and whether the goal
@@ -283,5 +345,22 @@ mod tests {
             (None, false),
             "the ball went out between"
         );
+    }
+
+    #[test]
+    fn a_touch_says_where_the_pushed_ball_goes_and_where_the_keeper_stood() {
+        // Pushed from (1, 6) toward (−1, 9) at 5 m/s; the keeper 0.5 m beside that path.
+        let d = Vec2::new(-2.0, 3.0).normalized().unwrap();
+        let keeper = Vec2::new(1.0, 6.0) + d * 2.5 + d.perp() * 0.5;
+        let t = PushTouch::at(3.0, 1.5, Vec2::new(1.0, 6.0), d * 5.0, 9.0, Some(keeper));
+        assert!((t.pushed_mps - 5.0).abs() < 1e-9);
+        assert!((t.line_x_m.unwrap() + 1.0).abs() < 1e-9, "{t:?}");
+        assert!((t.to_line_m.unwrap() - 13f64.sqrt()).abs() < 1e-9);
+        assert!((t.keeper_along_m.unwrap() - 2.5).abs() < 1e-9);
+        assert!((t.keeper_beside_m.unwrap() - 0.5).abs() < 1e-9);
+        // Heading away from the line: no crossing.
+        let back = PushTouch::at(3.0, 1.5, Vec2::new(1.0, 6.0), -d * 5.0, 9.0, None);
+        assert!(back.line_x_m.is_none() && back.to_line_m.is_none());
+        assert!(back.keeper_along_m.is_none());
     }
 }
