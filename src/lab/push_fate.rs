@@ -126,7 +126,7 @@ pub struct PushFollower {
     open: Option<Open>,
     /// The last depth pass, for `pushes_scored`: a goal of its team within `PUSH_FOLLOW_S`
     /// counts whatever touched the ball between (a rebound off the keeper too), where the
-    /// fate (`open`) ends at the first opponent's touch.
+    /// fate (`open`) ends at the first opponent's touch. `goal` checks its age.
     window: Option<(Team, f64)>,
 }
 
@@ -208,9 +208,6 @@ impl PushFollower {
 
     /// Called every step: ends a push whose window ran out or whose play was stopped.
     pub fn tick(&mut self, t_s: f64, in_play: bool) -> Option<(Team, PushFate)> {
-        if self.window.is_some_and(|(_, t0)| t_s - t0 > PUSH_FOLLOW_S) {
-            self.window = None;
-        }
         let o = self.open?;
         if in_play && t_s - o.kicked_s <= PUSH_FOLLOW_S {
             return None;
