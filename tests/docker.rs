@@ -375,7 +375,7 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end() {
         "{cmds:?}"
     );
     let score = referee["score"].as_array().expect("a final score");
-    let goals = cmds.iter().filter(|c| c.starts_with("GOAL")).count() as u64;
+    let goals = common::goals_given(&cmds);
     assert_eq!(
         score.iter().filter_map(|g| g.as_u64()).sum::<u64>(),
         goals,

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, game_flow, in_private_netns, pid_alive};
+use common::{bin, game_flow, goals_given, in_private_netns, pid_alive};
 use serde_json::Value;
 
 #[test]
@@ -50,7 +50,7 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
     );
     let score = v["score"].as_array().expect("a final score");
     assert_eq!(score.len(), 2, "{v}");
-    let goals: u64 = cmds.iter().filter(|c| c.starts_with("GOAL")).count() as u64;
+    let goals = goals_given(&cmds);
     assert_eq!(
         score.iter().map(|g| g.as_u64().unwrap()).sum::<u64>(),
         goals,

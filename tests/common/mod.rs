@@ -234,6 +234,14 @@ pub fn game_flow(cmds: &[String]) -> Vec<&str> {
         .collect()
 }
 
+/// The referee's goals among `cmds` ("GOAL A", "GOAL B"; not "GOALKICK A", which a prefix
+/// match counted: a whole game with a goal kick and no goal failed that way).
+pub fn goals_given(cmds: &[String]) -> u64 {
+    cmds.iter()
+        .filter(|c| c.split_whitespace().next() == Some("GOAL"))
+        .count() as u64
+}
+
 /// A Python that imports `module` (`DYNPUSH_PYTHON`, else `python3`); `None` to skip, except
 /// where `DYNPUSH_REQUIRE_PYTHON_TOOLS` says CI installed them.
 pub fn python_with(module: &str) -> Option<std::path::PathBuf> {
