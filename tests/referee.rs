@@ -2,6 +2,10 @@
 //! parking beside the field, keeping clear at the other team's set piece, a substituted robot
 //! leaving the field while its partner plays on.
 
+#[path = "common/bus.rs"]
+mod bus;
+mod common;
+
 use dynpush::brain::RefereeMode;
 use dynpush::geom::Vec2;
 use dynpush::proto::refbox::{Command, RefereeFrame};
@@ -37,11 +41,11 @@ fn park_puts_every_robot_beside_the_field() {
     run(&mut ls, 1.0);
     tell_all(&mut ls, Command::Park, true, None);
     run(&mut ls, 12.0);
-    let half_width = ls.world.field.half_width();
-    for (i, r) in ls.world.robots.iter().enumerate() {
+    let half_width = ls.side.world.field.half_width();
+    for (i, r) in ls.side.world.robots.iter().enumerate() {
         let target = ls.brains[i]
             .referee_mode()
-            .target(&ls.world.field, r.team, r.id, r.pose, None)
+            .target(&ls.side.world.field, r.team, r.id, r.pose, None)
             .unwrap();
         assert!(r.pose.pos.x < -half_width, "robot {i} at {:?}", r.pose.pos);
         assert!(
@@ -64,8 +68,8 @@ fn the_other_teams_set_piece_keeps_every_robot_3_m_from_the_ball() {
     tell_all(&mut ls, Command::Stop, true, None);
     tell_all(&mut ls, Command::Freekick, false, None);
     run(&mut ls, 8.0);
-    let ball: Vec2 = ls.world.ball.pos;
-    for (i, r) in ls.world.robots.iter().enumerate() {
+    let ball: Vec2 = ls.side.world.ball.pos;
+    for (i, r) in ls.side.world.robots.iter().enumerate() {
         assert!(
             r.pose.pos.distance(ball) >= 2.8,
             "robot {i} {:.2} m from the ball",
@@ -87,9 +91,113 @@ fn a_substituted_robot_leaves_and_its_partner_plays_on() {
     run(&mut ls, 0.5);
     tell_all(&mut ls, Command::Substitution, true, Some(2));
     run(&mut ls, 10.0);
-    let half_width = ls.world.field.half_width();
-    let a2 = &ls.world.robots[1];
+    let half_width = ls.side.world.field.half_width();
+    let a2 = &ls.side.world.robots[1];
     assert!(a2.pose.pos.x < -half_width, "A2 at {:?}", a2.pose.pos);
     assert_eq!(ls.brains[1].referee_mode(), RefereeMode::LeaveField);
     assert_eq!(ls.brains[0].referee_mode(), RefereeMode::Play);
+}
+
+/// One referee for both drivers: a headless game's world, looked at as the lab's referee looked
+/// at it, is published on the bus to the RefBox emulator's automatic referee (the process
+/// driver), which must give the very same commands, restarts included, at the same game times.
+#[test]
+fn the_process_referee_gives_the_restarts_the_lab_gave_on_the_same_world() {
+    use std::io::{BufRead, BufReader, Read};
+    use std::process::Stdio;
+
+    use dynpush::config::TeamSetup;
+    use dynpush::lab::{play_game_watched, GameOptions};
+    use dynpush::proto::{encode, Envelope, Team};
+    use dynpush::sim::WorldSide;
+
+    if !common::in_private_netns(
+        "the_process_referee_gives_the_restarts_the_lab_gave_on_the_same_world",
+    ) {
+        return;
+    }
+    let path = common::scenario("match-5v5.toml");
+    let scn = ScenarioFile::load(&path).unwrap().resolve(5);
+    let half_s = 20.0;
+    // The world at time zero, then every view the lab's referee looked at.
+    let mut views = vec![WorldSide::new(&scn).referee_view()];
+    let lab = play_game_watched(
+        &scn,
+        &GameOptions {
+            half_s,
+            teams: ["dynpush".parse::<TeamSetup>().unwrap(); 2],
+            faults: Default::default(),
+        },
+        |ls, _| {
+            if ls.side.referee_looks() {
+                views.push(ls.side.referee_view());
+            }
+        },
+    );
+    let lab_cmds: Vec<String> = lab
+        .commands
+        .iter()
+        .map(|c| match c.team {
+            Some(t) => format!("{} {t}", c.command),
+            None => c.command.clone(),
+        })
+        .collect();
+    let restarts = |cmds: &[String]| {
+        cmds.iter()
+            .filter(|c| {
+                ["THROWIN", "CORNER", "GOALKICK"]
+                    .iter()
+                    .any(|k| c.starts_with(k))
+            })
+            .count()
+    };
+    assert!(restarts(&lab_cmds) >= 1, "no ball went out: {lab_cmds:?}");
+
+    let (port, zport) = (common::free_port(), common::free_port());
+    let log = std::env::temp_dir().join(format!("dynpush-referee-{}.log", std::process::id()));
+    let mut child = common::bin()
+        .args([
+            "refbox",
+            "--auto",
+            "--game",
+            "--exit-after-game",
+            "--control-port",
+            "0",
+        ])
+        .args(["--port", &port.to_string(), "--half-s", &half_s.to_string()])
+        .args(["--listen", &format!("tcp/127.0.0.1:{zport}")])
+        .arg("--log")
+        .arg(&log)
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("start the refbox");
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut refbox = bus::Kid { child };
+    let mut ready = String::new();
+    out.read_line(&mut ready).unwrap();
+    assert!(ready.contains("ready"), "{ready}");
+    // A team must be there for the game to start: a base station from 127.0.0.1 (the
+    // localhost team), admitted once its WELCOME comes.
+    let mut base = std::net::TcpStream::connect(("127.0.0.1", port)).unwrap();
+    let mut welcome = Vec::new();
+    let mut byte = [0u8; 1];
+    while base.read_exact(&mut byte).is_ok() && byte[0] != 0 {
+        welcome.push(byte[0]);
+    }
+    assert!(String::from_utf8_lossy(&welcome).contains("WELCOME"));
+    let probe = bus::Probe::connect(zport);
+    let publisher = probe.publisher_when_matched("dynpush/sim/world");
+    for (k, w) in views.iter().enumerate() {
+        let env = Envelope::new(Team::A, 0, k as u32 + 1, w.t_us, w.clone());
+        probe.publish(&publisher, encode(&env));
+    }
+    let mut summary = String::new();
+    out.read_to_string(&mut summary).unwrap();
+    let status = refbox.child.wait().unwrap();
+    let _ = std::fs::remove_file(&log);
+    assert!(status.success(), "{summary}");
+    let v: serde_json::Value = serde_json::from_str(summary.trim()).expect("the refbox's summary");
+    let process_cmds: Vec<String> = serde_json::from_value(v["commands"].clone()).unwrap();
+    assert_eq!(process_cmds, lab_cmds);
+    assert_eq!(v["score"], serde_json::json!(lab.score));
 }

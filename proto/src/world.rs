@@ -13,6 +13,9 @@ pub struct WorldSnapshot {
     /// Index into `robots` of the robot whose handler holds the ball (the referee needs it for
     /// the dribbling rule).
     pub ball_holder: Option<u16>,
+    /// Index into `robots` of the robot that touched the ball last (kick, contact, handler):
+    /// the referee gives the restart against its team when the ball goes out.
+    pub last_touch: Option<u16>,
 }
 
 /// The referee puts the ball down for a restart (RefBox emulator → sim, `dynpush/sim/place`).
@@ -77,6 +80,12 @@ impl crate::plausible::Plausible for WorldSnapshot {
             .is_some_and(|h| usize::from(h) >= self.robots.len())
         {
             return Err(crate::plausible::bad("no_such_robot", "world.ball_holder"));
+        }
+        if self
+            .last_touch
+            .is_some_and(|h| usize::from(h) >= self.robots.len())
+        {
+            return Err(crate::plausible::bad("no_such_robot", "world.last_touch"));
         }
         Ok(())
     }

@@ -99,6 +99,7 @@ fn roundtrip_all_message_kinds() {
         3,
         WorldSnapshot {
             ball_holder: None,
+            last_touch: None,
             t_us: 5,
             ball: BallState {
                 x_m: 0.0,

@@ -11,14 +11,10 @@ use serde::Serialize;
 
 use super::game_tally::{GameTally, RobotFigures, TeamFigures, SAMPLE_S};
 use crate::config::TeamSetup;
-use crate::geom::Vec2;
-use crate::refbox::{apply, AutoRef, AutoRefStats, Change, GameState, Look, Phase};
+use crate::refbox::{apply, AutoRef, AutoRefStats, Change, GameState, Phase};
 use crate::scenario::Scenario;
 use crate::sim::{Lockstep, RunOptions};
 use crate::world::DT_US;
-
-/// The referee looks at the world this often (the emulator's rate on ground truth).
-const LOOK_EVERY_STEPS: u64 = 10;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GameOptions {
@@ -82,37 +78,25 @@ pub fn play_game_watched(
     }
     let mut referee = AutoRef::for_game(scn.field, o.half_s);
     let mut game = GameState::default();
-    let mut tally = GameTally::new(&ls.world);
+    let mut tally = GameTally::new(&ls.side.world);
     let mut commands = Vec::new();
     let mut rejected = 0;
     let cap_steps = ((2.0 * o.half_s + 600.0) * 1e6 / DT_US as f64) as u64;
     let sample_every = (SAMPLE_S * 1e6 / DT_US as f64).round() as u64;
     for step in 0..cap_steps {
         let events = ls.step().to_vec();
-        let t_s = ls.now_us() as f64 * 1e-6;
-        tally.on_step(&ls.world, &ls.brains, &events, t_s);
+        let t_s = crate::clock::micros_to_s(ls.now_us());
+        tally.on_step(&ls.side.world, &ls.brains, &events, t_s);
         if step % sample_every == 0 && game.phase == Phase::Running {
-            tally.sample(&ls.world, &ls.brains, SAMPLE_S);
+            tally.sample(&ls.side.world, &ls.brains, SAMPLE_S);
         }
         watch(&mut ls, &game);
-        if step % LOOK_EVERY_STEPS != 0 {
+        if !ls.side.referee_looks() {
             continue;
         }
-        let robots: Vec<(Team, Vec2)> = ls
-            .world
-            .robots
-            .iter()
-            .map(|r| (r.team, r.pose.pos))
-            .collect();
-        let whistle = referee.look(&Look {
-            t_s,
-            ball: ls.world.ball.pos,
-            robots: &robots,
-            holder: ls.world.ball.held_by,
-            last_touch: tally.last_touch,
-        });
+        let whistle = referee.look_at_world(t_s, &ls.side.referee_view());
         if let Some(p) = whistle.place_ball {
-            ls.world.place_ball(p);
+            ls.side.world.place_ball(p);
         }
         for change in &whistle.changes {
             let (next, outs) = match apply(&game, change) {

@@ -88,8 +88,6 @@ pub struct GameTally {
     pending_touch: Option<PushTouch>,
     in_conflict: [bool; 2],
     pub running_s: f64,
-    /// The team that touched the ball last (kick, contact, handler).
-    pub last_touch: Option<Team>,
 }
 
 fn ti(t: Team) -> usize {
@@ -110,7 +108,6 @@ impl GameTally {
             pending_touch: None,
             in_conflict: [false; 2],
             running_s: 0.0,
-            last_touch: None,
         }
     }
 
@@ -182,7 +179,6 @@ impl GameTally {
                 EventKind::Kick => {
                     let Some(i) = who else { continue };
                     let team = self.teams_of[i];
-                    self.last_touch = Some(team);
                     let b = &brains[i];
                     if b.push_side() == Some(TeamRole::AttackerMain) {
                         self.teams[ti(team)].pushes_tried += 1;
@@ -209,7 +205,6 @@ impl GameTally {
                 }
                 EventKind::Contact => {
                     if let Some(i) = who {
-                        self.last_touch = Some(self.teams_of[i]);
                         let touch = self.touch(i, brains);
                         self.follow(world, brains, t_s, |f| f.touched(touch));
                     }
@@ -241,7 +236,6 @@ impl GameTally {
                 let touch = self.touch(h, brains);
                 self.follow(world, brains, t_s, |f| f.touched(touch));
                 let team = self.teams_of[h];
-                self.last_touch = Some(team);
                 self.last_possessor = Some(team);
                 if let Some((pt, kicker)) = self.open_pass.take() {
                     if pt == team && kicker != h {

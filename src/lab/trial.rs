@@ -94,6 +94,7 @@ pub fn run_trial_observed(
             .map(|r| (format!("{}{}", r.team, r.id), Vec::new()))
             .collect(),
         obstacles: ls
+            .side
             .world
             .obstacles
             .iter()
@@ -122,12 +123,12 @@ pub fn run_trial_observed(
         }
         obs.step(&mut ls, k);
         if k % SAMPLE_EVERY == 0 {
-            worldmodel.sample(&ls.world, &ls.brains);
+            worldmodel.sample(&ls.side.world, &ls.brains);
         }
         if let Some(r) = &mut rec {
             if k % RECORD_EVERY == 0 {
-                r.ball.push(ls.world.ball.pos);
-                for (i, body) in ls.world.robots.iter().enumerate() {
+                r.ball.push(ls.side.world.ball.pos);
+                for (i, body) in ls.side.world.robots.iter().enumerate() {
                     r.robots[i].1.push(body.pose.pos);
                 }
             }
@@ -154,7 +155,8 @@ pub fn run_trial_observed(
             break;
         }
     }
-    let outcome = tracker.finish(ls.world.ball.vel.norm() > 0.05 && ls.world.ball.in_play);
+    let outcome =
+        tracker.finish(ls.side.world.ball.vel.norm() > 0.05 && ls.side.world.ball.in_play);
     TrialResult {
         index,
         seed,

@@ -50,7 +50,7 @@ impl<W: Write> TrialObserver for McapObserver<W> {
     fn step(&mut self, ls: &mut Lockstep, k: u64) {
         let now = ls.now_us();
         if k % WORLD_EVERY == 0 {
-            let env = Envelope::new(Team::A, 0, self.seq, now, ls.world.snapshot());
+            let env = Envelope::new(Team::A, 0, self.seq, now, ls.side.world.snapshot());
             self.seq = self.seq.wrapping_add(1);
             self.put(&keys::sim_world(), now, &encode(&env));
         }

@@ -9,6 +9,7 @@ mod connections;
 mod game;
 mod script;
 mod teams;
+mod world_view;
 
 pub use autoref::{
     AutoRef, AutoRefStats, Look, Whistle, DRIBBLE_MAX_M, RESTART_TAKE_S, SET_PIECE_MAX_S,
@@ -19,3 +20,4 @@ pub use connections::{Connection, Connections, Refusal, MAX_CONNECTIONS};
 pub use game::{apply, Change, GameState, Out, Part, Phase, Rejected, REPAIR_PENALTY_MS};
 pub use script::{parse_script, ScriptError, ScriptLine};
 pub use teams::{TeamEntry, TeamTable, TeamTableError, OFFICIAL_TEAMS};
+pub use world_view::REFEREE_LOOK_EVERY_STEPS;

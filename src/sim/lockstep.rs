@@ -14,8 +14,10 @@ use crate::config::TeamSetup;
 use crate::play::Planner;
 pub use crate::record::trace::TickRecord;
 use crate::scenario::Scenario;
-use crate::sensors::{InFlight, SensorFrame, Sensors};
-use crate::world::{Event, Obstacle, RobotSpec, World, DT_US};
+use crate::sensors::SensorFrame;
+use crate::world::{Event, World, DT_US};
+
+use super::world_side::WorldSide;
 
 /// How a run is played beyond what the scenario file says.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,41 +38,10 @@ impl Default for RunOptions {
     }
 }
 
-pub fn build_world(scn: &Scenario) -> World {
-    let specs: Vec<RobotSpec> = scn
-        .robots
-        .iter()
-        .map(|r| RobotSpec {
-            team: r.team,
-            id: r.id,
-            pose: r.pose,
-        })
-        .collect();
-    let obstacles = scn
-        .obstacles
-        .iter()
-        .map(|o| Obstacle {
-            pos: o.pos,
-            vel: o.vel,
-            radius_m: scn.params.obstacle.radius_m,
-        })
-        .collect();
-    World::new(
-        scn.params.clone(),
-        scn.field,
-        &specs,
-        obstacles,
-        scn.ball_pos,
-        scn.ball_vel,
-        scn.seed,
-    )
-}
-
 pub struct Lockstep {
-    pub world: World,
+    /// The world, its sensors and the referee's view, as the sim server steps them.
+    pub side: WorldSide,
     pub brains: Vec<Brain>,
-    sensors: Sensors,
-    in_flight: InFlight,
     inboxes: Vec<Inbox>,
     pub channel: TeamChannel,
     pub events: Vec<Event>,
@@ -98,7 +69,6 @@ impl Lockstep {
     }
 
     pub fn with_options(scn: &Scenario, opts: &RunOptions) -> Self {
-        let world = build_world(scn);
         let brains = scn
             .robots
             .iter()
@@ -117,24 +87,24 @@ impl Lockstep {
             .collect();
         let n = scn.robots.len();
         let members = scn.robots.iter().map(|r| (r.team, r.id)).collect();
-        let mut ls = Lockstep {
-            sensors: Sensors::new(&scn.params, n, scn.seed),
-            world,
+        Lockstep {
+            side: WorldSide::new(scn),
             brains,
-            in_flight: InFlight::default(),
             inboxes: vec![Inbox::default(); n],
             channel: TeamChannel::new(opts.faults, members, scn.seed),
             events: Vec::new(),
             recording: None,
             brain_cost_us: None,
             last_brain_us: vec![0.0; n],
-        };
-        ls.sensors.sample(&ls.world, &mut ls.in_flight);
-        ls
+        }
     }
 
     pub fn now_us(&self) -> Micros {
-        self.world.now_us()
+        self.side.now_us()
+    }
+
+    pub fn world(&self) -> &World {
+        &self.side.world
     }
 
     /// Keep every brain's inputs and command of every tick from now on (in `ticks`).
@@ -156,9 +126,9 @@ impl Lockstep {
     /// One millisecond: deliver due frames and shares, tick every brain, step the world, sample
     /// the sensors. Returns the events of this step.
     pub fn step(&mut self) -> &[Event] {
-        let now = self.world.now_us();
+        let now = self.side.now_us();
         // Frames due now, in delivery order (ties keep sampling order).
-        while let Some((_, d)) = self.in_flight.pop_due(now) {
+        while let Some(d) = self.side.pop_due(now) {
             let m = match d.frame {
                 SensorFrame::Vision(f) => BrainInput::Vision(f),
                 SensorFrame::Odometry(f) => BrainInput::Odometry(f),
@@ -172,14 +142,14 @@ impl Lockstep {
         }
         for i in 0..self.brains.len() {
             let out = self.tick_brain(i, now);
-            self.world.set_command(i, out.cmd);
+            self.side.world.set_command(i, out.cmd);
             if let Some(share) = out.share {
                 self.channel.send(now, i, &share);
             }
         }
         let first_new = self.events.len();
-        self.events.extend(self.world.step());
-        self.sensors.sample(&self.world, &mut self.in_flight);
+        let events = self.side.step();
+        self.events.extend(events);
         &self.events[first_new..]
     }
 
@@ -237,7 +207,7 @@ impl Lockstep {
     }
 
     pub fn report(&self, scn: &Scenario, wall_time_s: f64) -> Report {
-        let w = &self.world;
+        let w = &self.side.world;
         Report {
             scenario: scn.name.clone(),
             seed: scn.seed,

@@ -5,8 +5,10 @@ mod lockstep;
 mod report;
 mod team_channel;
 mod watchdog;
+mod world_side;
 
-pub use lockstep::{build_world, Lockstep, RunOptions, TickRecord, TickRecording};
+pub use lockstep::{Lockstep, RunOptions, TickRecord, TickRecording};
 pub use report::{FinalBall, FinalRobot, FinalState, Report};
 pub use team_channel::TeamChannel;
 pub use watchdog::{Watchdog, COMMAND_TIMEOUT_US};
+pub use world_side::{build_world, WorldSide};

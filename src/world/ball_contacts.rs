@@ -15,8 +15,8 @@ const EVENT_MIN_APPROACH_MPS: f64 = 0.05;
 struct Touch {
     surface: Surface,
     restitution: f64,
-    /// The robot and the face touched, for robots.
-    robot: Option<(String, Face)>,
+    /// The robot (index, name) and the face touched, for robots.
+    robot: Option<(usize, String, Face)>,
     /// What was touched otherwise.
     object: Option<&'static str>,
     /// Use the report's law instead of physics (robot housings only, when configured).
@@ -54,7 +54,7 @@ pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
                 normal,
             },
             restitution: c.restitution,
-            robot: Some((robot.name(), near.face)),
+            robot: Some((i, robot.name(), near.face)),
             object: None,
             report_law: c.model == ContactModel::Report,
         };
@@ -180,9 +180,10 @@ fn hit(w: &mut World, events: &mut Vec<Event>, t_s: f64, touch: Touch) {
     e.face_vel = Some(surface.velocity.to_array());
     e.normal = Some(surface.normal.to_array());
     e.object = touch.object;
-    if let Some((name, face)) = touch.robot {
+    if let Some((i, name, face)) = touch.robot {
         e.robot = Some(name);
         e.face = Some(face);
+        w.ball.last_touch = Some(i);
     }
     events.push(e);
 }

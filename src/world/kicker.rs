@@ -35,6 +35,7 @@ pub(super) fn handle_commands(w: &mut World, events: &mut Vec<Event>) {
         w.ball.vel = r.point_velocity(start) + Vec2::from_angle(dir) * speed;
         w.ball.pos = start;
         w.ball.held_by = None;
+        w.ball.last_touch = Some(i);
         r.kick_ready_at_us = t + (p.kicker.recharge_s * 1e6) as u64;
         r.handler_blocked_until_us = t + block_us;
         let mut e = Event::new(t as f64 * 1e-6, EventKind::Kick, start);
@@ -67,6 +68,7 @@ pub(super) fn handler_capture(w: &mut World) {
             && (w.ball.vel - r.point_velocity(w.ball.pos)).norm() <= p.handler.capture_speed_mps
         {
             w.ball.held_by = Some(i);
+            w.ball.last_touch = Some(i);
             return;
         }
     }

@@ -36,6 +36,10 @@ pub struct Ball {
     pub held_by: Option<usize>,
     /// False once it has gone into a goal or out; the referee (later) puts it back.
     pub in_play: bool,
+    /// Index of the robot that touched it last: its kick, a contact at speed (an event), or
+    /// its handler taking it. The referee gives throw-ins, corners and goal kicks against that
+    /// robot's team; a placement does not clear it (nobody touched the ball then).
+    pub last_touch: Option<usize>,
 }
 
 #[derive(Debug, Clone)]
@@ -77,6 +81,7 @@ impl World {
                 vel: ball_vel,
                 held_by: None,
                 in_play: true,
+                last_touch: None,
             },
             t_us: 0,
             last_housing: None,
@@ -108,6 +113,7 @@ impl World {
             vel: Vec2::ZERO,
             held_by: None,
             in_play: true,
+            last_touch: self.ball.last_touch,
         };
     }
 
@@ -190,6 +196,7 @@ impl World {
     pub fn snapshot(&self) -> WorldSnapshot {
         WorldSnapshot {
             ball_holder: self.ball.held_by.map(|h| h as u16),
+            last_touch: self.ball.last_touch.map(|h| h as u16),
             t_us: self.t_us,
             ball: BallState {
                 x_m: self.ball.pos.x,

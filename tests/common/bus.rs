@@ -134,6 +134,43 @@ impl Probe {
         panic!("{key}: condition not met within {within:?}; last status {last}");
     }
 
+    /// A reliable publisher on `key` (it blocks rather than drops), returned once a subscriber
+    /// matches it: what is published from then on reaches it.
+    pub fn publisher_when_matched(&self, key: &str) -> zenoh::pubsub::Publisher<'static> {
+        self.rt.block_on(async {
+            let p = self
+                .session
+                .declare_publisher(key.to_string())
+                .congestion_control(zenoh::qos::CongestionControl::Block)
+                .await
+                .expect("declare publisher");
+            let listener = p.matching_listener().await.expect("matching listener");
+            if !p
+                .matching_status()
+                .await
+                .expect("matching status")
+                .matching()
+            {
+                loop {
+                    let s = tokio::time::timeout(Duration::from_secs(20), listener.recv_async())
+                        .await
+                        .expect("a subscriber on the key within 20 s")
+                        .expect("matching listener");
+                    if s.matching() {
+                        break;
+                    }
+                }
+            }
+            p
+        })
+    }
+
+    pub fn publish(&self, publisher: &zenoh::pubsub::Publisher<'static>, bytes: Vec<u8>) {
+        self.rt
+            .block_on(async { publisher.put(bytes).await })
+            .expect("zenoh put");
+    }
+
     pub fn put(&self, key: &str, bytes: Vec<u8>) {
         self.rt
             .block_on(async { self.session.put(key, bytes).await })

@@ -398,7 +398,6 @@ async fn auto_referee(
     field: dynpush::field::Field,
     referee: Arc<Mutex<Referee>>,
 ) -> anyhow::Result<(zenoh::Session, zenoh::pubsub::Subscriber<()>)> {
-    use dynpush::geom::Vec2;
     use dynpush::proto::world::WorldSnapshot;
     let session = a.zenoh.open().await?;
     let (tx, mut rx) = mpsc::unbounded_channel::<WorldSnapshot>();
@@ -431,19 +430,8 @@ async fn auto_referee(
             if t0.is_none() && lock(&referee).conns.is_empty() {
                 continue;
             }
-            let t_s = w.t_us.saturating_sub(*t0.get_or_insert(w.t_us)) as f64 * 1e-6;
-            let robots: Vec<(Team, Vec2)> = w
-                .robots
-                .iter()
-                .map(|r| (r.team, Vec2::new(r.x_m, r.y_m)))
-                .collect();
-            let whistle = auto.look(&dynpush::refbox::Look {
-                t_s,
-                ball: Vec2::new(w.ball.x_m, w.ball.y_m),
-                robots: &robots,
-                holder: w.ball_holder.map(usize::from),
-                last_touch: None,
-            });
+            let t_s = dynpush::clock::micros_to_s(w.t_us.saturating_sub(*t0.get_or_insert(w.t_us)));
+            let whistle = auto.look_at_world(t_s, &w);
             if let Some(p) = whistle.place_ball {
                 seq = seq.wrapping_add(1);
                 let body = dynpush::proto::world::BallPlacement { x_m: p.x, y_m: p.y };

@@ -79,8 +79,9 @@ pub struct SimArgs {
     /// Real time: stop this many seconds after the push play's outcome is decided.
     #[arg(long, value_name = "S", value_parser = args::seconds)]
     end_when_decided: Option<f64>,
-    /// Real time: ground-truth rate on dynpush/sim/world, Hz.
-    #[arg(long, default_value_t = 50.0, value_parser = args::rate_hz)]
+    /// Real time: ground-truth rate on dynpush/sim/world, Hz. The RefBox emulator's automatic
+    /// referee looks at each snapshot: the default is the rate the lab's referee looks at.
+    #[arg(long, default_value_t = 100.0, value_parser = args::rate_hz)]
     world_hz: f64,
     /// Real time: run the world thread under SCHED_FIFO at this priority (1..=99).
     #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
@@ -125,7 +126,7 @@ fn traced(scn: &Scenario, opts: &RunOptions, every_ms: u64) -> Report {
         }
         if k % every_ms == 0 {
             let now = ls.now_us();
-            let b = &ls.world.ball;
+            let b = &ls.side.world.ball;
             let mut line = format!(
                 "{:8.3} ball ({:6.2},{:6.2}) v ({:5.2},{:5.2})",
                 now as f64 * 1e-6,
@@ -134,7 +135,7 @@ fn traced(scn: &Scenario, opts: &RunOptions, every_ms: u64) -> Report {
                 b.vel.x,
                 b.vel.y
             );
-            for (r, brain) in ls.world.robots.iter().zip(&ls.brains) {
+            for (r, brain) in ls.side.world.robots.iter().zip(&ls.brains) {
                 let st = brain.status(now);
                 line += &format!(
                     " | {} ({:6.2},{:6.2},{:6.1}°) v ({:5.2},{:5.2}) {}",

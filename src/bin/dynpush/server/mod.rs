@@ -9,14 +9,14 @@ use std::time::Duration;
 
 use anyhow::Context;
 use dynpush::bus::Rejects;
-use dynpush::clock::{Clock, Micros};
+use dynpush::clock::{micros_to_s, s_to_micros, Clock, Micros};
 use dynpush::lab::{MatchTally, TallyReport};
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::{decode, encode, keys, Envelope, Expect, RobotId, Team};
 use dynpush::rt::{LoopStats, Pacer, TeamClock};
 use dynpush::scenario::Scenario;
-use dynpush::sensors::{InFlight, SensorFrame, Sensors};
-use dynpush::sim::{build_world, Watchdog};
+use dynpush::sensors::SensorFrame;
+use dynpush::sim::{Watchdog, WorldSide};
 use serde::Serialize;
 use serde_json::json;
 use zenoh::qos::CongestionControl;
@@ -306,9 +306,7 @@ fn world_loop(
     f64,
 ) {
     let clock = TeamClock;
-    let mut world = build_world(&w.scn);
-    let mut sensors = Sensors::new(&w.scn.params, w.members.len(), w.scn.seed);
-    let mut in_flight = InFlight::default();
+    let mut side = WorldSide::new(&w.scn).with_view_every(w.world_every);
     let mut tally = MatchTally::new(&w.scn);
     let mut ball_tally = dynpush::lab::BallTally::default();
     // Per robot and per key (vision, odometry), as the envelope's contract says: a receiver
@@ -319,37 +317,35 @@ fn world_loop(
     let end_us = w.duration_s.map(|s| (s * 1e6) as Micros);
     let mut decided_at: Option<Micros> = None;
     let mut inbox_busy = 0u64;
-    sensors.sample(&world, &mut in_flight);
     let mut pacer = Pacer::new(Duration::from_millis(1));
     while !w.stop.load(Ordering::Relaxed) {
         pacer.wait();
         let now_wall = clock.now_us();
-        let t = world.now_us();
+        let t = side.now_us();
         // A zenoh callback preempted while it holds the inbox would stall the world's step:
         // the step goes on without it and takes the commands at the next one.
         match w.inbox.try_lock() {
             Ok(mut ib) => {
                 if let Some(p) = ib.placement.take() {
-                    world.place_ball(p);
+                    side.world.place_ball(p);
                 }
                 for (i, wd) in ib.watchdogs.iter_mut().enumerate() {
                     let cmd = wd.command(now_wall);
                     if cmd.vx_mps != 0.0 || cmd.vy_mps != 0.0 || cmd.omega_radps != 0.0 {
-                        tally.robot_moved(t as f64 * 1e-6);
+                        tally.robot_moved(micros_to_s(t));
                     }
-                    world.set_command(i, cmd);
+                    side.world.set_command(i, cmd);
                 }
             }
             Err(std::sync::TryLockError::WouldBlock) => inbox_busy += 1,
             Err(std::sync::TryLockError::Poisoned(_)) => {}
         }
-        let events = world.step();
+        let events = side.step();
         tally.observe(&events);
         // The sim does not hear the referee: possession counts while the ball is in play.
-        ball_tally.observe(&world, &events, world.ball.in_play, 1e-3);
-        sensors.sample(&world, &mut in_flight);
+        ball_tally.observe(&side.world, &events, side.world.ball.in_play, 1e-3);
         // Frames due now go out in delivery order, stamped in team time.
-        while let Some((_, d)) = in_flight.pop_due(t) {
+        while let Some(d) = side.pop_due(t) {
             let (team, id) = w.members[d.robot];
             // The envelope says when the frame left (for the bus latency); the frame itself
             // when it was captured, in world time.
@@ -369,8 +365,10 @@ fn world_loop(
             let _ = w.out.send(msg);
         }
         let k = pacer.ticks();
-        if k % w.world_every == 0 {
-            let mut snap = world.snapshot();
+        if side.referee_looks() {
+            // The referee's view is the ground truth everyone gets (the RefBox emulator's
+            // automatic referee looks at each).
+            let mut snap = side.referee_view();
             snap.t_us += epoch;
             world_seq = world_seq.wrapping_add(1);
             let _ = w.out.send(Out::World(encode(&Envelope::new(
@@ -383,7 +381,7 @@ fn world_loop(
         }
         if k % 50 == 0 {
             if let (Ok(mut st), Ok(ib)) = (w.status.try_lock(), w.inbox.try_lock()) {
-                st.sim_time_s = world.now_us() as f64 * 1e-6;
+                st.sim_time_s = micros_to_s(side.now_us());
                 st.tally = Some(tally.report());
                 st.inbox_busy = inbox_busy;
                 if k % 500 == 0 {
@@ -406,23 +404,26 @@ fn world_loop(
                     .collect();
             }
         }
+        let now = side.now_us();
         if tally.decided() && decided_at.is_none() {
-            decided_at = Some(world.now_us());
+            decided_at = Some(now);
         }
         let after_decided = match (decided_at, w.end_when_decided_s) {
-            (Some(at), Some(s)) => world.now_us() >= at + (s * 1e6) as Micros,
+            (Some(at), Some(s)) => now >= at + s_to_micros(s),
             _ => false,
         };
-        if end_us.is_some_and(|e| world.now_us() >= e) || after_decided {
+        if end_us.is_some_and(|e| now >= e) || after_decided {
             w.stop.store(true, Ordering::Relaxed);
         }
     }
-    let moving = world.ball.vel.norm() > 0.05 && world.ball.in_play;
-    tally.finish(moving, world.now_us() as f64 * 1e-6);
+    let ball = &side.world.ball;
+    let moving = ball.vel.norm() > 0.05 && ball.in_play;
+    let sim_time_s = micros_to_s(side.now_us());
+    tally.finish(moving, sim_time_s);
     (
         tally.report(),
         ball_tally.report(),
         pacer.stats(),
-        world.now_us() as f64 * 1e-6,
+        sim_time_s,
     )
 }
