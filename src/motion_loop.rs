@@ -12,9 +12,10 @@ use dynpush_proto::team::TeamShare;
 use serde::Serialize;
 
 use crate::brain::{Brain, BrainInput, BrainStatus, Inbox, PlanView, RefereeMode};
+use crate::clock::PaceClock;
 use crate::clock::{Clock, Micros};
 use crate::record::trace::TickRecord;
-use crate::rt::{LoopStats, PaceClock, Pacer};
+use crate::rt::{LoopStats, Pacer};
 use crate::team::TeamWorldView;
 
 /// Ticks between snapshots (20 Hz): enough for a person, cheap for the loop.

@@ -14,12 +14,13 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use dynpush::brain::{Brain, BrainInput};
+use dynpush::clock::PaceClock;
 use dynpush::clock::{Clock, Micros};
 use dynpush::motion_loop::{run_motion_loop, MotionSink, MotionSnapshot};
 use dynpush::play::Planner;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
-use dynpush::rt::{PaceClock, Pacer};
+use dynpush::rt::Pacer;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::{Lockstep, RunOptions, TickRecord};
 use dynpush::world::EventKind;

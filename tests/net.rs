@@ -17,9 +17,9 @@ use common::{
     zenoh_cli_shares,
 };
 use dynpush::clock::Clock;
+use dynpush::clock::TeamClock;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{encode, Envelope, Team, PROTOCOL_VERSION};
-use dynpush::rt::TeamClock;
 use serde_json::Value;
 
 /// The RefBox emulator on `port` (control port `control`, 0 for none), logging to `log`; returns

@@ -6,7 +6,7 @@
 
 use std::cell::{Cell, RefCell};
 
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::Circle;
 use crate::team::MergedObstacle;
 
@@ -36,7 +36,7 @@ impl ObstacleCache {
             self.stale.set(false);
         }
         let (t, merged) = m.as_ref().expect("just filled");
-        let dt = (now - t) as f64 * 1e-6;
+        let dt = elapsed_s(now, *t);
         merged
             .iter()
             .map(|o| Circle {

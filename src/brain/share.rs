@@ -6,7 +6,7 @@ use dynpush_proto::team::{
 };
 
 use super::{Brain, Role};
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::Vec2;
 use crate::strategy::TeamRole;
 
@@ -34,7 +34,7 @@ impl Brain {
                         .to_array(),
                     t.pos_sigma_m,
                     t.radius_m,
-                    now.saturating_sub(t.seen_us) as f64 * 1e-6,
+                    elapsed_s(now, t.seen_us),
                 )
             })
             .collect()

@@ -5,7 +5,7 @@
 use dynpush_proto::team::RoleTag;
 
 use super::{Brain, RefereeMode, PUSH_DECLINE_US};
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::fusion::BallEstimate;
 use crate::geom::{Circle, Vec2};
 use crate::play::{Handshake, Passer, PlayOutput, PushState, Pusher};
@@ -30,7 +30,7 @@ impl Brain {
         self.team
             .fresh_mates(now)
             .map(|(id, s, _)| {
-                let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
+                let dt = elapsed_s(now, s.t_us);
                 MateInfo {
                     id,
                     pos: Vec2::new(s.pose[0] + s.vel[0] * dt, s.pose[1] + s.vel[1] * dt),

@@ -15,7 +15,7 @@ use std::collections::VecDeque;
 use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::{segment_distance, Circle, Vec2};
 
 type V5 = SVector<f64, 5>;
@@ -316,12 +316,7 @@ impl BallFilter {
             return;
         }
         let (mut x, mut p) = (self.x, self.p);
-        Self::predict(
-            &mut x,
-            &mut p,
-            &self.params,
-            (t_us - self.t_us) as f64 * 1e-6,
-        );
+        Self::predict(&mut x, &mut p, &self.params, elapsed_s(t_us, self.t_us));
         let Some(inn) = Innovation::of(&x, &p, z, &r) else {
             self.reset(t_us, z, &r);
             self.stats.resets += 1;
@@ -380,7 +375,7 @@ impl BallFilter {
         };
         let (t0, x0, _) = oldest.before;
         let from = Vec2::new(x0[0], x0[1]);
-        let to = from + Vec2::new(x0[2], x0[3]) * (t_us.saturating_sub(t0) as f64 * 1e-6);
+        let to = from + Vec2::new(x0[2], x0[3]) * elapsed_s(t_us, t0);
         let reach = |b: &Circle| b.radius_m + BOUNCE_REACH_M;
         bodies.iter().any(|b| {
             segment_distance(b.centre, from, to) < reach(b) || b.centre.distance(z) < reach(b)
@@ -422,12 +417,7 @@ impl BallFilter {
         let mut t = t0;
         for f in &frames {
             let (tf, z, r) = f.frame;
-            Self::predict(
-                &mut x,
-                &mut p,
-                &self.params,
-                tf.saturating_sub(t) as f64 * 1e-6,
-            );
+            Self::predict(&mut x, &mut p, &self.params, elapsed_s(tf, t));
             match Innovation::of(&x, &p, z, &r).and_then(|i| i.apply(&x, &p, &r)) {
                 Some((nx, np)) => (x, p) = (nx, np),
                 None => {
@@ -495,7 +485,7 @@ impl BallFilter {
         if !self.initialized || now.saturating_sub(self.t_us) > self.params.expire_us {
             return None;
         }
-        let mut dt = now.saturating_sub(self.t_us) as f64 * 1e-6;
+        let mut dt = elapsed_s(now, self.t_us);
         let mut chain = self.chain.borrow_mut();
         let start = Some((self.t_us, self.x, self.p));
         if chain.start != start {
@@ -550,12 +540,7 @@ mod tests {
         f.update(1_032_000, Vec2::new(0.10, 0.02), ray, 0.02, 0.01, &[]);
         let plain = |f: &BallFilter, now: Micros| {
             let (mut x, mut p) = (f.x, f.p);
-            BallFilter::predict(
-                &mut x,
-                &mut p,
-                &f.params,
-                now.saturating_sub(f.t_us) as f64 * 1e-6,
-            );
+            BallFilter::predict(&mut x, &mut p, &f.params, elapsed_s(now, f.t_us));
             (x, p)
         };
         for now in [

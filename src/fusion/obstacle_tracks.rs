@@ -4,7 +4,7 @@
 use dynpush_proto::sim_to_robot::ObstacleSeen;
 use serde::Serialize;
 
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::Vec2;
 
 const GATE_M: f64 = 0.6;
@@ -72,7 +72,7 @@ impl ObstacleTrack {
     }
 
     fn dt_s(&self, t_us: Micros) -> f64 {
-        t_us.saturating_sub(self.last_seen_us) as f64 * 1e-6
+        elapsed_s(t_us, self.last_seen_us)
     }
 
     fn update(&mut self, t_us: Micros, z: Vec2, radius_m: f64, meas_var: f64) {

@@ -6,7 +6,7 @@ use std::collections::VecDeque;
 
 use dynpush_proto::sim_to_robot::OdometryFrame;
 
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::{wrap_angle, FieldVel, Pose2, RobotVel, Vec2};
 
 /// How much of each vision correction is taken: 0.15 leaves σ_pose ≈ 0.3 × the vision σ.
@@ -30,7 +30,7 @@ impl SelfPoseFilter {
 
     pub fn on_odometry(&mut self, f: &OdometryFrame) {
         if self.initialized && f.stamp_us > self.t_us {
-            let dt = (f.stamp_us - self.t_us) as f64 * 1e-6;
+            let dt = elapsed_s(f.stamp_us, self.t_us);
             self.pose.pos += self.vel.v_mps * dt;
             self.pose.heading_rad = wrap_angle(self.pose.heading_rad + self.vel.omega_radps * dt);
         }
@@ -76,7 +76,7 @@ impl SelfPoseFilter {
 
     /// The pose extrapolated to `now` with the last measured velocity.
     pub fn pose_at(&self, now: Micros) -> Pose2 {
-        let dt = now.saturating_sub(self.t_us) as f64 * 1e-6;
+        let dt = elapsed_s(now, self.t_us);
         Pose2 {
             pos: self.pose.pos + self.vel.v_mps * dt,
             heading_rad: wrap_angle(self.pose.heading_rad + self.vel.omega_radps * dt),

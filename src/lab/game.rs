@@ -10,6 +10,7 @@ use dynpush_proto::Team;
 use serde::Serialize;
 
 use super::game_tally::{GameTally, RobotFigures, TeamFigures, SAMPLE_S};
+use crate::clock::micros_to_s;
 use crate::config::TeamSetup;
 use crate::refbox::{apply, AutoRef, AutoRefStats, Change, GameState, Phase};
 use crate::scenario::Scenario;
@@ -152,7 +153,7 @@ pub fn play_game_watched(
         robots,
         referee: referee.stats,
         ended: game.phase == Phase::EndGame,
-        sim_time_s: ls.now_us() as f64 * 1e-6,
+        sim_time_s: micros_to_s(ls.now_us()),
         running_s: tally.running_s,
         wall_time_s: started.elapsed().as_secs_f64(),
         rejected,

@@ -5,6 +5,7 @@ use serde::Serialize;
 use super::outcome::{Outcome, OutcomeTracker};
 use super::push_roles;
 use super::worldmodel_error::WorldmodelError;
+use crate::clock::micros_to_s;
 use crate::geom::Vec2;
 use crate::mu::MuGrid;
 use crate::scenario::ScenarioFile;
@@ -161,7 +162,7 @@ pub fn run_trial_observed(
         index,
         seed,
         outcome,
-        sim_time_s: ls.now_us() as f64 * 1e-6,
+        sim_time_s: micros_to_s(ls.now_us()),
         record: rec,
         worldmodel,
     }

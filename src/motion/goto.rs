@@ -9,7 +9,7 @@
 use super::bang_bang_1d::BangBang1D;
 use super::sub_target::{sub_target, Circle};
 use super::trajectory_2d::Trajectory2D;
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::{wrap_angle, FieldVel, Pose2, Vec2};
 use crate::params::RobotParams;
 
@@ -98,7 +98,7 @@ impl GotoController {
         let l = self.limits;
         let (dt, start) = match self.last {
             Some((t, cmd)) if now >= t && now - t <= STALE_US => {
-                let dt = ((now - t) as f64 * 1e-6).clamp(TICK_S, MAX_TICK_S);
+                let dt = (elapsed_s(now, t)).clamp(TICK_S, MAX_TICK_S);
                 let v = if (cmd.v_mps - vel.v_mps).norm() > RESYNC_MPS {
                     vel.v_mps
                 } else {

@@ -7,7 +7,7 @@
 
 use std::collections::VecDeque;
 
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::geom::{Circle, Vec2};
 
 /// The displacement is taken over about this long ...
@@ -69,7 +69,7 @@ impl ObstacleDrift {
                 let (mut sp, mut stp) = (Vec2::ZERO, Vec2::ZERO);
                 let mut oldest = 0.0f64;
                 for (t, old) in &self.seen {
-                    let dt = now.saturating_sub(*t) as f64 * 1e-6;
+                    let dt = elapsed_s(now, *t);
                     let nearest = old
                         .iter()
                         .min_by(|a, b| a.distance(o.centre).total_cmp(&b.distance(o.centre)));
@@ -112,7 +112,7 @@ mod tests {
         let mut d = ObstacleDrift::default();
         for k in 0..=20 {
             let t = k * 100_000;
-            let s = t as f64 * 1e-6;
+            let s = crate::clock::micros_to_s(t);
             // One walks along x at 0.4 m/s, one stands (2 cm of noise, alternating).
             let noise = if k % 2 == 0 { 0.02 } else { -0.02 };
             d.observe(t, &[at(1.0 + 0.4 * s, 2.0), at(-2.0 + noise, 3.0)]);

@@ -7,7 +7,7 @@ use super::handshake::{Handshake, PushState};
 use super::passer::Passer;
 use super::push_plan::{dynpush_plan, report_plan, PushPlan, PASS_RUN_UP, SOLO_RUN_UP};
 use super::{Motion, Planner, PlayContext, PlayOutput, SAME_INTERCEPT_M};
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::fusion::BallEstimate;
 use crate::geom::{wrap_angle, FieldVel, Pose2, Vec2};
 use crate::motion::{BangBang1D, RunUp};
@@ -542,9 +542,9 @@ impl Pusher {
     /// while it is fresh and odometry agrees with it, else what odometry says.
     fn last_velocity(&self, ctx: &PlayContext) -> (f64, FieldVel) {
         let now = ctx.now;
-        let dt = self.last_cmd.map_or(1e-3, |(t, _)| {
-            (now.saturating_sub(t) as f64 * 1e-6).clamp(1e-3, 0.02)
-        });
+        let dt = self
+            .last_cmd
+            .map_or(1e-3, |(t, _)| elapsed_s(now, t).clamp(1e-3, 0.02));
         let base = match self.last_cmd {
             Some((t, v))
                 if now.saturating_sub(t) < LAST_CMD_FRESH_US

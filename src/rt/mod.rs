@@ -9,7 +9,7 @@ mod percentiles;
 
 pub use latest_slot::LatestSlot;
 
-pub use pacer::{bare_sleep_loop, LoopStats, ManualTime, PaceClock, Pacer, RealTime, MAX_CATCH_UP};
+pub use pacer::{bare_sleep_loop, LoopStats, Pacer, MAX_CATCH_UP};
 pub use percentiles::{Percentiles, Summary};
 
 /// Asks the kernel to run the calling thread under SCHED_FIFO at `priority` (1..=99), as real
@@ -35,24 +35,6 @@ pub fn set_realtime_priority(priority: i32) -> std::io::Result<()> {
             std::io::ErrorKind::Unsupported,
             "SCHED_FIFO is Linux-only here",
         ))
-    }
-}
-
-use std::time::{SystemTime, UNIX_EPOCH};
-
-use crate::clock::{Clock, Micros};
-
-/// Team time: microseconds since the UNIX epoch. Every process of a team reads the same clock
-/// (on one machine trivially; on real robots through chrony/PTP), so a teammate's stamps, such as
-/// the kick prior `KickShare.t_us`, mean the same instant to every brain.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct TeamClock;
-
-impl Clock for TeamClock {
-    fn now_us(&self) -> Micros {
-        SystemTime::now()
-            .duration_since(UNIX_EPOCH)
-            .map_or(0, |d| d.as_micros() as Micros)
     }
 }
 

@@ -9,66 +9,15 @@
 //! ticks ever cost more than a period never catches up and spins forever; under SCHED_FIFO that
 //! starves every other thread on its core (found in the 4-daemon benchmark).
 //!
-//! Time comes from a `PaceClock`: the real one sleeps; a test's (`ManualTime`) only moves when
-//! told, so the pacer's rules are tested without timing the machine.
+//! Time comes from a `clock::PaceClock`: the real one sleeps; a test's (`ManualTime`) only moves
+//! when told, so the pacer's rules are tested without timing the machine.
 
 use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
 use super::percentiles::Percentiles;
-
-/// Where a pacer reads the time and how it waits.
-pub trait PaceClock {
-    /// Time since some fixed origin of this clock.
-    fn now(&self) -> Duration;
-    fn sleep(&mut self, d: Duration);
-}
-
-/// The machine's monotonic clock and `thread::sleep`.
-#[derive(Debug, Clone, Copy)]
-pub struct RealTime {
-    origin: Instant,
-}
-
-impl Default for RealTime {
-    fn default() -> Self {
-        RealTime {
-            origin: Instant::now(),
-        }
-    }
-}
-
-impl PaceClock for RealTime {
-    fn now(&self) -> Duration {
-        self.origin.elapsed()
-    }
-    fn sleep(&mut self, d: Duration) {
-        std::thread::sleep(d);
-    }
-}
-
-/// Time that moves only by `sleep` and `advance`: a sleep takes exactly what was asked, a stall
-/// is an `advance`.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct ManualTime {
-    pub now: Duration,
-}
-
-impl ManualTime {
-    pub fn advance(&mut self, d: Duration) {
-        self.now += d;
-    }
-}
-
-impl PaceClock for ManualTime {
-    fn now(&self) -> Duration {
-        self.now
-    }
-    fn sleep(&mut self, d: Duration) {
-        self.now += d;
-    }
-}
+use crate::clock::{PaceClock, RealTime};
 
 #[derive(Debug, Clone)]
 pub struct Pacer<C: PaceClock = RealTime> {
@@ -207,6 +156,7 @@ pub fn bare_sleep_loop(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::clock::ManualTime;
 
     const MS: Duration = Duration::from_millis(1);
 

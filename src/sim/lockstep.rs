@@ -9,7 +9,7 @@ use super::report::{FinalBall, FinalRobot, FinalState, Report};
 use super::team_channel::TeamChannel;
 use crate::brain::{Brain, BrainInput, BrainOutput, Inbox};
 use crate::bus::Faults;
-use crate::clock::Micros;
+use crate::clock::{micros_to_s, Micros};
 use crate::config::TeamSetup;
 use crate::play::Planner;
 pub use crate::record::trace::TickRecord;
@@ -212,7 +212,7 @@ impl Lockstep {
             scenario: scn.name.clone(),
             seed: scn.seed,
             field: scn.field.name,
-            sim_time_s: w.now_us() as f64 * 1e-6,
+            sim_time_s: micros_to_s(w.now_us()),
             wall_time_s,
             a_roll_mps2: w.a_roll_mps2(),
             events: self.events.clone(),

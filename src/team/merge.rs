@@ -11,7 +11,7 @@ use dynpush_proto::RobotId;
 use serde::Serialize;
 
 use super::obstacle_merge::{merge_obstacles, MergedObstacle, TrackReport};
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::fusion::BallEstimate;
 use crate::geom::Vec2;
 
@@ -21,7 +21,7 @@ pub const MATE_EXPIRE_US: Micros = 2_000_000;
 
 /// The estimate at `now` under constant deceleration along the velocity.
 pub fn predict_ball(b: &BallEstimate, now: Micros) -> BallEstimate {
-    let dt = now.saturating_sub(b.t_us) as f64 * 1e-6;
+    let dt = elapsed_s(now, b.t_us);
     let speed = b.vel.norm();
     let (pos, vel) = if speed < 1e-9 || b.decel_mps2 <= 0.0 {
         (b.pos + b.vel * dt, b.vel)
@@ -148,7 +148,7 @@ impl TeamWorld {
     /// since it was valid (sender's stamp, team clock).
     pub fn mate_positions(&self, now: Micros) -> impl Iterator<Item = Vec2> + '_ {
         self.fresh_mates(now).map(move |(_, s, _)| {
-            let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
+            let dt = elapsed_s(now, s.t_us);
             Vec2::new(s.pose[0] + s.vel[0] * dt, s.pose[1] + s.vel[1] * dt)
         })
     }
@@ -202,7 +202,7 @@ impl TeamWorld {
             if fresh(s.t_us, BALL_EXPIRE_US) {
                 balls.extend(shared_ball(s));
             }
-            let dt = now.saturating_sub(s.t_us) as f64 * 1e-6;
+            let dt = elapsed_s(now, s.t_us);
             mates.push(MateView {
                 id,
                 role: format!("{:?}", s.role),

@@ -6,7 +6,7 @@
 use dynpush_proto::RobotId;
 use serde::Serialize;
 
-use crate::clock::Micros;
+use crate::clock::{elapsed_s, Micros};
 use crate::fusion::{DRIFT_SIGMA_MPS, OBSTACLE_EXPIRE_US as EXPIRE_US};
 use crate::geom::{Circle, Vec2};
 
@@ -69,7 +69,7 @@ impl MergedObstacle {
 impl TrackReport {
     /// Predicted to `now` on its velocity, its σ grown by the drift since it was valid.
     fn at(&self, now: Micros) -> TrackReport {
-        let dt = now.saturating_sub(self.t_us) as f64 * 1e-6;
+        let dt = elapsed_s(now, self.t_us);
         TrackReport {
             pos: self.pos + self.vel * dt,
             pos_sigma_m: self.pos_sigma_m.hypot(DRIFT_SIGMA_MPS * dt),

@@ -2,6 +2,7 @@
 //! model whether the messages come live off the bus or out of a recording, so a replay looks
 //! exactly like the match did.
 
+use crate::clock::elapsed_s;
 use std::collections::BTreeMap;
 
 use serde_json::{json, Value};
@@ -178,7 +179,7 @@ impl ViewModel {
             "t_ns": self.t_ns,
             "sim_t_us": self.world_t_us,
             // Seconds since the first ground truth this view saw.
-            "clock_s": self.world_t_us.saturating_sub(self.first_world_t_us.unwrap_or(0)) as f64 * 1e-6,
+            "clock_s": elapsed_s(self.world_t_us, self.first_world_t_us.unwrap_or(0)),
             "field": self.field,
             "ball": self.ball,
             "obstacles": self.obstacles,

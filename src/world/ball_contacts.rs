@@ -1,6 +1,7 @@
 //! The free ball against everything solid: robot housings, obstacles, goal posts and nets.
 
 use super::{Event, EventKind, World};
+use crate::clock::micros_to_s;
 use crate::field::GoalSide;
 use crate::geom::{closest_on_segment, Vec2};
 use crate::params::ContactModel;
@@ -25,7 +26,7 @@ struct Touch {
 
 pub(super) fn resolve(w: &mut World, events: &mut Vec<Event>) {
     let r_ball = w.params.ball.radius_m;
-    let t_s = w.t_us as f64 * 1e-6;
+    let t_s = micros_to_s(w.t_us);
     let c = w.params.contact.clone();
     // Housings touched (robot, normal, surface velocity), this step and the one before: a
     // ball between two closing housings would take (1 + e) of their closing speed at every

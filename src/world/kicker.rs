@@ -1,6 +1,7 @@
 //! Kicker and ball handler.
 
 use super::{Event, EventKind, World};
+use crate::clock::micros_to_s;
 use crate::geom::Vec2;
 
 /// Fires the kicker of a robot that holds the ball and was told to kick, once per charge.
@@ -38,7 +39,7 @@ pub(super) fn handle_commands(w: &mut World, events: &mut Vec<Event>) {
         w.ball.last_touch = Some(i);
         r.kick_ready_at_us = t + (p.kicker.recharge_s * 1e6) as u64;
         r.handler_blocked_until_us = t + block_us;
-        let mut e = Event::new(t as f64 * 1e-6, EventKind::Kick, start);
+        let mut e = Event::new(micros_to_s(t), EventKind::Kick, start);
         e.robot = Some(r.name());
         e.ball_vel_in = Some(v_in.to_array());
         e.ball_vel_out = Some(w.ball.vel.to_array());

@@ -1,6 +1,7 @@
 //! Goal and out, as the laws of the game define them: the whole ball over the line.
 
 use super::{Event, EventKind, World};
+use crate::clock::micros_to_s;
 use crate::field::GoalSide;
 use dynpush_proto::Team;
 
@@ -13,7 +14,7 @@ pub(super) fn goal_and_out(w: &mut World, events: &mut Vec<Event>) {
     let f = &w.field;
     let over_goal_line = p.y.abs() >= f.half_length() + r;
     let between_posts = p.x.abs() < f.goal_width_m / 2.0;
-    let t_s = w.t_us as f64 * 1e-6;
+    let t_s = micros_to_s(w.t_us);
     if over_goal_line && between_posts {
         let side = if p.y > 0.0 {
             GoalSide::PlusY

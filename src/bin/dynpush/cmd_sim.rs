@@ -2,6 +2,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
+use dynpush::clock::micros_to_s;
 use dynpush::play::Planner;
 use dynpush::scenario::Scenario;
 use dynpush::scenario::ScenarioFile;
@@ -129,7 +130,7 @@ fn traced(scn: &Scenario, opts: &RunOptions, every_ms: u64) -> Report {
             let b = &ls.side.world.ball;
             let mut line = format!(
                 "{:8.3} ball ({:6.2},{:6.2}) v ({:5.2},{:5.2})",
-                now as f64 * 1e-6,
+                micros_to_s(now),
                 b.pos.x,
                 b.pos.y,
                 b.vel.x,

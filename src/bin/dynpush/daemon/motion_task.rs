@@ -11,11 +11,12 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use dynpush::brain::{Brain, BrainInput};
+use dynpush::clock::TeamClock;
 use dynpush::motion_loop::{run_motion_loop, MotionSink, MotionSnapshot};
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
 use dynpush::record::trace::TickRecord;
-use dynpush::rt::{set_realtime_priority, LoopStats, Pacer, TeamClock};
+use dynpush::rt::{set_realtime_priority, LoopStats, Pacer};
 
 use super::outbox::OutboxIn;
 

@@ -9,10 +9,11 @@ use std::time::Duration;
 
 use dynpush::bus::FaultInjector;
 use dynpush::clock::Clock;
+use dynpush::clock::TeamClock;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{encode, Envelope, RobotId, Team};
-use dynpush::rt::{LatestSlot, TeamClock};
+use dynpush::rt::LatestSlot;
 
 use super::bus_state::BusState;
 use crate::shell::lock;

@@ -9,11 +9,12 @@ use std::time::Duration;
 
 use anyhow::Context;
 use dynpush::bus::Rejects;
+use dynpush::clock::TeamClock;
 use dynpush::clock::{micros_to_s, s_to_micros, Clock, Micros};
 use dynpush::lab::{MatchTally, TallyReport};
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::{decode, encode, keys, Envelope, Expect, RobotId, Team};
-use dynpush::rt::{LoopStats, Pacer, TeamClock};
+use dynpush::rt::{LoopStats, Pacer};
 use dynpush::scenario::Scenario;
 use dynpush::sensors::SensorFrame;
 use dynpush::sim::{Watchdog, WorldSide};

@@ -8,9 +8,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use clap::Args;
+use dynpush::clock::TeamClock;
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::{decode, keys, Expect, Team};
-use dynpush::rt::TeamClock;
 use tokio::sync::mpsc;
 
 use super::multicast::{iface_addr, TeamGroup};
