@@ -62,9 +62,21 @@ impl BrainConfig {
 
 /// Which push planner a robot runs (DESIGN §6).
 #[derive(
-    Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum, schemars::JsonSchema,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    Serialize,
+    Deserialize,
+    schemars::JsonSchema,
+    strum::IntoStaticStr,
+    strum::EnumString,
+    strum::VariantArray,
+    strum::VariantNames,
 )]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
 pub enum Planner {
     /// The function the report started from: pusher speed from the robot *centre*'s distance
     /// to the intercept (§3.3 "old implementation").
@@ -75,7 +87,6 @@ pub enum Planner {
     /// Diagnostic: `report2014` with only the §3.7 flaw fixed (the offset applied at the
     /// intercept, the report's own future work, §5.1). Not one of the three compared variants;
     /// it shows how much of `report2014`'s result is that one flaw.
-    #[serde(rename = "report2014-fixed")]
     Report2014Fixed,
     /// Ours: the real bounce law, the offset at the intercept, the online deceleration
     /// estimate, a run-up along the face normal timed to meet the ball, re-planned every tick.
@@ -86,25 +97,27 @@ impl Planner {
     /// The planner named `s` (the same names as on the command line), with the list of names
     /// in the error.
     pub fn parse(s: &str) -> Result<Planner, String> {
-        <Planner as clap::ValueEnum>::from_str(s, false).map_err(|_| {
-            let names: Vec<&str> = <Planner as clap::ValueEnum>::value_variants()
-                .iter()
-                .map(|p| p.name())
-                .collect();
+        s.parse().map_err(|_| {
             format!(
                 "unknown planner `{s}` (expected one of: {})",
-                names.join(", ")
+                <Planner as strum::VariantNames>::VARIANTS.join(", ")
             )
         })
     }
 
     pub fn name(self) -> &'static str {
-        match self {
-            Planner::Report2013 => "report2013",
-            Planner::Report2014 => "report2014",
-            Planner::Report2014Fixed => "report2014-fixed",
-            Planner::Dynpush => "dynpush",
-        }
+        self.into()
+    }
+}
+
+/// The command line's planner names are the same ones.
+impl clap::ValueEnum for Planner {
+    fn value_variants<'a>() -> &'a [Self] {
+        <Planner as strum::VariantArray>::VARIANTS
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.name()))
     }
 }
 
@@ -271,7 +284,7 @@ mod tests {
     /// `name()` and the command line's names (clap's, derived) must agree for every planner.
     #[test]
     fn every_planner_parses_back_from_its_name() {
-        for p in <Planner as clap::ValueEnum>::value_variants() {
+        for p in <Planner as strum::VariantArray>::VARIANTS {
             assert_eq!(Planner::parse(p.name()), Ok(*p));
         }
         assert!(Planner::parse("report2015")

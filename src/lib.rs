@@ -15,6 +15,7 @@ pub mod lanes;
 pub mod motion;
 pub mod motion_loop;
 pub mod mu;
+mod names;
 pub mod params;
 pub mod physics;
 pub mod play;

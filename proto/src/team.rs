@@ -90,6 +90,7 @@ pub struct BallShare {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
 pub enum RoleTag {
     /// A drill's fixed role outside the team's five (idle, goto, kick, ...).
     Other,

@@ -2,7 +2,8 @@
 
 use crate::geom::{FieldVel, Pose2, Vec2};
 
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, strum::IntoStaticStr, strum::VariantNames)]
+#[strum(serialize_all = "snake_case")]
 pub enum Role {
     /// Stand still.
     Idle,
@@ -22,25 +23,7 @@ pub enum Role {
 }
 
 impl Role {
-    pub const NAMES: [&'static str; 7] = [
-        "idle",
-        "goto",
-        "drive",
-        "kick",
-        "attacker_main",
-        "attacker_assist",
-        "team",
-    ];
-
     pub fn name(&self) -> &'static str {
-        match self {
-            Role::Idle => "idle",
-            Role::Goto { .. } => "goto",
-            Role::Drive { .. } => "drive",
-            Role::Kick { .. } => "kick",
-            Role::AttackerMain => "attacker_main",
-            Role::AttackerAssist => "attacker_assist",
-            Role::Team => "team",
-        }
+        self.into()
     }
 }

@@ -11,8 +11,21 @@ use crate::field::GoalSide;
 use crate::physics::footprint::Face;
 use crate::world::{Event, EventKind};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Serialize,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum FailureClass {
     /// The passer never kicked.
     NoPass,
@@ -29,24 +42,10 @@ pub enum FailureClass {
 }
 
 impl FailureClass {
-    pub const ALL: [FailureClass; 6] = [
-        FailureClass::NoPass,
-        FailureClass::PassBlocked,
-        FailureClass::PusherLate,
-        FailureClass::WrongFace,
-        FailureClass::Wide,
-        FailureClass::Timeout,
-    ];
+    pub const ALL: &'static [FailureClass] = <FailureClass as strum::VariantArray>::VARIANTS;
 
     pub fn name(self) -> &'static str {
-        match self {
-            FailureClass::NoPass => "no_pass",
-            FailureClass::PassBlocked => "pass_blocked",
-            FailureClass::PusherLate => "pusher_late",
-            FailureClass::WrongFace => "wrong_face",
-            FailureClass::Wide => "wide",
-            FailureClass::Timeout => "timeout",
-        }
+        self.into()
     }
 
     /// Every class with a zero count, so reports always carry the same keys.

@@ -15,7 +15,10 @@ use crate::geom::Vec2;
 pub const PUSH_FOLLOW_S: f64 = 8.0;
 
 /// One push's fate, named as the game's JSON counts it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, strum::IntoStaticStr, strum::VariantArray,
+)]
+#[strum(serialize_all = "snake_case")]
 pub enum PushFate {
     /// An opponent touched the depth pass before any teammate did.
     Intercepted,
@@ -38,16 +41,7 @@ pub enum PushFate {
 
 impl PushFate {
     pub fn name(self) -> &'static str {
-        match self {
-            PushFate::Intercepted => "intercepted",
-            PushFate::PassLost => "pass_lost",
-            PushFate::NotMet => "not_met",
-            PushFate::Scored => "scored",
-            PushFate::Saved => "saved",
-            PushFate::Blocked => "blocked",
-            PushFate::PushedOut => "pushed_out",
-            PushFate::PushedLost => "pushed_lost",
-        }
+        self.into()
     }
 }
 

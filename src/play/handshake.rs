@@ -10,8 +10,21 @@ use crate::clock::Micros;
 use crate::config::HandshakeParams;
 
 /// The states of Figure 3.1, numbered as they go on the wire.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    serde::Serialize,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum PushState {
     /// Go to a start position (the passer: get the ball).
     GoToStart = 0,
@@ -32,36 +45,15 @@ pub enum PushState {
 }
 
 impl PushState {
+    /// The state numbered `v` on the wire (the variants are declared in wire order).
     pub fn from_u8(v: u8) -> Option<PushState> {
-        use PushState::*;
-        [
-            GoToStart,
-            Ready,
-            DriveToPosition,
-            WaitForPass,
-            PreOriented,
-            Pass,
-            Push,
-            Done,
-            Abort,
-        ]
-        .get(v as usize)
-        .copied()
+        <PushState as strum::VariantArray>::VARIANTS
+            .get(usize::from(v))
+            .copied()
     }
 
     pub fn name(self) -> &'static str {
-        use PushState::*;
-        match self {
-            GoToStart => "go_to_start",
-            Ready => "ready",
-            DriveToPosition => "drive_to_position",
-            WaitForPass => "wait_for_pass",
-            PreOriented => "pre_oriented",
-            Pass => "pass",
-            Push => "push",
-            Done => "done",
-            Abort => "abort",
-        }
+        self.into()
     }
 
     /// Past the handshake (both robots have agreed to play).

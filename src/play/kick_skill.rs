@@ -6,7 +6,8 @@ use crate::geom::{wrap_angle, Pose2, Vec2};
 
 use crate::config::BrainConfig;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, strum::IntoStaticStr)]
+#[strum(serialize_all = "snake_case")]
 pub enum KickPhase {
     #[default]
     Fetch,
@@ -16,11 +17,7 @@ pub enum KickPhase {
 
 impl KickPhase {
     pub fn name(self) -> &'static str {
-        match self {
-            KickPhase::Fetch => "fetch",
-            KickPhase::Aim => "aim",
-            KickPhase::Kicked => "kicked",
-        }
+        self.into()
     }
 }
 

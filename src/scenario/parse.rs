@@ -530,7 +530,7 @@ fn robot(cx: &Ctx, t: &Table, path: &str, field: &Field) -> Result<RobotEntry, S
                 key("role"),
                 format!(
                     "unknown role `{other}` (expected one of: {})",
-                    Role::NAMES.join(", ")
+                    <Role as strum::VariantNames>::VARIANTS.join(", ")
                 ),
             ))
         }

@@ -17,8 +17,11 @@ use crate::motion::MotionLimits;
 use crate::play::{fetch_ball, KickPhase, KickSkill, PlayOutput};
 use crate::push::arrival::start_speed_for;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, strum::IntoStaticStr, strum::VariantArray,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum BallSkill {
     Fetch,
     Block,
@@ -31,14 +34,7 @@ pub enum BallSkill {
 
 impl BallSkill {
     pub fn name(self) -> &'static str {
-        match self {
-            BallSkill::Fetch => "fetch",
-            BallSkill::Block => "block",
-            BallSkill::Shoot => "shoot",
-            BallSkill::Pass => "pass",
-            BallSkill::Dribble => "dribble",
-            BallSkill::Push => "push",
-        }
+        self.into()
     }
 }
 

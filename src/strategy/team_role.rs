@@ -3,8 +3,11 @@
 use dynpush_proto::team::RoleTag;
 use serde::Serialize;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, strum::IntoStaticStr,
+)]
 #[serde(rename_all = "snake_case")]
+#[strum(serialize_all = "snake_case")]
 pub enum TeamRole {
     Keeper,
     DefenderMain,
@@ -32,13 +35,7 @@ impl TeamRole {
     ];
 
     pub fn name(self) -> &'static str {
-        match self {
-            TeamRole::Keeper => "keeper",
-            TeamRole::DefenderMain => "defender_main",
-            TeamRole::DefenderAssist => "defender_assist",
-            TeamRole::AttackerMain => "attacker_main",
-            TeamRole::AttackerAssist => "attacker_assist",
-        }
+        self.into()
     }
 
     pub fn tag(self) -> RoleTag {

@@ -6,7 +6,7 @@
 
 use std::collections::BTreeMap;
 
-use dynpush_proto::team::TeamShare;
+use dynpush_proto::team::{RoleTag, TeamShare};
 use dynpush_proto::RobotId;
 use serde::Serialize;
 
@@ -85,7 +85,7 @@ fn shared_ball(s: &TeamShare) -> Option<BallEstimate> {
 #[derive(Debug, Clone, Serialize, PartialEq)]
 pub struct MateView {
     pub id: RobotId,
-    pub role: String,
+    pub role: RoleTag,
     pub pose: [f64; 3],
     pub vel: [f64; 2],
     pub push_state: u8,
@@ -205,7 +205,7 @@ impl TeamWorld {
             let dt = elapsed_s(now, s.t_us);
             mates.push(MateView {
                 id,
-                role: format!("{:?}", s.role),
+                role: s.role,
                 pose: [
                     s.pose[0] + s.vel[0] * dt,
                     s.pose[1] + s.vel[1] * dt,
