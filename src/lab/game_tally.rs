@@ -10,7 +10,7 @@ use serde::Serialize;
 
 use super::push_fate::{self, PushFate, PushFollower, PushTouch, Touch};
 use crate::brain::Brain;
-use crate::strategy::{BallSkill, TeamFrame, TeamRole};
+use crate::strategy::{BallSkill, RoleAgreement, TeamFrame, TeamRole};
 use crate::world::{Event, EventKind, World};
 
 /// Roles and conflicts are sampled this often (sim seconds).
@@ -86,7 +86,7 @@ pub struct GameTally {
     push_follower: PushFollower,
     /// The touch of the push followed, until its fate is known.
     pending_touch: Option<PushTouch>,
-    in_conflict: [bool; 2],
+    agreement: [RoleAgreement; 2],
     pub running_s: f64,
 }
 
@@ -106,7 +106,7 @@ impl GameTally {
             open_pass: None,
             push_follower: PushFollower::default(),
             pending_touch: None,
-            in_conflict: [false; 2],
+            agreement: [RoleAgreement::default(); 2],
             running_s: 0.0,
         }
     }
@@ -258,7 +258,7 @@ impl GameTally {
         if let Some(t) = self.last_possessor {
             self.teams[ti(t)].possession_s += dt_s;
         }
-        let mut ball_players = [0u32; 2];
+        let mut ball_players = [0usize; 2];
         for (i, b) in brains.iter().enumerate() {
             let slot = match b.team_play().and_then(|tp| tp.role) {
                 Some(r) => r.index(),
@@ -277,19 +277,17 @@ impl GameTally {
                 .zip(&self.teams_of)
                 .any(|(b, bt)| *bt == t && b.team_play().is_some());
             let free = world.ball.in_play && holder_team.is_none_or(|h| h == t);
-            let conflict = has_team && (ball_players[k] > 1 || (ball_players[k] == 0 && free));
-            if conflict {
-                self.teams[k].conflict_s += dt_s;
-                if ball_players[k] > 1 {
-                    self.teams[k].double_ball_player_s += dt_s;
-                } else {
-                    self.teams[k].no_ball_player_s += dt_s;
-                }
-                if !self.in_conflict[k] {
-                    self.teams[k].role_conflicts += 1;
-                }
+            let a = &mut self.agreement[k];
+            if has_team {
+                a.sample(ball_players[k], free, dt_s);
+            } else {
+                a.pause();
             }
-            self.in_conflict[k] = conflict;
+            let f = &mut self.teams[k];
+            f.role_conflicts = a.conflicts;
+            f.conflict_s = a.conflict_s;
+            f.double_ball_player_s = a.double_ball_player_s;
+            f.no_ball_player_s = a.no_ball_player_s;
         }
     }
 

@@ -25,7 +25,7 @@ pub use push_spots::{
     GAME_ROWS_PER_TICK, MAX_PUSH_M, MIN_DEFLECTION_RAD, SEARCH_ROWS_PER_TICK,
 };
 pub use pusher::Pusher;
-pub use skill_selector::{Skill, SkillSelector};
+pub use skill_selector::{select, Skill, SkillSelector};
 
 use dynpush_proto::team::TeamShare;
 

@@ -9,6 +9,7 @@ use dynpush_proto::team::{RoleTag, TeamShare};
 use dynpush_proto::RobotId;
 
 use crate::clock::Micros;
+use crate::strategy::RoleAgreement;
 use crate::team::{OwnPicture, TeamWorld, TeamWorldView};
 
 #[derive(Debug, Clone, Default)]
@@ -19,24 +20,10 @@ pub struct BaseStation {
     pub team: TeamWorld,
     /// Whether the team agrees on its ball player, as heard on the team channel.
     pub agreement: RoleAgreement,
-}
-
-/// How often the team's shares disagree about the ball player (issue 12's role conflicts, as
-/// the base station hears them): two claiming it, or none while play is on. Sampled at the
-/// worldstate rate; a share is up to a period old, so a handover shows as a sample or two.
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct RoleAgreement {
-    /// Seconds of play sampled.
-    pub play_s: f64,
-    /// Times the team fell into a conflict.
-    pub conflicts: u32,
-    pub double_ball_player_s: f64,
-    pub no_ball_player_s: f64,
-    #[serde(skip)]
-    in_conflict: bool,
-    #[serde(skip)]
+    /// The referee lets play go on (its last command was START).
     play_on: bool,
 }
+
 
 impl BaseStation {
     /// A new RefBox link: the next WELCOME names us again.
@@ -56,13 +43,13 @@ impl BaseStation {
         }
         let for_us = msg.target_team.is_empty() || Some(&msg.target_team) == self.target.as_ref();
         match msg.command {
-            Command::Start => self.agreement.play_on = true,
+            Command::Start => self.play_on = true,
             Command::Stop
             | Command::HalfTime
             | Command::EndGame
             | Command::GameOver
             | Command::Reset
-            | Command::Park => self.agreement.play_on = false,
+            | Command::Park => self.play_on = false,
             _ => {}
         }
         let robot_id = match (msg.command, msg.robot_id, for_us) {
@@ -78,29 +65,19 @@ impl BaseStation {
     }
 
     /// One look at the team's claims, `dt_s` after the last (only team players count: robots
-    /// whose shares carry one of the five roles).
+    /// whose shares carry one of the five roles). Sampled at the worldstate rate; a share is up
+    /// to a period old, so a handover shows as a sample or two.
     pub fn sample_roles(&mut self, now: Micros, dt_s: f64) {
         let roles: Vec<RoleTag> = self.team.fresh_mates(now).map(|(_, s, _)| s.role).collect();
-        let a = &mut self.agreement;
-        if !a.play_on || roles.iter().all(|r| *r == RoleTag::Other) {
-            a.in_conflict = false;
+        if !self.play_on || roles.iter().all(|r| *r == RoleTag::Other) {
+            self.agreement.pause();
             return;
         }
-        a.play_s += dt_s;
         let ball_players = roles
             .iter()
             .filter(|r| **r == RoleTag::AttackerMain)
             .count();
-        let conflict = ball_players != 1;
-        if ball_players > 1 {
-            a.double_ball_player_s += dt_s;
-        } else if ball_players == 0 {
-            a.no_ball_player_s += dt_s;
-        }
-        if conflict && !a.in_conflict {
-            a.conflicts += 1;
-        }
-        a.in_conflict = conflict;
+        self.agreement.sample(ball_players, true, dt_s);
     }
 
     /// The MSL worldstate of the team now.

@@ -14,7 +14,7 @@ use crate::fusion::BallEstimate;
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::lanes::{best_pass, lane_clearance, shot_aim_past_keeper};
 use crate::motion::MotionLimits;
-use crate::play::{fetch_ball, KickPhase, KickSkill, PlayOutput};
+use crate::play::{fetch_ball, select, KickPhase, KickSkill, PlayOutput};
 use crate::push::arrival::start_speed_for;
 
 #[derive(
@@ -252,30 +252,15 @@ impl BallPlay {
         let dribble = (dribbled < DRIBBLE_LIMIT_M - 0.8 && !c.must_pass)
             .then(|| dribble_spot(c, from, attack_dir))
             .flatten();
-        let mut options: Vec<(BallSkill, f64)> = vec![
+        let options = [
             (BallSkill::Shoot, shot.map_or(0.0, |s| s.chance) * w.shoot),
             (BallSkill::Pass, pass.map_or(0.0, |p| p.chance) * w.pass),
             (BallSkill::Dribble, dribble.map_or(0.0, |d| d.1) * w.dribble),
             (BallSkill::Push, (c.push_chance)() * w.push),
         ];
-        if !expired {
-            for o in &mut options {
-                if Some(o.0) == self.skill {
-                    o.1 += c.params.skill_hysteresis;
-                }
-            }
-        }
-        let (mut best, best_v) =
-            options
-                .iter()
-                .copied()
-                .fold((BallSkill::Shoot, f64::NEG_INFINITY), |acc, o| {
-                    if o.1 > acc.1 {
-                        o
-                    } else {
-                        acc
-                    }
-                });
+        let running = if expired { None } else { self.skill };
+        let (mut best, best_v) = select(&options, running, c.params.skill_hysteresis)
+            .unwrap_or((BallSkill::Shoot, f64::NEG_INFINITY));
         if best_v <= 0.0 {
             // Nothing promising: a pass anywhere open beats losing the ball; else a shot.
             best = if pass.is_some() {
