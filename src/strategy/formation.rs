@@ -23,8 +23,9 @@ pub type Anchors = [Vec2; 3];
 
 /// MSL: at the other team's restart, keep this far from the ball (and 1 m at a dropped ball).
 pub const RESTART_DISTANCE_M: f64 = 3.0;
-/// Inside the lines by this much: a robot at an anchor is on the field with room to turn.
-const LINE_MARGIN_M: f64 = 0.6;
+/// Every spot the team play sends a robot to (a formation's anchor, a mu-field's best spot) is
+/// this far inside the lines: on the field, with room to turn.
+pub const LINE_MARGIN_M: f64 = 0.5;
 
 fn clamp_to_field(field: &Field, p: Vec2) -> Vec2 {
     Vec2::new(

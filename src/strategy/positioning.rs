@@ -9,6 +9,7 @@
 //! - defender assist: goal side of the most dangerous free opponent (nearest our goal, not the
 //!   one at the ball), else its anchor.
 
+use super::formation::LINE_MARGIN_M;
 use super::{TeamFrame, TeamRole};
 use crate::field::Field;
 use crate::geom::{segment_distance, Circle, Vec2};
@@ -19,8 +20,6 @@ const COARSE_HALF_M: f64 = 3.0;
 const COARSE_STEP_M: f64 = 0.5;
 const FINE_STEP_M: f64 = 0.1;
 const FINEST_STEP_M: f64 = 0.05;
-/// Inside the lines by this much.
-const LINE_MARGIN_M: f64 = 0.5;
 /// A spot nearer the ball than this (the other team's restart) is forbidden.
 const FORBIDDEN: f64 = -10.0;
 
