@@ -28,12 +28,10 @@ use crate::fusion::{BallEstimate, BallFilterStats, Fusion};
 use crate::geom::{Circle, FieldVel, Pose2, Vec2};
 use crate::motion::{GotoController, MotionLimits};
 use crate::play::{Handshake, KickSkill, Motion, Passer, PlayContext, PlayOutput, Pusher};
+use crate::strategy::push::PushLife;
 use crate::strategy::{Restart, SetPiece, TeamFrame, TeamPlay, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 use obstacle_cache::ObstacleCache;
-
-/// A passer in a game that has not agreed a pass this long after choosing the push declines.
-const PUSH_DECLINE_US: Micros = 3_000_000;
 
 /// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
 const SIGNAL_US: Micros = 3_000_000;
@@ -98,16 +96,8 @@ pub struct Brain {
     team_play: Option<TeamPlay>,
     /// The restart the referee gave, until it is taken.
     restart: Option<Restart>,
-    /// This robot's side of a push in progress (team play: the passer or the pusher).
-    push_side: Option<TeamRole>,
-    /// Pushes this robot started as the passer (the next one's attempt number).
-    push_attempts: u16,
-    /// When this robot's side of the running push began.
-    push_started_us: Micros,
-    /// Where the running push sends the ball: in a game the open side of the goal as the
-    /// passer saw it from the pusher's spot (a keeper stands in the middle), shared to the
-    /// pusher in the push share.
-    push_aim: Option<Vec2>,
+    /// The push the team play directs this robot to play (its side, its aim).
+    push_life: PushLife,
     /// Pushes this robot gave up as the passer before the pass: no clear depth pass found in
     /// time (the report's check after the mu-field, §3.5.1, declining).
     pub push_declines: u32,
@@ -138,12 +128,9 @@ impl Brain {
             signal_until_us: 0,
             team_play: matches!(role, Role::Team).then(TeamPlay::default),
             restart: None,
-            push_side: None,
-            push_attempts: 0,
-            push_started_us: 0,
+            push_life: PushLife::default(),
             push_declines: 0,
             obstacle_cache: ObstacleCache::default(),
-            push_aim: None,
             role,
             cfg,
         }
@@ -165,7 +152,7 @@ impl Brain {
     /// The push handshake of this robot's play, when it plays one.
     pub fn handshake(&self) -> Option<&Handshake> {
         if self.team_play.is_some() {
-            return match self.push_side {
+            return match self.push_life.side {
                 Some(TeamRole::AttackerMain) => self.passer.as_ref().map(|p| &p.hs),
                 Some(_) => self.pusher.as_ref().map(|p| &p.hs),
                 None => None,
@@ -192,12 +179,12 @@ impl Brain {
 
     /// The side of a push this robot plays now.
     pub fn push_side(&self) -> Option<TeamRole> {
-        self.push_side
+        self.push_life.side
     }
 
     /// Which partner's shares the push handshake listens to.
     fn partner_tag(&self) -> Option<RoleTag> {
-        let side = match (&self.role, self.push_side) {
+        let side = match (&self.role, self.push_life.side) {
             (Role::AttackerMain, _) | (Role::Team, Some(TeamRole::AttackerMain)) => {
                 TeamRole::AttackerMain
             }
@@ -245,7 +232,7 @@ impl Brain {
 
     /// Where pushes go: the scenario's `push_target`, else the centre of the attacked goal.
     pub fn push_target(&self) -> Vec2 {
-        if let Some(aim) = self.push_aim.filter(|_| self.push_side.is_some()) {
+        if let Some(aim) = self.push_life.aim.filter(|_| self.push_life.side.is_some()) {
             return aim;
         }
         self.cfg.play.push_target.unwrap_or_else(|| {
@@ -526,7 +513,7 @@ impl Brain {
         if game && !as_passer {
             // The pusher pushes where the passer's plan says.
             if let Some((s, _)) = partner {
-                self.push_aim = Some(Vec2::new(s.push.push_target[0], s.push.push_target[1]));
+                self.push_life.aim = Some(Vec2::new(s.push.push_target[0], s.push.push_target[1]));
             }
         }
         let push_target = self.push_target();

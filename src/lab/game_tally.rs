@@ -190,7 +190,7 @@ impl GameTally {
                     self.follow(world, brains, t_s, |f| f.touched(touch));
                     let skill = b
                         .team_play()
-                        .and_then(|tp| tp.ball_play.last_kick)
+                        .and_then(|tp| tp.ball_play().last_kick)
                         .map(|(s, _)| s);
                     match skill {
                         Some(BallSkill::Pass) => {

@@ -88,7 +88,10 @@ mod tests {
         let opts = [("shoot", 0.4), ("pass", 0.4), ("dribble", 0.1)];
         assert_eq!(select(&opts, None, 0.1), Some(("shoot", 0.4)));
         assert_eq!(select(&opts, Some("pass"), 0.1).map(|b| b.0), Some("pass"));
-        assert_eq!(select(&opts, Some("dribble"), 0.1).map(|b| b.0), Some("shoot"));
+        assert_eq!(
+            select(&opts, Some("dribble"), 0.1).map(|b| b.0),
+            Some("shoot")
+        );
         assert_eq!(select::<&str>(&[], None, 0.1), None);
     }
 }

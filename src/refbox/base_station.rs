@@ -24,7 +24,6 @@ pub struct BaseStation {
     play_on: bool,
 }
 
-
 impl BaseStation {
     /// A new RefBox link: the next WELCOME names us again.
     pub fn reconnected(&mut self) {

@@ -115,38 +115,11 @@ impl BallPlay {
     }
 
     pub fn tick(&mut self, c: &BallContext) -> BallDecision {
-        let none = |out| BallDecision {
-            out,
-            start_push: false,
-        };
         if !c.held {
-            self.took_ball_at = None;
-            // A kick just asked for: wait for the ball to leave before fetching it again.
-            if matches!(self.skill, Some(BallSkill::Shoot | BallSkill::Pass))
-                && self.kick.phase == KickPhase::Kicked
-            {
-                self.skill = None;
-            }
-            let Some(b) = c.ball else {
-                return none(PlayOutput::stop(true));
+            return BallDecision {
+                out: self.without_ball(c),
+                start_push: false,
             };
-            if c.opponent_on_ball {
-                self.set(c.now, BallSkill::Block);
-                let away = (c.own_goal - b.pos)
-                    .normalized()
-                    .unwrap_or(Vec2::new(0.0, -1.0));
-                let pos = b.pos + away * 0.8;
-                return none(PlayOutput::goto(
-                    Pose2 {
-                        pos,
-                        heading_rad: (b.pos - pos).angle(),
-                    },
-                    c.cfg.robot.v_max_mps,
-                    true,
-                ));
-            }
-            self.set(c.now, BallSkill::Fetch);
-            return none(self.fetch(c, &b));
         }
         let took = *self.took_ball_at.get_or_insert(c.pose.pos);
         let dribbled = c.pose.pos.distance(took);
@@ -169,6 +142,45 @@ impl BallPlay {
                 };
             }
         }
+        BallDecision {
+            out: self.run_skill(c),
+            start_push: false,
+        }
+    }
+
+    /// Without the ball: block an opponent's way to our goal, else fetch it.
+    fn without_ball(&mut self, c: &BallContext) -> PlayOutput {
+        self.took_ball_at = None;
+        // A kick just asked for: wait for the ball to leave before fetching it again.
+        if matches!(self.skill, Some(BallSkill::Shoot | BallSkill::Pass))
+            && self.kick.phase == KickPhase::Kicked
+        {
+            self.skill = None;
+        }
+        let Some(b) = c.ball else {
+            return PlayOutput::stop(true);
+        };
+        if c.opponent_on_ball {
+            self.set(c.now, BallSkill::Block);
+            let away = (c.own_goal - b.pos)
+                .normalized()
+                .unwrap_or(Vec2::new(0.0, -1.0));
+            let pos = b.pos + away * 0.8;
+            return PlayOutput::goto(
+                Pose2 {
+                    pos,
+                    heading_rad: (b.pos - pos).angle(),
+                },
+                c.cfg.robot.v_max_mps,
+                true,
+            );
+        }
+        self.set(c.now, BallSkill::Fetch);
+        self.fetch(c, &b)
+    }
+
+    /// One tick of the skill chosen with the ball: aim and kick, or dribble.
+    fn run_skill(&mut self, c: &BallContext) -> PlayOutput {
         match self.skill {
             Some(BallSkill::Shoot | BallSkill::Pass) => {
                 let k = self.kick.tick(
@@ -183,7 +195,7 @@ impl BallPlay {
                 if k.kick_effort > 0.0 {
                     self.last_kick = Some((self.skill.unwrap_or(BallSkill::Shoot), c.now));
                 }
-                none(PlayOutput {
+                PlayOutput {
                     motion: k
                         .goal
                         .map_or(crate::play::Motion::Stop, |(target, v_max_mps)| {
@@ -191,20 +203,20 @@ impl BallPlay {
                         }),
                     handler_on: k.handler_on,
                     kick_effort: k.kick_effort,
-                })
+                }
             }
             Some(BallSkill::Dribble) => {
                 let heading = (self.target - c.pose.pos).angle();
-                none(PlayOutput::goto(
+                PlayOutput::goto(
                     Pose2 {
                         pos: self.target,
                         heading_rad: heading,
                     },
                     DRIBBLE_MPS,
                     true,
-                ))
+                )
             }
-            _ => none(PlayOutput::stop(true)),
+            _ => PlayOutput::stop(true),
         }
     }
 

@@ -2,20 +2,9 @@
 //! where the defenders and the attacker assist stand, as anchors the role assignment measures
 //! distances to and the mu-fields start from. Written once in the team frame (attacking +y).
 
-use super::{SetPiece, TeamFrame};
+use super::{SetPiece, Situation, TeamFrame};
 use crate::field::Field;
 use crate::geom::Vec2;
-
-/// What the team is doing, as the formation sees it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Situation {
-    /// We have the ball, or it is free in their half.
-    Attack,
-    /// They have it, or it is free in ours.
-    Defend,
-    OurRestart(SetPiece),
-    TheirRestart(SetPiece),
-}
 
 /// Anchors for `TeamRole::FIELD_ORDER` (defender main, attacker assist, defender assist), in the
 /// field frame.
@@ -52,13 +41,18 @@ pub fn outside(p: Vec2, c: Vec2, r: f64) -> Vec2 {
 }
 
 pub fn anchors(frame: TeamFrame, field: &Field, s: Situation, ball_field: Vec2) -> Anchors {
+    let b = frame.to_team(ball_field);
+    spots_in_team_frame(field, s, b).map(|p| frame.to_field(keep_clear(field, s, b, p)))
+}
+
+/// The situation's spots in the team frame (attacking +y), `b` the ball there.
+fn spots_in_team_frame(field: &Field, s: Situation, b: Vec2) -> Anchors {
     let hl = field.half_length();
     let hw = field.half_width();
-    let b = frame.to_team(ball_field);
     let own_goal = Vec2::new(0.0, -hl);
     // The flank away from the ball: the assist offers width, the second defender the far post.
     let far = if b.x > 0.0 { -1.0 } else { 1.0 };
-    let mut spots = match s {
+    match s {
         Situation::Attack | Situation::OurRestart(SetPiece::FreeKick | SetPiece::DropBall) => [
             // Defender main: on the ball–goal line, well behind the ball.
             own_goal + (b - own_goal) * 0.4,
@@ -124,26 +118,29 @@ pub fn anchors(frame: TeamFrame, field: &Field, s: Situation, ball_field: Vec2) 
             Vec2::new(far * 0.3 * hw, (b.y + 3.0).clamp(-1.0, 2.0)),
             Vec2::new(-far * 0.25 * hw, (b.y - 2.0).clamp(-hl + 1.8, -1.0)),
         ],
-    };
-    for p in &mut spots {
-        *p = clamp_to_field(field, *p);
-        match s {
-            Situation::TheirRestart(k) => {
-                let r = if k == SetPiece::DropBall {
-                    1.0
-                } else {
-                    RESTART_DISTANCE_M
-                };
-                *p = clamp_to_field(field, outside(*p, b, r + 0.4));
-                if k == SetPiece::Kickoff {
-                    p.y = p.y.min(-0.4);
-                }
-            }
-            Situation::OurRestart(SetPiece::Kickoff) => p.y = p.y.min(-0.4),
-            _ => {}
-        }
     }
-    spots.map(|p| frame.to_field(p))
+}
+
+/// A spot on the field, and clear of the ball at the other team's restart (its distance and a
+/// margin); in our half at a kick-off.
+fn keep_clear(field: &Field, s: Situation, b: Vec2, p: Vec2) -> Vec2 {
+    let mut p = clamp_to_field(field, p);
+    match s {
+        Situation::TheirRestart(k) => {
+            let r = if k == SetPiece::DropBall {
+                1.0
+            } else {
+                RESTART_DISTANCE_M
+            };
+            p = clamp_to_field(field, outside(p, b, r + 0.4));
+            if k == SetPiece::Kickoff {
+                p.y = p.y.min(-0.4);
+            }
+        }
+        Situation::OurRestart(SetPiece::Kickoff) => p.y = p.y.min(-0.4),
+        _ => {}
+    }
+    p
 }
 
 #[cfg(test)]

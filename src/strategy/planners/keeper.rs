@@ -1,15 +1,44 @@
-//! The keeper (DESIGN §11): on its line between the ball and the goal centre, and onto the
-//! ball's predicted path when a shot comes (the ball filter's constant-deceleration prediction).
+//! The keeper: on its line between the ball and the goal centre, and onto the ball's predicted
+//! path when a shot comes (the ball filter's constant-deceleration prediction). A slow ball in
+//! its box that no opponent is on, or the ball in its handler, it plays itself (a pass out).
 
-use super::TeamFrame;
+use super::ball_player::play_ball;
+use super::{Planners, RoleContext};
 use crate::field::Field;
 use crate::fusion::BallEstimate;
 use crate::geom::{Pose2, Vec2};
+use crate::play::PlayOutput;
+use crate::strategy::action::TeamAction;
+use crate::strategy::TeamFrame;
 
 /// The keeper's line, this far in front of the goal line.
 const LINE_M: f64 = 0.45;
 /// A ball this fast toward our goal line is a shot to stop.
 const SHOT_SPEED_MPS: f64 = 0.8;
+
+/// The box the keeper plays the ball in: this deep from the goal line, this wide beside the
+/// posts.
+const BOX_DEPTH_M: f64 = 2.0;
+const BOX_BESIDE_POSTS_M: f64 = 0.8;
+/// A ball slower than this in the box is the keeper's to play.
+const PLAYABLE_MPS: f64 = 0.6;
+
+pub fn plan(x: &RoleContext, s: &mut Planners) -> TeamAction {
+    let c = x.c;
+    let field = &c.cfg.field;
+    let in_box = c.ball_pos().is_some_and(|b| {
+        let t = x.frame.to_team(b);
+        t.y < -field.half_length() + BOX_DEPTH_M
+            && t.x.abs() < field.goal_width_m / 2.0 + BOX_BESIDE_POSTS_M
+    });
+    let slow = c.ball.is_some_and(|b| b.vel.norm() < PLAYABLE_MPS);
+    if x.ball_free_play() && (c.held || (in_box && slow && !x.read.opponent_on_ball)) {
+        return TeamAction::play(play_ball(x, s, true, false, 0.0).0);
+    }
+    let t = keeper_target(x.frame, field, c.ball.as_ref());
+    s.target = Some(t.pos);
+    TeamAction::play(PlayOutput::goto(t, c.cfg.robot.v_max_mps, false))
+}
 
 /// Where the keeper stands, facing the ball; `ball` in the field frame.
 pub fn keeper_target(frame: TeamFrame, field: &Field, ball: Option<&BallEstimate>) -> Pose2 {

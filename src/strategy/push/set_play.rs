@@ -9,6 +9,7 @@
 //! spot that has a plan; from there the passer's search at START finds a spot the pusher
 //! reaches before the ball, so the pass goes at once (`Passer::pusher_in_time`).
 
+use super::super::{SetPiece, TeamPlayInput};
 use crate::clock::Micros;
 use crate::config::{BrainConfig, Planner};
 use crate::field::GoalSide;
@@ -16,10 +17,9 @@ use crate::fusion::BallEstimate;
 use crate::geom::{Circle, Pose2, Vec2};
 use crate::mu::Peak;
 use crate::play::{
-    dynpush_plan, report_plan, PassRace, PlanGeometry, SlicedSpots, SpotQuery, PASS_RUN_UP,
+    dynpush_plan, report_plan, PassRace, PlanGeometry, SlicedSpots, SpotQuery,
+    GAME_CHECKS_PER_TICK, GAME_ROWS_PER_TICK, PASS_RUN_UP,
 };
-
-use super::SetPiece;
 
 /// The waiting pose is searched again this often while the restart is prepared.
 pub const SET_PLAY_PERIOD_US: Micros = 250_000;
@@ -105,6 +105,60 @@ impl SetPlaySearch {
         let sp = set_play_of(cfg, ball, pusher, &q, &spots[*next..end]);
         *next = end;
         (sp.is_some() || end == spots.len()).then_some(sp)
+    }
+}
+
+/// The assist's preparation of our restart: the last search's set play (when it was searched)
+/// and the search under way.
+#[derive(Debug, Clone, Default)]
+pub struct SetPlayPrep {
+    last: Option<(Micros, Option<SetPlay>)>,
+    job: Option<SetPlaySearch>,
+}
+
+impl SetPlayPrep {
+    /// One tick of the preparation: the pose to wait at, once a search found a set play. The
+    /// search spans ticks; till it ends the assist keeps to the last one's pose. Not
+    /// `prepare`d (no restart of ours to prepare, the push off): nothing, and nothing kept.
+    pub fn tick(
+        &mut self,
+        c: &TeamPlayInput,
+        anchor: Vec2,
+        attacked: GoalSide,
+        prepare: bool,
+    ) -> Option<Pose2> {
+        if !prepare {
+            *self = SetPlayPrep::default();
+            return None;
+        }
+        let b = c.ball.as_ref()?;
+        if self.job.is_none()
+            && self
+                .last
+                .is_none_or(|(t, _)| c.now >= t + SET_PLAY_PERIOD_US)
+        {
+            self.job = Some(SetPlaySearch::start(
+                c.cfg,
+                b,
+                anchor,
+                attacked,
+                c.obstacles,
+            ));
+        }
+        let done = self
+            .job
+            .as_mut()
+            .and_then(|job| job.step(c.cfg, b, c.pose, GAME_ROWS_PER_TICK, GAME_CHECKS_PER_TICK));
+        if let Some(sp) = done {
+            self.last = Some((c.now, sp));
+            self.job = None;
+        }
+        self.spot().map(|sp| sp.wait)
+    }
+
+    /// The set play found last (what the assist proposes in its share).
+    pub fn spot(&self) -> Option<SetPlay> {
+        self.last.and_then(|(_, sp)| sp)
     }
 }
 
