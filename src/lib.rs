@@ -28,6 +28,7 @@ pub mod scenario;
 pub mod sensors;
 pub mod sim;
 pub mod strategy;
+pub mod summary;
 pub mod team;
 pub mod view;
 pub mod world;

@@ -553,3 +553,29 @@ fn bad_input_to_the_real_time_commands_exits_2_before_touching_the_network() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn every_command_shows_an_example_in_its_help() {
+    let top = bin().arg("--help").output().unwrap();
+    let text = String::from_utf8_lossy(&top.stdout).to_string();
+    assert!(text.contains("Examples:"), "{text}");
+    // The subcommands as the top-level help lists them.
+    let commands: Vec<String> = text
+        .lines()
+        .skip_while(|l| !l.starts_with("Commands:"))
+        .skip(1)
+        .take_while(|l| l.starts_with("  "))
+        .filter_map(|l| l.split_whitespace().next().map(str::to_owned))
+        .filter(|c| c != "help")
+        .collect();
+    assert!(commands.len() >= 12, "{commands:?}");
+    for c in commands {
+        let out = bin().args([c.as_str(), "--help"]).output().unwrap();
+        let help = String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{c}");
+        assert!(
+            help.contains("Example:\n  dynpush "),
+            "`dynpush {c} --help` has no example: {help}"
+        );
+    }
+}

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{bin, game_flow, goals_given, in_private_netns, pid_alive};
+use common::{bin, game_flow, goals_for, goals_given, in_private_netns, pid_alive};
 use serde_json::Value;
 
 #[test]
@@ -30,6 +30,7 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    common::assert_conforms_to(&v, "match-summary");
     assert_eq!(v["format"], "5v5", "{v}");
     assert_eq!(v["teams"]["B"], "nopush", "{v}");
     let cmds: Vec<String> = serde_json::from_value(v["referee"]["commands"].clone()).unwrap();
@@ -48,14 +49,14 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
         refused.values().all(|n| n.as_u64() == Some(0)),
         "{refused:?}"
     );
-    let score = v["score"].as_array().expect("a final score");
-    assert_eq!(score.len(), 2, "{v}");
-    let goals = goals_given(&cmds);
+    // Each team's score is its GOAL commands, and the world saw every goal the referee gave.
+    let score: [u64; 2] = serde_json::from_value(v["score"].clone()).expect("a final score");
     assert_eq!(
-        score.iter().map(|g| g.as_u64().unwrap()).sum::<u64>(),
-        goals,
+        score,
+        [goals_for(&cmds, "A"), goals_for(&cmds, "B")],
         "{cmds:?}"
     );
+    assert!(v["goals"].as_u64().unwrap() >= goals_given(&cmds), "{v}");
     assert_eq!(v["sim"]["rejected"].as_u64(), Some(0), "{v}");
     let robots = v["robots"].as_array().unwrap();
     assert_eq!(robots.len(), 10);

@@ -4,7 +4,7 @@
 mod common;
 
 use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -104,6 +104,7 @@ fn a_refereed_two_robot_match_scores_restarts_and_leaves_no_child_behind() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");
     let v: Value = serde_json::from_slice(&out.stdout).expect("JSON summary");
+    common::assert_conforms_to(&v, "match-summary");
     assert!(v["goals"].as_u64().unwrap() >= 1, "{v}");
     assert!(v["push_successes"].as_u64().unwrap() >= 1, "{v}");
     // Under the automatic referee: the kick-off, the goal counted, the other team's kick-off.
@@ -754,27 +755,9 @@ fn the_referee_stops_and_starts_the_robots_and_the_worldstate_validates() {
         ws.is_object(),
         "no worldstate with both robots and both obstacles reached the refbox"
     );
-    if let Some(py) = common::python_with("jsonschema") {
-        let ws_file = dir.join("worldstate.json");
-        std::fs::write(&ws_file, ws.to_string()).unwrap();
-        let schema = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("deploy/refbox/MSLWMD-schema.json");
-        let out = Command::new(py)
-            .args([
-                "-c",
-                "import json, sys, jsonschema; \
-                 jsonschema.validate(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])))",
-            ])
-            .arg(&ws_file)
-            .arg(&schema)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}\n{ws}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-    }
+    let schema =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/refbox/MSLWMD-schema.json");
+    common::assert_conforms(&ws, &schema);
     let send = |args: &[&str]| {
         let out = bin()
             .args(["refbox", "send"])

@@ -76,11 +76,12 @@ fn a_recorded_5v5_game_reads_back_elsewhere_and_every_brain_reruns_identically()
             "{per_topic:?}"
         );
     }
-    // Ground truth at the sim's 100 Hz (the referee's look rate) for the whole game: what the recorder kept and what it
-    // counted as missed (from the sim's sequence numbers) make up what the sim published. How
-    // much is kept depends on the load: 40-60 % of it here, with ten daemons on 2 cores (a
-    // fixed floor of 500 kept made this test fail on a busy run).
-    let published = v["sim"]["world_loop"]["ticks"].as_u64().unwrap() / 10;
+    // Ground truth for the whole game: what the recorder kept and what it counted as missed
+    // (from the sim's sequence numbers) make up what the sim published. How much is kept
+    // depends on the load: 40-60 % of it here, with ten daemons on 2 cores (a fixed floor of
+    // 500 kept made this test fail on a busy run).
+    let published = v["sim"]["world_published"].as_u64().unwrap();
+    assert!(published > 0, "{v}");
     let kept = per_topic["dynpush/sim/world"];
     let missed = rec["missed"]["dynpush/sim/world"].as_u64().unwrap_or(0);
     assert!(kept > 0, "{per_topic:?}");

@@ -14,7 +14,7 @@ use crate::geom::{Pose2, Vec2};
 pub const SET_PIECE_CLEARANCE_M: f64 = 3.0;
 pub const DROP_BALL_CLEARANCE_M: f64 = 1.0;
 
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum RefereeMode {
     Play,

@@ -4,9 +4,11 @@
 mod fault;
 mod peer_book;
 mod rejects;
+mod report;
 mod seq_tracker;
 
 pub use fault::{FaultInjector, Faults};
 pub use peer_book::{ChannelCounters, PeerBook, Presence, Refused};
 pub use rejects::Rejects;
+pub use report::BusReport;
 pub use seq_tracker::{PeerStats, SeqTracker};

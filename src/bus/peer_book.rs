@@ -145,7 +145,7 @@ impl PeerBook {
 }
 
 /// The team channel's own counters, for `status`.
-#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+#[derive(Debug, Clone, Default, Serialize, serde::Deserialize, PartialEq, schemars::JsonSchema)]
 pub struct ChannelCounters {
     pub datagrams_in: u64,
     pub datagrams_out: u64,

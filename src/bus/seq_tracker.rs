@@ -25,7 +25,7 @@ pub struct SeqTracker {
     peers: BTreeMap<String, Peer>,
 }
 
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq, schemars::JsonSchema)]
 pub struct PeerStats {
     pub peer: String,
     pub received: u64,

@@ -8,7 +8,9 @@ use serde::Serialize;
 
 use crate::world::{Event, EventKind, World};
 
-#[derive(Debug, Clone, Copy, Default, Serialize, PartialEq)]
+#[derive(
+    Debug, Clone, Copy, Default, Serialize, serde::Deserialize, PartialEq, schemars::JsonSchema,
+)]
 pub struct TeamBallFigures {
     pub kicks: u32,
     /// Kicks taken next by a teammate of the kicker (passes that arrived, push passes

@@ -50,14 +50,14 @@ pub struct MatchTally {
 }
 
 /// One push attempt's timing, sim seconds.
-#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+#[derive(Debug, Clone, Copy, Serialize, serde::Deserialize, PartialEq, schemars::JsonSchema)]
 pub struct Decision {
     /// The pass (`None`: a scenario that rolls the ball itself).
     pub kick_s: Option<f64>,
     pub verdict_s: f64,
 }
 
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Default, Serialize, serde::Deserialize, PartialEq, schemars::JsonSchema)]
 pub struct TallyReport {
     pub goals: u32,
     pub goals_a: u32,

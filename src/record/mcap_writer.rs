@@ -12,7 +12,9 @@ const CHUNK_BYTES: usize = 1 << 20;
 const ZSTD_LEVEL: i32 = 1;
 
 /// What was written, per channel.
-#[derive(Debug, Clone, Default, PartialEq, serde::Serialize)]
+#[derive(
+    Debug, Clone, Default, PartialEq, serde::Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 pub struct McapStats {
     pub messages: u64,
     pub bytes: u64,

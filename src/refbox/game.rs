@@ -19,7 +19,9 @@ pub enum Part {
     Penalties,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 pub enum Phase {
     PreGame,
     Stopped,

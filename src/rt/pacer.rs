@@ -37,7 +37,9 @@ pub struct Pacer<C: PaceClock = RealTime> {
 pub const MAX_CATCH_UP: u32 = 50;
 
 /// What a loop did, in the units of the `dynpush match` contract.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 pub struct LoopStats {
     pub ticks: u64,
     pub hz: f64,

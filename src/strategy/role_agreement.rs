@@ -6,7 +6,9 @@
 
 use serde::Serialize;
 
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Serialize, serde::Deserialize, schemars::JsonSchema,
+)]
 pub struct RoleAgreement {
     /// Seconds of play sampled.
     pub play_s: f64,
@@ -17,6 +19,7 @@ pub struct RoleAgreement {
     pub double_ball_player_s: f64,
     pub no_ball_player_s: f64,
     #[serde(skip)]
+    #[schemars(skip)]
     in_conflict: bool,
 }
 

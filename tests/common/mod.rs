@@ -242,6 +242,16 @@ pub fn goals_given(cmds: &[String]) -> u64 {
         .count() as u64
 }
 
+/// The referee's goals for `team` ("GOAL A") among `cmds`.
+pub fn goals_for(cmds: &[String], team: &str) -> u64 {
+    cmds.iter()
+        .filter(|c| {
+            let mut w = c.split_whitespace();
+            w.next() == Some("GOAL") && w.next() == Some(team)
+        })
+        .count() as u64
+}
+
 /// A Python that imports `module` (`DYNPUSH_PYTHON`, else `python3`); `None` to skip, except
 /// where `DYNPUSH_REQUIRE_PYTHON_TOOLS` says CI installed them.
 pub fn python_with(module: &str) -> Option<std::path::PathBuf> {
@@ -259,6 +269,11 @@ pub fn python_with(module: &str) -> Option<std::path::PathBuf> {
     assert!(
         std::env::var_os("DYNPUSH_REQUIRE_PYTHON_TOOLS").is_none(),
         "{} cannot import {module}, which CI installs",
+        py.display()
+    );
+    eprintln!(
+        "skipped: {} cannot import the PyPI module `{module}` (pip install {module}; \
+         DYNPUSH_PYTHON names another interpreter)",
         py.display()
     );
     None
@@ -297,4 +312,49 @@ pub fn poll<T>(secs: f64, mut f: impl FnMut() -> Option<T>) -> Option<T> {
 pub fn kill(child: &mut std::process::Child) {
     let _ = child.kill();
     let _ = child.wait();
+}
+
+/// Validates `doc` against the JSON `schema` file with the PyPI `jsonschema` (skipped, and
+/// said so, without it); panics with the validator's message when it does not conform.
+pub fn assert_conforms(doc: &serde_json::Value, schema: &std::path::Path) {
+    let Some(py) = python_with("jsonschema") else {
+        return;
+    };
+    let file = std::env::temp_dir().join(format!(
+        "dynpush-doc-{}-{}.json",
+        std::process::id(),
+        schema
+            .file_stem()
+            .map_or("doc".into(), |s| s.to_string_lossy())
+    ));
+    std::fs::write(&file, doc.to_string()).unwrap();
+    let out = Command::new(py)
+        .args([
+            "-c",
+            "import json, sys, jsonschema; \
+             jsonschema.validate(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])))",
+        ])
+        .arg(&file)
+        .arg(schema)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&file);
+    assert!(
+        out.status.success(),
+        "{} does not conform to {}: {}",
+        doc,
+        schema.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Validates `doc` against the schema `dynpush schema NAME` prints (its own types').
+pub fn assert_conforms_to(doc: &serde_json::Value, name: &str) {
+    let out = bin().args(["schema", name]).output().unwrap();
+    assert!(out.status.success(), "dynpush schema {name}");
+    let path =
+        std::env::temp_dir().join(format!("dynpush-{}-{name}.schema.json", std::process::id()));
+    std::fs::write(&path, &out.stdout).unwrap();
+    assert_conforms(doc, &path);
+    let _ = std::fs::remove_file(&path);
 }

@@ -64,10 +64,11 @@ pub fn run(a: BasestationArgs) -> anyhow::Result<ExitCode> {
             _ = duration => Ok(ExitCode::SUCCESS),
         };
         // Last line: what the team channel said about the team's roles.
-        println!(
-            "{}",
-            json!({"basestation": a.team.as_str(), "roles": lock(&state).agreement})
-        );
+        let summary = dynpush::summary::BaseStationSummary {
+            basestation: a.team.as_str().to_string(),
+            roles: lock(&state).agreement,
+        };
+        println!("{}", serde_json::to_string(&summary).unwrap_or_default());
         r
     })
 }

@@ -52,7 +52,7 @@ const MATCH_SCENARIO: &str = include_str!("../../../deploy/scenarios/match-5v5.t
 
 #[derive(Serialize)]
 struct BenchReport {
-    machine: Machine,
+    machine: dynpush::summary::MachineInfo,
     world_only_steps_per_s: f64,
     lockstep_steps_per_s: f64,
     realtime_factor: f64,
@@ -159,26 +159,6 @@ fn measure(scn: &dynpush::scenario::Scenario, name: &'static str) -> Measured {
     (world_rate, lockstep_rate, ticks, by_role(name, &snaps, &ls))
 }
 
-#[derive(Serialize)]
-struct Machine {
-    cpu: String,
-    cores: usize,
-    os: String,
-}
-
-pub fn machine() -> (String, usize, String) {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown".into());
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    (cpu, cores, std::env::consts::OS.to_string())
-}
-
 /// One game of 2 × `half_s` (dynpush both sides, the scenario's seed), its brains timed.
 fn measure_game(half_s: f64) -> anyhow::Result<GameBench> {
     use dynpush::lab::{play_game_watched, GameOptions};
@@ -230,9 +210,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
     let (push_world, push_lockstep, push_costs, push_snaps) = measure(&push, "push play");
     costs.extend(push_costs);
     snapshot_us.extend(push_snaps);
-    let (cpu, cores, os) = machine();
     let r = BenchReport {
-        machine: Machine { cpu, cores, os },
+        machine: dynpush::summary::MachineInfo::this(),
         world_only_steps_per_s: world_rate,
         lockstep_steps_per_s: lockstep_rate,
         realtime_factor: lockstep_rate / 1000.0,

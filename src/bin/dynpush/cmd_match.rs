@@ -18,7 +18,10 @@ use clap::Args;
 use dynpush::play::Planner;
 use dynpush::rt::bare_sleep_loop;
 use dynpush::scenario::ScenarioFile;
-use serde_json::{json, Value};
+use dynpush::summary::{
+    self, BaseStationSummary, ChildExit, MachineInfo, MatchFormat, MatchSummary, PerTeam,
+    RefboxSummary, RefereeSummary, RobotSummary, SimLoopSummary, SimSummary,
+};
 
 use crate::shell::args::{self, FaultArgs};
 use crate::shell::multicast::TeamBus;
@@ -234,16 +237,11 @@ fn stop(p: &mut Proc, grace: Duration) {
 }
 
 /// The last line of a child's stdout that parses as a JSON object.
-fn last_json(p: &Proc) -> Option<Value> {
+/// The child's summary: its last line that reads as a `T`.
+fn last_of<T: serde::de::DeserializeOwned>(p: &Proc) -> Option<T> {
     // The reader thread may still be draining the pipe right after the exit.
     for _ in 0..50 {
-        let found = p.lines.lock().ok().and_then(|l| {
-            l.iter().rev().find_map(|s| {
-                serde_json::from_str::<Value>(s)
-                    .ok()
-                    .filter(Value::is_object)
-            })
-        });
+        let found = p.lines.lock().ok().and_then(|l| summary::last_of(&l));
         if found.is_some() {
             return found;
         }
@@ -252,13 +250,9 @@ fn last_json(p: &Proc) -> Option<Value> {
     None
 }
 
-/// The last JSON line of the child named `name` among `procs` (null if none).
-fn last_json_of(procs: &[Proc], name: &str) -> Value {
-    procs
-        .iter()
-        .find(|p| p.name == name)
-        .and_then(last_json)
-        .unwrap_or(Value::Null)
+/// The summary of the child named `name` among `procs`.
+fn last_of_named<T: serde::de::DeserializeOwned>(procs: &[Proc], name: &str) -> Option<T> {
+    procs.iter().find(|p| p.name == name).and_then(last_of)
 }
 
 fn rt_dir() -> std::path::PathBuf {
@@ -418,7 +412,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
     let bare = bare.join().unwrap_or_default();
     let summary = summarize(&a, &plan, &mut m, started, interrupted, bare);
     if a.json {
-        println!("{summary}");
+        println!("{}", serde_json::to_string(&summary)?);
     } else {
         print_text(&summary);
     }
@@ -749,143 +743,127 @@ fn summarize(
     started: Instant,
     interrupted: bool,
     bare: dynpush::rt::LoopStats,
-) -> Value {
-    let referee = last_json_of(&m.referee, "refbox");
-    let sim_summary = last_json(&m.sim).unwrap_or(Value::Null);
-    let robot_reports: Vec<Value> = m
+) -> MatchSummary {
+    let referee: Option<RefboxSummary> = last_of_named(&m.referee, "refbox");
+    let sim: SimSummary = last_of(&m.sim).unwrap_or_default();
+    let robots = m
         .robots
         .iter()
-        .map(|r| {
-            let j = last_json(r).unwrap_or(Value::Null);
-            json!({
-                "name": r.name,
-                "role": j["role"],
-                "roles": j["roles"],
-                "push_declines": j["brain"]["push_declines"],
-                "motion": j["motion"],
-                "bus": j["bus"],
-                "aborts": j["brain"]["aborts"],
-                "phase": j["brain"]["phase"],
-                "referee_mode": j["referee_mode"],
-                "last_abort": j["last_abort"],
-            })
-        })
+        .map(|r| RobotSummary::of(&r.name, last_of(r)))
         .collect();
-    let recording = last_json_of(&m.watchers, "record");
-    // The view's own last line: its URL and what it streamed.
-    let view = last_json_of(&m.watchers, "view");
-    let children: Vec<Value> = std::iter::once(&mut m.sim)
+    let role_agreement = m
+        .referee
+        .iter()
+        .filter(|p| p.name.starts_with("basestation-"))
+        .filter_map(last_of::<BaseStationSummary>)
+        .map(|b| (b.basestation, b.roles))
+        .collect();
+    let children = std::iter::once(&mut m.sim)
         .chain(m.referee.iter_mut())
         .chain(m.robots.iter_mut())
         .chain(m.watchers.iter_mut())
-        .map(|p| {
-            let exit = p.child.try_wait().ok().flatten().and_then(|s| s.code());
-            json!({"name": p.name, "pid": p.child.id(), "exit": exit})
+        .map(|p| ChildExit {
+            name: p.name.clone(),
+            pid: p.child.id(),
+            exit: p.child.try_wait().ok().flatten().and_then(|s| s.code()),
         })
         .collect();
-    let machine = {
-        let (cpu, cores, os) = crate::cmd_bench::machine();
-        json!({"cpu": cpu, "cores": cores, "os": os})
-    };
-    json!({
-        "scenario": p.scn.name,
-        "format": match a.format { Format::Drill => "drill", Format::FiveVsFive => "5v5" },
-        "teams": {"A": p.teams[0].name(), "B": p.teams[1].name()},
-        "half_s": p.game_half_s,
-        "seed": p.seed,
-        "planner": a.planner.name(),
-        "loss": p.loss,
-        "delay_ms": p.delay_ms,
-        "team_bus": format!("{:?}", a.team_bus).to_lowercase(),
-        "netns": p.netns,
-        "rt_priority": a.rt_priority,
-        "zenoh": p.endpoint,
-        "view": view,
-        "recording": recording,
-        "goals": sim_summary["goals"],
-        "push_attempts": sim_summary["push_attempts"],
-        "push_successes": sim_summary["push_successes"],
-        "outcomes": sim_summary["outcomes"],
-        "decisions": sim_summary["decisions"],
-        "play_started_s": sim_summary["play_started_s"],
-        "sim_time_s": sim_summary["sim_time_s"],
-        "wall_time_s": started.elapsed().as_secs_f64(),
-        "interrupted": interrupted,
-        "robots": robot_reports,
-        "score": referee["score"],
-        "ball": sim_summary["ball"],
-        "role_agreement": m
-            .referee
-            .iter()
-            .filter(|p| p.name.starts_with("basestation-"))
-            .filter_map(|p| last_json(p).map(|j| (p.name.trim_start_matches("basestation-").to_string(), j["roles"].clone())))
-            .collect::<serde_json::Map<String, Value>>(),
-        "referee": {
-            "commands": referee["commands"],
-            "phase": referee["phase"],
-            "rejected": referee["rejected"],
+    MatchSummary {
+        scenario: p.scn.name.clone(),
+        format: match a.format {
+            Format::Drill => MatchFormat::Drill,
+            Format::FiveVsFive => MatchFormat::FiveVsFive,
         },
-        "children": children,
-        "bare_loop": bare,
-        "sim": {
-            "world_loop": sim_summary["world_loop"],
-            "rejected": sim_summary["rejected"],
-            "halts": sim_summary["halts"],
+        teams: PerTeam {
+            a: p.teams[0].name().to_string(),
+            b: p.teams[1].name().to_string(),
         },
-        "machine": machine,
-    })
+        half_s: p.game_half_s,
+        seed: p.seed,
+        planner: a.planner,
+        loss: p.loss,
+        delay_ms: p.delay_ms,
+        team_bus: format!("{:?}", a.team_bus).to_lowercase(),
+        netns: p.netns.clone(),
+        rt_priority: a.rt_priority,
+        zenoh: p.endpoint.clone(),
+        view: last_of_named(&m.watchers, "view"),
+        recording: last_of_named(&m.watchers, "record"),
+        goals: sim.goals,
+        push_attempts: sim.push_attempts,
+        push_successes: sim.push_successes,
+        outcomes: sim.outcomes,
+        decisions: sim.decisions,
+        play_started_s: sim.play_started_s,
+        sim_time_s: sim.sim_time_s,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        interrupted,
+        robots,
+        score: referee.as_ref().map(|r| r.score),
+        ball: sim.ball,
+        role_agreement,
+        referee: referee.map_or_else(RefereeSummary::default, |r| RefereeSummary {
+            commands: r.commands,
+            phase: Some(r.phase),
+            rejected: r.rejected,
+        }),
+        children,
+        bare_loop: bare,
+        sim: SimLoopSummary {
+            world_loop: sim.world_loop,
+            world_published: sim.world_published,
+            rejected: sim.rejected,
+            halts: sim.halts,
+        },
+        machine: MachineInfo::this(),
+    }
 }
 
-fn print_text(s: &Value) {
+fn print_text(s: &MatchSummary) {
     println!(
         "match {}: {} goals, {} of {} pushes scored, {:.1} s wall",
-        s["scenario"].as_str().unwrap_or("?"),
-        s["goals"],
-        s["push_successes"],
-        s["push_attempts"],
-        s["wall_time_s"].as_f64().unwrap_or(0.0)
+        s.scenario, s.goals, s.push_successes, s.push_attempts, s.wall_time_s
     );
-    if let Some(url) = s["view"]["url"].as_str() {
+    if let Some(v) = &s.view {
         println!(
-            "  live view was at {url}: {:.1} frames/s, {:.0} kB/s to each page",
-            s["view"]["stream"]["frames_per_s"].as_f64().unwrap_or(0.0),
-            s["view"]["stream"]["bytes_per_s"].as_f64().unwrap_or(0.0) / 1000.0
+            "  live view was at {}: {:.1} frames/s, {:.0} kB/s to each page",
+            v.url,
+            v.stream.frames_per_s,
+            v.stream.bytes_per_s / 1000.0
         );
     }
-    if let Some(file) = s["recording"]["file"].as_str() {
+    if let Some(r) = &s.recording {
         println!(
-            "  recorded {} messages on {} channels to {file} ({} bytes): `dynpush replay {file}`",
-            s["recording"]["messages"],
-            s["recording"]["per_topic"]
-                .as_object()
-                .map_or(0, |m| m.len()),
-            s["recording"]["bytes"],
+            "  recorded {} messages on {} channels to {} ({} bytes): `dynpush replay {}`",
+            r.mcap.messages,
+            r.mcap.per_topic.len(),
+            r.file,
+            r.mcap.bytes,
+            r.file
         );
     }
-    let b = &s["bare_loop"];
+    let b = &s.bare_loop;
     println!(
         "  bare 1 kHz sleep loop: late p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs",
-        b["late_p50_us"].as_f64().unwrap_or(0.0),
-        b["late_p99_us"].as_f64().unwrap_or(0.0),
-        b["late_max_us"].as_f64().unwrap_or(0.0)
+        b.late_p50_us, b.late_p99_us, b.late_max_us
     );
-    for r in s["robots"].as_array().into_iter().flatten() {
-        let (m, bus) = (&r["motion"], &r["bus"]);
+    for r in &s.robots {
+        let (m, bus) = (&r.motion, &r.bus);
         println!(
             "  {} {}: motion {:.1} Hz, late p50 {:.0} / p99 {:.0} / max {:.0} µs, {} overruns; \
              bus sent {} recv {} lost {} rejected {}, {:.0} B/s",
-            r["name"].as_str().unwrap_or("?"),
-            r["role"].as_str().unwrap_or("?"),
-            m["hz"].as_f64().unwrap_or(0.0),
-            m["late_p50_us"].as_f64().unwrap_or(0.0),
-            m["late_p99_us"].as_f64().unwrap_or(0.0),
-            m["late_max_us"].as_f64().unwrap_or(0.0),
-            m["overruns"],
-            bus["sent"],
-            bus["received"],
-            bus["lost"],
-            bus["rejected"],
-            bus["bytes_per_s"].as_f64().unwrap_or(0.0)
+            r.name,
+            r.role,
+            m.hz,
+            m.late_p50_us,
+            m.late_p99_us,
+            m.late_max_us,
+            m.overruns,
+            bus.sent,
+            bus.received,
+            bus.lost,
+            bus.rejected,
+            bus.bytes_per_s
         );
     }
 }

@@ -86,9 +86,13 @@ async fn record(a: RecordArgs) -> anyhow::Result<ExitCode> {
     }
     drop(messages);
     let summary = rec.finish().context("finishing the recording")?;
-    let mut v = serde_json::to_value(&summary)?;
-    v["file"] = a.file.display().to_string().into();
-    v["dropped"] = dropped.into();
-    println!("{v}");
+    let s = dynpush::summary::RecordingSummary {
+        file: a.file.display().to_string(),
+        mcap: summary.mcap,
+        rejected: summary.rejected,
+        missed: summary.missed,
+        dropped,
+    };
+    println!("{}", serde_json::to_string(&s)?);
     Ok(ExitCode::SUCCESS)
 }

@@ -384,11 +384,13 @@ async fn serve(
         _ = game_over => {}
     }
     let r = lock(&referee);
-    println!(
-        "{}",
-        json!({"score": r.game.score, "phase": format!("{:?}", r.game.phase),
-               "rejected": r.rejected, "commands": r.sent})
-    );
+    let summary = dynpush::summary::RefboxSummary {
+        score: r.game.score,
+        phase: r.game.phase,
+        rejected: r.rejected.clone(),
+        commands: r.sent.clone(),
+    };
+    println!("{}", serde_json::to_string(&summary)?);
     Ok(ExitCode::SUCCESS)
 }
 

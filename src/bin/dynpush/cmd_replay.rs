@@ -243,7 +243,7 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
         }
     }
     let mut s = served.summary();
-    s["messages"] = lock(&shared).0.messages.into();
-    println!("{s}");
+    s.messages = lock(&shared).0.messages;
+    println!("{}", serde_json::to_string(&s)?);
     Ok(ExitCode::SUCCESS)
 }

@@ -40,11 +40,11 @@ fn real_time(a: SimArgs, scn: Scenario) -> anyhow::Result<ExitCode> {
         zenoh: a.zenoh,
     }))?;
     if a.json {
-        println!("{summary}");
+        println!("{}", serde_json::to_string(&summary)?);
     } else {
         println!(
             "dynpush sim: done: {} goals, {} of {} pushes scored",
-            summary["goals"], summary["push_successes"], summary["push_attempts"]
+            summary.goals, summary.push_successes, summary.push_attempts
         );
     }
     Ok(ExitCode::SUCCESS)

@@ -8,6 +8,7 @@ use std::sync::{Arc, Mutex};
 use anyhow::Context;
 use clap::Args;
 use dynpush::record::catalogue::Kind;
+use dynpush::summary::ViewSummary;
 use dynpush::view::ViewModel;
 use serde_json::{json, Value};
 use tokio::sync::{mpsc, watch};
@@ -88,15 +89,18 @@ impl Served {
         self.ticks.send_modify(|t| *t += 1);
     }
 
-    pub fn summary(&self) -> Value {
+    /// The view's figures so far (its caller adds the messages it took).
+    pub fn summary(&self) -> ViewSummary {
         let r = lock(&self.web.reports);
-        json!({
-            "url": self.url,
-            "stream": self.web.stream(),
-            "clients": r.clients,
-            "page_reports": r.count,
-            "last_page_report": r.last,
-        })
+        ViewSummary {
+            url: self.url.clone(),
+            stream: self.web.stream(),
+            clients: r.clients,
+            page_reports: r.count,
+            last_page_report: r.last.clone(),
+            messages: 0,
+            rejected: 0,
+        }
     }
 }
 
@@ -133,8 +137,8 @@ async fn view(a: ViewArgs) -> anyhow::Result<ExitCode> {
     }
     drop(tap);
     let mut s = served.summary();
-    s["messages"] = lock(&model).messages.into();
-    s["rejected"] = rejected.into();
-    println!("{s}");
+    s.messages = lock(&model).messages;
+    s.rejected = rejected;
+    println!("{}", serde_json::to_string(&s)?);
     Ok(ExitCode::SUCCESS)
 }

@@ -9,6 +9,7 @@ mod cmd_match;
 mod cmd_record;
 mod cmd_refbox;
 mod cmd_replay;
+mod cmd_schema;
 mod cmd_sim;
 mod cmd_view;
 mod daemon;
@@ -23,7 +24,8 @@ use clap::{Parser, Subcommand};
 #[command(
     name = "dynpush",
     version,
-    about = "RoboCup MSL team play around the dynamic push"
+    about = "RoboCup MSL team play around the dynamic push",
+    after_help = "Examples:\n  dynpush match                               the push drill as processes, with its live view\n  dynpush match --format 5v5 --half-s 60      a refereed five-a-side game\n  dynpush eval --scenario deploy/scenarios/push-no-obstacles.toml --trials 500"
 )]
 struct Cli {
     #[command(subcommand)]
@@ -34,28 +36,58 @@ struct Cli {
 enum Command {
     /// The sim server: the world in real time on zenoh (`--headless`: world and brains in
     /// lockstep in this process, printing a report).
+    #[command(
+        after_help = "Example:\n  dynpush sim --headless --scenario deploy/scenarios/push-no-obstacles.toml --json"
+    )]
     Sim(cmd_sim::SimArgs),
     /// One robot's daemon: the brain at 1 kHz, vision fusion, the team bus.
+    #[command(
+        after_help = "Example:\n  dynpush robot --team A --id 2 --scenario deploy/scenarios/push-no-obstacles.toml --connect tcp/127.0.0.1:7447"
+    )]
     Robot(daemon::RobotArgs),
     /// A whole match on this machine: the sim server and one robot daemon per scenario robot,
     /// as child processes on 127.0.0.1.
+    #[command(
+        after_help = "Example:\n  dynpush match --format 5v5 --half-s 60 --planner-b nopush --json"
+    )]
     Match(cmd_match::MatchArgs),
     /// The referee-box emulator: the MSL RefBox protocol on TCP 28097 (`refbox send CMD` by hand).
+    #[command(
+        after_help = "Example:\n  dynpush refbox --auto --game --half-s 60 --connect tcp/127.0.0.1:7447"
+    )]
     Refbox(cmd_refbox::RefboxArgs),
     /// A team's base station: RefBox commands to the robots, the team's worldstate to the RefBox.
+    #[command(
+        after_help = "Example:\n  dynpush basestation --team A --refbox 127.0.0.1:28097 --connect tcp/127.0.0.1:7447"
+    )]
     Basestation(cmd_basestation::BasestationArgs),
     /// Check scenario files (or every `.toml` in a directory) and report the first error of each.
+    #[command(after_help = "Example:\n  dynpush check deploy/scenarios")]
     Check(cmd_check::CheckArgs),
     /// Record every bus message of a running match into an MCAP file (Foxglove opens it).
+    #[command(
+        after_help = "Example:\n  dynpush record game.mcap --connect tcp/127.0.0.1:7447 --until-end-game"
+    )]
     Record(cmd_record::RecordArgs),
     /// Play a recording into the view, or rerun a robot's brain on its recorded inputs.
+    #[command(after_help = "Example:\n  dynpush replay game.mcap --view 127.0.0.1:8600")]
     Replay(cmd_replay::ReplayArgs),
     /// The live view of a running match: a web page (field, robots, beliefs, plans, mu-fields).
+    #[command(
+        after_help = "Example:\n  dynpush view --connect tcp/127.0.0.1:7447 --listen 127.0.0.1:8600"
+    )]
     View(cmd_view::ViewArgs),
     /// Evaluate a push scenario over many randomized trials (the lab).
+    #[command(
+        after_help = "Example:\n  dynpush eval --match deploy/scenarios/match-5v5.toml --matches 20 --half-s 120 --planner-b nopush --json"
+    )]
     Eval(cmd_eval::EvalArgs),
     /// Measure world steps/s and the real-time factor of a 2-robot scenario on this machine.
+    #[command(after_help = "Example:\n  dynpush bench --seconds 20")]
     Bench(cmd_bench::BenchArgs),
+    /// Print the JSON schema of a document a command prints (generated from its types).
+    #[command(after_help = "Example:\n  dynpush schema match-summary > match-summary.schema.json")]
+    Schema(cmd_schema::SchemaArgs),
 }
 
 /// An error in what the user gave us (exit 2), as opposed to a failure while running (exit 1).
@@ -90,6 +122,7 @@ fn main() -> ExitCode {
         Command::Replay(a) => cmd_replay::run(a),
         Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),
+        Command::Schema(a) => cmd_schema::run(a),
     };
     match result {
         Ok(code) => code,

@@ -2,11 +2,10 @@
 //! by zenoh callbacks and the bus tasks, read by `status`. (The merged team worldmodel is the
 //! brain's own, shown through the motion loop's snapshot.)
 
-use dynpush::bus::{ChannelCounters, PeerStats, Rejects, SeqTracker};
+use dynpush::bus::{BusReport, ChannelCounters, Rejects, SeqTracker};
 use dynpush::proto::team::TeamShare;
 use dynpush::proto::RobotId;
 use dynpush::rt::Percentiles;
-use serde::Serialize;
 
 #[derive(Debug)]
 pub struct BusState {
@@ -26,27 +25,6 @@ pub struct BusState {
     pub present: Vec<RobotId>,
     /// This robot's latest share and its sequence number, for the `share` queryable.
     pub latest_share: Option<(u32, TeamShare)>,
-}
-
-#[derive(Debug, Clone, Serialize)]
-pub struct BusReport {
-    pub sent: u64,
-    pub received: u64,
-    pub lost: u64,
-    pub loss_rate: f64,
-    pub rejected: u64,
-    pub rejected_by_kind: std::collections::BTreeMap<&'static str, u64>,
-    pub latency_p50_ms: f64,
-    pub latency_p99_ms: f64,
-    pub bytes_per_s: f64,
-    pub injected_drops: u64,
-    pub sensor_latency_p50_ms: f64,
-    pub sensor_latency_p99_ms: f64,
-    pub input_overflow: u64,
-    pub peers_vanished: u64,
-    pub peers: Vec<PeerStats>,
-    pub channel: ChannelCounters,
-    pub present: Vec<RobotId>,
 }
 
 impl BusState {
@@ -81,7 +59,12 @@ impl BusState {
                 lost as f64 / (received + lost) as f64
             },
             rejected: self.rejects.total(),
-            rejected_by_kind: self.rejects.by_kind().clone(),
+            rejected_by_kind: self
+                .rejects
+                .by_kind()
+                .iter()
+                .map(|(k, n)| (k.to_string(), *n))
+                .collect(),
             latency_p50_ms: p50,
             latency_p99_ms: p99,
             bytes_per_s: self.bytes_sent as f64 / elapsed,

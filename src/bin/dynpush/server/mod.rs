@@ -18,6 +18,7 @@ use dynpush::rt::{LoopStats, Pacer};
 use dynpush::scenario::Scenario;
 use dynpush::sensors::SensorFrame;
 use dynpush::sim::{Watchdog, WorldSide};
+use dynpush::summary::{PerTeam, SimRobotView, SimSummary};
 use serde::Serialize;
 use serde_json::json;
 use zenoh::qos::CongestionControl;
@@ -44,22 +45,13 @@ enum Out {
 }
 
 #[derive(Debug, Clone, Default, Serialize)]
-struct RobotView {
-    name: String,
-    halted: bool,
-    halts: u32,
-    silence_ms: Option<f64>,
-    commands: u64,
-}
-
-#[derive(Debug, Clone, Default, Serialize)]
 struct SimStatus {
     scenario: String,
     /// The field's dimensions (the view draws it to scale).
     field: Option<dynpush::field::Field>,
     sim_time_s: f64,
     tally: Option<TallyReport>,
-    robots: Vec<RobotView>,
+    robots: Vec<SimRobotView>,
     world_loop: LoopStats,
     /// World steps that found the inbox held by a command callback and left it for the next
     /// step (a command then acts 1 ms later) rather than wait for the callback.
@@ -76,7 +68,7 @@ struct Inbox {
     placements: u64,
 }
 
-pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
+pub async fn serve(o: ServerOptions) -> anyhow::Result<SimSummary> {
     let scn = o.scenario;
     let session = o.zenoh.open().await?;
     let clock = TeamClock;
@@ -255,10 +247,9 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
         _ = done => {}
     }
     stop.store(true, Ordering::Relaxed);
-    let (tally, ball, loop_stats, sim_time_s) =
-        tokio::task::spawn_blocking(move || world_thread.join())
-            .await?
-            .map_err(|_| anyhow::anyhow!("the world thread panicked"))?;
+    let end = tokio::task::spawn_blocking(move || world_thread.join())
+        .await?
+        .map_err(|_| anyhow::anyhow!("the world thread panicked"))?;
     status_task.abort();
     publisher.abort();
     drop(cmd_sub);
@@ -267,21 +258,36 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<serde_json::Value> {
     let ib = inbox
         .lock()
         .map_err(|_| anyhow::anyhow!("inbox lock poisoned"))?;
-    Ok(json!({
-        "scenario": scn.name,
-        "sim_time_s": sim_time_s,
-        "goals": tally.goals,
-        "push_attempts": tally.push_attempts,
-        "push_successes": tally.push_successes,
-        "outcomes": tally.outcomes,
-        "decisions": tally.decisions,
-        "play_started_s": tally.play_started_s,
-        "world_loop": loop_stats,
-        "rejected": ib.rejects.total(),
-        "halts": ib.watchdogs.iter().map(|w| w.halts).collect::<Vec<_>>(),
-        "ball_placements": ib.placements,
-        "ball": {"A": ball[0], "B": ball[1]},
-    }))
+    let tally = end.tally;
+    Ok(SimSummary {
+        scenario: scn.name,
+        sim_time_s: end.sim_time_s,
+        goals: tally.goals,
+        push_attempts: tally.push_attempts,
+        push_successes: tally.push_successes,
+        outcomes: tally.outcomes,
+        decisions: tally.decisions,
+        play_started_s: tally.play_started_s,
+        world_loop: end.loop_stats,
+        world_published: end.published,
+        rejected: ib.rejects.total(),
+        halts: ib.watchdogs.iter().map(|w| w.halts).collect(),
+        ball_placements: ib.placements,
+        ball: PerTeam {
+            a: end.ball[0],
+            b: end.ball[1],
+        },
+    })
+}
+
+/// What the world thread hands back when it stops.
+struct WorldEnd {
+    tally: TallyReport,
+    ball: [dynpush::lab::TeamBallFigures; 2],
+    loop_stats: LoopStats,
+    sim_time_s: f64,
+    /// Ground-truth snapshots published.
+    published: u64,
 }
 
 struct WorldLoop {
@@ -298,14 +304,7 @@ struct WorldLoop {
 
 /// The world at 1 kHz. World time runs from the team clock's reading at start, so sensor stamps
 /// are team time, which every robot's brain also runs on.
-fn world_loop(
-    w: WorldLoop,
-) -> (
-    TallyReport,
-    [dynpush::lab::TeamBallFigures; 2],
-    LoopStats,
-    f64,
-) {
+fn world_loop(w: WorldLoop) -> WorldEnd {
     let clock = TeamClock;
     let mut side = WorldSide::new(&w.scn).with_view_every(w.world_every);
     let mut tally = MatchTally::new(&w.scn);
@@ -393,7 +392,7 @@ fn world_loop(
                     .members
                     .iter()
                     .enumerate()
-                    .map(|(i, (team, id))| RobotView {
+                    .map(|(i, (team, id))| SimRobotView {
                         name: format!("{team}{id}"),
                         halted: ib.watchdogs[i].halted,
                         halts: ib.watchdogs[i].halts,
@@ -421,10 +420,11 @@ fn world_loop(
     let moving = ball.vel.norm() > 0.05 && ball.in_play;
     let sim_time_s = micros_to_s(side.now_us());
     tally.finish(moving, sim_time_s);
-    (
-        tally.report(),
-        ball_tally.report(),
-        pacer.stats(),
+    WorldEnd {
+        tally: tally.report(),
+        ball: ball_tally.report(),
+        loop_stats: pacer.stats(),
         sim_time_s,
-    )
+        published: u64::from(world_seq),
+    }
 }

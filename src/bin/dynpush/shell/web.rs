@@ -6,6 +6,7 @@ use std::net::SocketAddr;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
+use dynpush::summary::StreamFigures;
 use futures_util::{SinkExt, StreamExt};
 use serde_json::Value;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
@@ -55,20 +56,20 @@ pub struct Web {
 
 impl Web {
     /// The stream's own figures: frames and bytes a second since the start.
-    pub fn stream(&self) -> Value {
+    pub fn stream(&self) -> StreamFigures {
         let s = self.started.elapsed().as_secs_f64().max(1e-3);
         let ticks = *self.ticks.borrow();
         let (f, b) = (
             self.sent_frames.load(Ordering::Relaxed),
             self.sent_bytes.load(Ordering::Relaxed),
         );
-        serde_json::json!({
-            "frames_per_s": ticks as f64 / s,
-            "frames_sent": f,
-            "bytes_per_frame": if f > 0 { b as f64 / f as f64 } else { 0.0 },
-            "bytes_per_s": b as f64 / s,
-            "elapsed_s": s,
-        })
+        StreamFigures {
+            frames_per_s: ticks as f64 / s,
+            frames_sent: f,
+            bytes_per_frame: if f > 0 { b as f64 / f as f64 } else { 0.0 },
+            bytes_per_s: b as f64 / s,
+            elapsed_s: s,
+        }
     }
 }
 
