@@ -271,8 +271,9 @@ fn a_lab_trial_recorded_from_its_seed_is_the_same_trial() {
             .iter()
             .filter(|m| rec.topic(m) == "dynpush/sim/world")
             .count();
-        // Ground truth every 20 ms of the trial.
-        let expect = (plain.sim_time_s / 0.02).round() as i64;
+        // Ground truth every 10 ms of the trial (the referee's look, as the sim server
+        // publishes it).
+        let expect = (plain.sim_time_s / 0.01).round() as i64;
         assert!((worlds as i64 - expect).abs() <= 1, "{worlds} vs {expect}");
         assert!(rec
             .messages

@@ -27,6 +27,9 @@ fn chromium() -> Option<String> {
         found.is_some() || std::env::var_os("DYNPUSH_REQUIRE_CHROMIUM").is_none(),
         "chromium is required here but is not installed"
     );
+    if found.is_none() {
+        eprintln!("skipped: no headless Chromium here (Debian: apt-get install chromium)");
+    }
     found.map(str::to_string)
 }
 
@@ -113,13 +116,20 @@ fn the_page_shows_the_robots_where_the_sim_has_them_and_the_score_the_referee_ga
         "the page reported {} times",
         reports.len()
     );
-    // The stream ran at its rate (25 Hz) for the page.
-    assert!(stream["frames_per_s"].as_f64().unwrap() >= 20.0, "{stream}");
+    // The page drew the stream at its rate (25 frames a second): counted against the sim's own
+    // clock, the world time the frames showed, not the wall clock of this busy machine.
+    let drawn = |r: &Value| (r["frames"].as_u64(), r["sim_t_us"].as_u64());
+    let (Some((Some(f0), Some(t0))), Some((Some(f1), Some(t1)))) =
+        (reports.first().map(drawn), reports.last().map(drawn))
+    else {
+        panic!("reports without frames or world time: {reports:?}");
+    };
+    let per_sim_s = (f1 - f0) as f64 / ((t1 - t0) as f64 * 1e-6);
     assert!(
-        reports.last().unwrap()["frames"].as_u64().unwrap() > 100,
-        "{:?}",
-        reports.last()
+        per_sim_s >= 20.0,
+        "{per_sim_s:.1} frames a simulated second; {stream}"
     );
+    assert!(f1 > 100, "{:?}", reports.last());
 
     // Ground truth from the recording, by world time.
     let rec = dynpush::record::Recording::open(&file).unwrap();
@@ -187,7 +197,7 @@ fn the_page_shows_the_robots_where_the_sim_has_them_and_the_score_the_referee_ga
 
 #[test]
 fn the_replay_pauses_steps_seeks_and_plays() {
-    use tokio_tungstenite::tungstenite::{connect, Message};
+    use tungstenite::{connect, Message};
     if !in_private_netns("the_replay_pauses_steps_seeks_and_plays") {
         return;
     }
@@ -222,15 +232,22 @@ fn the_replay_pauses_steps_seeks_and_plays() {
     assert_eq!(v["paused"], true);
     assert_eq!(v["at_ns"].as_u64(), Some(start));
     let (mut ws, _) = connect(format!("ws://127.0.0.1:{port}/ws")).expect("the page's WebSocket");
-    let mut send = |c: &str| ws.send(Message::text(c.to_string())).unwrap();
     let at = |f: &Value| f["view"]["at_ns"].as_u64().unwrap();
-    // Paused, it stays; a step moves to the next ground truth (20 ms on) and stays paused.
-    std::thread::sleep(std::time::Duration::from_millis(300));
-    assert_eq!(at(&frame().unwrap()), start);
+    // Paused, it stays: the next ten frames the page is streamed (0.4 s of ticks) all show
+    // the start.
+    for _ in 0..10 {
+        let Message::Text(t) = ws.read().expect("a frame") else {
+            continue;
+        };
+        let f: Value = serde_json::from_str(t.as_str()).unwrap();
+        assert_eq!(at(&f), start, "a paused replay moved");
+    }
+    let mut send = |c: &str| ws.send(Message::text(c.to_string())).unwrap();
+    // A step moves to the next ground truth (10 ms on) and stays paused.
     send(r#"{"control":"step"}"#);
     let stepped = poll(5.0, || frame().filter(|f| at(f) > start)).expect("a step");
     assert!(
-        at(&stepped) - start <= 20_000_000,
+        at(&stepped) - start <= 10_000_000,
         "{}",
         at(&stepped) - start
     );
@@ -256,6 +273,79 @@ fn the_replay_pauses_steps_seeks_and_plays() {
     // Garbage from a page is ignored, the replay goes on.
     send("not json");
     assert!(poll(5.0, || frame().filter(|f| at(f) > at(&later))).is_some());
+    kill(&mut replay);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The view's server stands bad clients: garbage, a request that never ends, a 1 MiB header.
+#[test]
+fn the_view_keeps_serving_through_garbage_half_requests_and_huge_headers() {
+    use std::io::{Read, Write};
+    use std::net::TcpStream;
+    if !in_private_netns("the_view_keeps_serving_through_garbage_half_requests_and_huge_headers") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dynpush-webbad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("trial.mcap");
+    let scn = dynpush::scenario::ScenarioFile::load(&scenario("push-no-obstacles.toml")).unwrap();
+    dynpush::lab::record_trial(
+        &scn,
+        0,
+        scn.seed,
+        &dynpush::sim::RunOptions::default(),
+        std::fs::File::create(&file).unwrap(),
+    )
+    .unwrap();
+    let port = free_port();
+    let mut replay = bin()
+        .arg("replay")
+        .arg(&file)
+        .args(["--view", &format!("127.0.0.1:{port}"), "--paused"])
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let serving = || http_get(port, "/frame").is_some_and(|b| b.contains("\"view\""));
+    assert!(
+        poll(20.0, || serving().then_some(())).is_some(),
+        "the view never answered"
+    );
+    let answer = |bytes: &[u8]| -> String {
+        let mut s = TcpStream::connect(("127.0.0.1", port)).unwrap();
+        s.set_read_timeout(Some(std::time::Duration::from_secs(10)))
+            .unwrap();
+        // The server may close on us mid-write: what it answered is what counts.
+        let _ = s.write_all(bytes);
+        let mut got = Vec::new();
+        let _ = s.read_to_end(&mut got);
+        String::from_utf8_lossy(&got).into_owned()
+    };
+    // Garbage: refused with a client error (or the connection dropped), never served.
+    let garbage = answer(b"\x00\xffNOT HTTP AT ALL\r\n\r\n");
+    assert!(!garbage.contains(" 200 "), "{garbage}");
+    assert!(serving());
+    // A request that stops halfway, left open: the others are served meanwhile.
+    let mut half = TcpStream::connect(("127.0.0.1", port)).unwrap();
+    half.write_all(b"GET /frame HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Slow: ")
+        .unwrap();
+    assert!(serving());
+    // A 1 MiB header: refused, not buffered without end.
+    let mut huge = b"GET /frame HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: ".to_vec();
+    huge.extend(std::iter::repeat_n(b'a', 1 << 20));
+    huge.extend_from_slice(b"\r\n\r\n");
+    let big = answer(&huge);
+    assert!(
+        !big.contains(" 200 "),
+        "a 1 MiB header was served: {}",
+        &big[..big.len().min(200)]
+    );
+    assert!(serving());
+    // An unknown path is a 404, the page itself is there.
+    assert!(
+        answer(b"GET /nothing HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n").contains(" 404 ")
+    );
+    assert!(http_get(port, "/").is_some_and(|p| p.contains("<canvas")));
+    drop(half);
     kill(&mut replay);
     let _ = std::fs::remove_dir_all(&dir);
 }

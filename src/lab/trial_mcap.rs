@@ -13,8 +13,8 @@ use crate::record::{McapStats, Recorder};
 use crate::scenario::{Scenario, ScenarioFile};
 use crate::sim::{Lockstep, RunOptions};
 
-/// Ground truth every 20 ms (the sim server's 50 Hz), plans every 100 ms (the daemon's 10 Hz).
-const WORLD_EVERY: u64 = 20;
+/// Plans every 100 ms (the daemon's 10 Hz); ground truth as the sim server publishes it (the
+/// referee's view, 100 Hz).
 const PLAN_EVERY: u64 = 100;
 
 struct McapObserver<W: Write> {
@@ -49,8 +49,8 @@ impl<W: Write> TrialObserver for McapObserver<W> {
 
     fn step(&mut self, ls: &mut Lockstep, k: u64) {
         let now = ls.now_us();
-        if k % WORLD_EVERY == 0 {
-            let env = Envelope::new(Team::A, 0, self.seq, now, ls.side.world.snapshot());
+        if ls.side.referee_looks() {
+            let env = Envelope::new(Team::A, 0, self.seq, now, ls.side.referee_view());
             self.seq = self.seq.wrapping_add(1);
             self.put(&keys::sim_world(), now, &encode(&env));
         }

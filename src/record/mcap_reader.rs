@@ -1,21 +1,15 @@
-//! Reads an MCAP file front to back (chunks decompressed, summary skipped): what `dynpush
-//! replay` needs. Anything malformed is a `McapError` naming the byte offset, never a panic.
+//! Reads an MCAP file front to back with Foxglove's `mcap` crate (chunks decompressed): what
+//! `dynpush replay` needs. Anything malformed is a `McapError`, never a panic.
 
 use std::collections::BTreeMap;
 use std::io::Read;
-
-use super::mcap_format::*;
 
 #[derive(Debug, thiserror::Error)]
 pub enum McapError {
     #[error("not an MCAP file (no magic at the start)")]
     NotMcap,
-    #[error("truncated or corrupt record at byte {0}")]
-    Corrupt(u64),
-    #[error("chunk at byte {at}: {why}")]
-    BadChunk { at: u64, why: String },
-    #[error("message on undeclared channel {channel} at byte {at}")]
-    UnknownChannel { channel: u16, at: u64 },
+    #[error("truncated or corrupt recording: {0}")]
+    Corrupt(String),
     #[error(transparent)]
     Io(#[from] std::io::Error),
 }
@@ -61,108 +55,27 @@ impl Recording {
     }
 
     pub fn parse(bytes: &[u8]) -> Result<Recording, McapError> {
-        if bytes.len() < MAGIC.len() || &bytes[..MAGIC.len()] != MAGIC {
+        if !bytes.starts_with(mcap::MAGIC) {
             return Err(McapError::NotMcap);
         }
+        let stream =
+            mcap::MessageStream::new(bytes).map_err(|e| McapError::Corrupt(e.to_string()))?;
         let mut rec = Recording::default();
-        let mut schemas: BTreeMap<u16, String> = BTreeMap::new();
-        rec.records(
-            &bytes[MAGIC.len()..],
-            MAGIC.len() as u64,
-            &mut schemas,
-            true,
-        )?;
+        for m in stream {
+            let m = m.map_err(|e| McapError::Corrupt(e.to_string()))?;
+            let c = &m.channel;
+            rec.channels.entry(c.id).or_insert_with(|| ChannelInfo {
+                topic: c.topic.clone(),
+                encoding: c.message_encoding.clone(),
+                schema_name: c.schema.as_ref().map_or(String::new(), |s| s.name.clone()),
+            });
+            rec.messages.push(Message {
+                channel: c.id,
+                log_ns: m.log_time,
+                publish_ns: m.publish_time,
+                data: m.data.into_owned(),
+            });
+        }
         Ok(rec)
-    }
-
-    /// The records of `buf` (the data section, or a chunk's records when `!top`); `base` is
-    /// the offset of `buf` in the file, for errors.
-    fn records(
-        &mut self,
-        buf: &[u8],
-        base: u64,
-        schemas: &mut BTreeMap<u16, String>,
-        top: bool,
-    ) -> Result<(), McapError> {
-        let mut c = Cursor::new(buf);
-        while !c.is_empty() {
-            let at = base + (buf.len() - c.clone().rest().len()) as u64;
-            let bad = |_| McapError::Corrupt(at);
-            let op = c.u8().map_err(bad)?;
-            let body = c.bytes64().map_err(bad)?;
-            let mut b = Cursor::new(body);
-            match op {
-                OP_SCHEMA => {
-                    let id = b.u16().map_err(bad)?;
-                    let name = b.string().map_err(bad)?;
-                    schemas.insert(id, name);
-                }
-                OP_CHANNEL => {
-                    let id = b.u16().map_err(bad)?;
-                    let schema = b.u16().map_err(bad)?;
-                    let topic = b.string().map_err(bad)?;
-                    let encoding = b.string().map_err(bad)?;
-                    self.channels.entry(id).or_insert(ChannelInfo {
-                        topic,
-                        encoding,
-                        schema_name: schemas.get(&schema).cloned().unwrap_or_default(),
-                    });
-                }
-                OP_MESSAGE => {
-                    let channel = b.u16().map_err(bad)?;
-                    let _seq = b.u32().map_err(bad)?;
-                    let log_ns = b.u64().map_err(bad)?;
-                    let publish_ns = b.u64().map_err(bad)?;
-                    if !self.channels.contains_key(&channel) {
-                        return Err(McapError::UnknownChannel { channel, at });
-                    }
-                    self.messages.push(Message {
-                        channel,
-                        log_ns,
-                        publish_ns,
-                        data: b.rest().to_vec(),
-                    });
-                }
-                OP_CHUNK if top => {
-                    let records =
-                        Self::unchunk(&mut b).map_err(|why| McapError::BadChunk { at, why })?;
-                    self.records(&records, at, schemas, false)?;
-                }
-                // The summary repeats what the data section declared; the footer ends it.
-                OP_DATA_END | OP_FOOTER if top => return Ok(()),
-                _ => {}
-            }
-        }
-        Ok(())
-    }
-
-    fn unchunk(b: &mut Cursor<'_>) -> Result<Vec<u8>, String> {
-        let short = |_| "truncated".to_string();
-        let _start = b.u64().map_err(short)?;
-        let _end = b.u64().map_err(short)?;
-        let size = b.u64().map_err(short)?;
-        let crc = b.u32().map_err(short)?;
-        let compression = b.string().map_err(short)?;
-        let data = b.bytes64().map_err(short)?;
-        let out = match compression.as_str() {
-            "" => data.to_vec(),
-            "zstd" => zstd::bulk::decompress(data, size.min(1 << 30) as usize)
-                .map_err(|e| format!("zstd: {e}"))?,
-            other => {
-                return Err(format!(
-                    "compression `{other}` not supported (zstd or none)"
-                ))
-            }
-        };
-        if out.len() as u64 != size {
-            return Err(format!(
-                "{} bytes uncompressed, header says {size}",
-                out.len()
-            ));
-        }
-        if crc != 0 && crc32fast::hash(&out) != crc {
-            return Err("CRC mismatch".into());
-        }
-        Ok(out)
     }
 }

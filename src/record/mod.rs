@@ -3,7 +3,6 @@
 //! robot's brain consumed, so `dynpush replay --rerun` can feed a fresh brain the same inputs.
 
 pub mod catalogue;
-pub mod mcap_format;
 pub mod mcap_reader;
 pub mod mcap_writer;
 pub mod recorder;
@@ -46,7 +45,7 @@ mod tests {
         assert_eq!(rec.messages[999].log_ns, 999_000);
         assert_eq!(rec.messages[5].data, payload);
         // Ends with the magic; anything cut short is an error, not a panic.
-        assert!(buf.ends_with(mcap_format::MAGIC));
+        assert!(buf.ends_with(mcap::MAGIC));
         for cut in [9, buf.len() / 2] {
             assert!(Recording::parse(&buf[..cut]).is_err(), "cut at {cut}");
         }

@@ -181,6 +181,10 @@ pub fn zenoh_cli() -> Option<std::path::PathBuf> {
         "zenoh-cli is required here but {} does not run",
         candidate.display()
     );
+    eprintln!(
+        "skipped: zenoh-cli does not run as `{}` (pip install zenoh-cli; ZENOH_CLI names it)",
+        candidate.display()
+    );
     None
 }
 

@@ -1,16 +1,21 @@
-//! The view's web server: one page (`index.html`, served from the binary: no CDN, no internet),
-//! `/frame` and `/report` as JSON for scripts, and `/ws`, a WebSocket streaming frames to the
-//! page and carrying its controls (pause, step, seek, speed) and its reports back.
+//! The view's web server, on axum: one page (`index.html`, served from the binary: no CDN, no
+//! internet), `/frame` and `/report` as JSON for scripts, and `/ws`, a WebSocket streaming frames
+//! to the page and carrying its controls (pause, step, seek, speed) and its reports back.
+//! Malformed requests, slow clients and oversize headers are the HTTP library's to refuse.
 
-use std::net::SocketAddr;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex};
 
+use axum::extract::ws::{Message, WebSocket, WebSocketUpgrade};
+use axum::extract::State;
+use axum::http::{header, StatusCode};
+use axum::response::{IntoResponse, Response};
+use axum::routing::get;
+use axum::Router;
 use dynpush::summary::StreamFigures;
 use futures_util::{SinkExt, StreamExt};
 use serde_json::Value;
-use tokio::io::{AsyncReadExt, AsyncWriteExt};
-use tokio::net::{TcpListener, TcpStream};
+use tokio::net::TcpListener;
 use tokio::sync::{mpsc, watch};
 
 use super::lock;
@@ -73,79 +78,63 @@ impl Web {
     }
 }
 
+/// Serves the view until the listener fails.
 pub async fn serve(listener: TcpListener, web: Arc<Web>) {
-    while let Ok((stream, peer)) = listener.accept().await {
-        let web = web.clone();
-        tokio::spawn(async move {
-            if let Err(e) = connection(stream, peer, web).await {
-                tracing::debug!(%peer, "view connection: {e}");
-            }
-        });
+    let app = Router::new()
+        .route("/", get(page))
+        .route("/index.html", get(page))
+        .route("/frame", get(frame))
+        .route("/report", get(report))
+        .route("/ws", get(ws))
+        .fallback(|| async { (StatusCode::NOT_FOUND, "not here\n") })
+        .with_state(web);
+    if let Err(e) = axum::serve(listener, app).await {
+        tracing::warn!("the view's server stopped: {e}");
     }
 }
 
-/// The request's head, read without taking it off the socket (a WebSocket handshake reads it
-/// again itself).
-async fn peek_head(stream: &TcpStream) -> anyhow::Result<String> {
-    let mut buf = vec![0u8; 8192];
-    for _ in 0..200 {
-        let n = stream.peek(&mut buf).await?;
-        if n == 0 {
-            anyhow::bail!("closed");
-        }
-        let head = String::from_utf8_lossy(&buf[..n]).into_owned();
-        if head.contains("\r\n\r\n") || n == buf.len() {
-            return Ok(head);
-        }
-        tokio::time::sleep(std::time::Duration::from_millis(5)).await;
-    }
-    anyhow::bail!("no complete request head")
+/// A body nobody should cache: every request is the view now.
+fn fresh(kind: &'static str, body: String) -> Response {
+    (
+        [
+            (header::CONTENT_TYPE, kind),
+            (header::CACHE_CONTROL, "no-store"),
+        ],
+        body,
+    )
+        .into_response()
 }
 
-async fn connection(mut stream: TcpStream, _peer: SocketAddr, web: Arc<Web>) -> anyhow::Result<()> {
-    let head = peek_head(&stream).await?;
-    let path = head
-        .lines()
-        .next()
-        .and_then(|l| l.split_whitespace().nth(1))
-        .unwrap_or("/");
-    // The query (`?select=A3`) is the page's business.
-    let path = path.split('?').next().unwrap_or("/").to_owned();
-    let upgrade = head.lines().any(|l| {
-        l.to_ascii_lowercase().starts_with("upgrade:")
-            && l.to_ascii_lowercase().contains("websocket")
-    });
-    if upgrade && path == "/ws" {
-        return socket(stream, web).await;
-    }
-    // Take the head off the socket; a GET has no body.
-    let mut sink = vec![0u8; head.find("\r\n\r\n").map_or(head.len(), |i| i + 4)];
-    stream.read_exact(&mut sink).await?;
-    let (status, kind, body) = match path.as_str() {
-        "/" | "/index.html" => ("200 OK", "text/html; charset=utf-8", PAGE.to_owned()),
-        "/frame" => ("200 OK", "application/json", (web.frame)(None)),
-        "/report" => {
-            let r = lock(&web.reports);
-            let v = serde_json::json!({
-                "count": r.count, "clients": r.clients, "last": r.last, "stream": web.stream(),
-            });
-            ("200 OK", "application/json", v.to_string())
-        }
-        _ => ("404 Not Found", "text/plain", "not here\n".to_owned()),
+async fn page() -> Response {
+    fresh("text/html; charset=utf-8", PAGE.to_owned())
+}
+
+async fn frame(State(web): State<Arc<Web>>) -> Response {
+    fresh("application/json", (web.frame)(None))
+}
+
+async fn report(State(web): State<Arc<Web>>) -> Response {
+    let body = {
+        let r = lock(&web.reports);
+        serde_json::json!({
+            "count": r.count, "clients": r.clients, "last": r.last, "stream": web.stream(),
+        })
     };
-    let reply = format!(
-        "HTTP/1.1 {status}\r\nContent-Type: {kind}\r\nContent-Length: {}\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n{body}",
-        body.len()
-    );
-    stream.write_all(reply.as_bytes()).await?;
-    Ok(())
+    fresh("application/json", body.to_string())
 }
 
-async fn socket(stream: TcpStream, web: Arc<Web>) -> anyhow::Result<()> {
-    use tokio_tungstenite::tungstenite::Message;
-    let ws = tokio_tungstenite::accept_async(stream).await?;
+async fn ws(State(web): State<Arc<Web>>, upgrade: WebSocketUpgrade) -> Response {
+    upgrade.on_upgrade(move |socket| async move {
+        if let Err(e) = page_socket(socket, web).await {
+            tracing::debug!("view socket: {e}");
+        }
+    })
+}
+
+/// One page: a frame at every tick, its reports, selection and controls back.
+async fn page_socket(socket: WebSocket, web: Arc<Web>) -> Result<(), axum::Error> {
     lock(&web.reports).clients += 1;
-    let (mut tx, mut rx) = ws.split();
+    let (mut tx, mut rx) = socket.split();
     let mut ticks = web.ticks.clone();
     // The robot this page shows in detail (it says which; until then, none).
     let mut selected: Option<String> = None;
@@ -159,28 +148,33 @@ async fn socket(stream: TcpStream, web: Arc<Web>) -> anyhow::Result<()> {
                 let text = (web.frame)(Some(selected.as_deref().unwrap_or("-")));
                 web.sent_frames.fetch_add(1, Ordering::Relaxed);
                 web.sent_bytes.fetch_add(text.len() as u64, Ordering::Relaxed);
-                tx.send(Message::text(text)).await?;
+                tx.send(Message::Text(text.into())).await?;
             }
             msg = rx.next() => {
                 let Some(msg) = msg else { return Ok(()) };
                 match msg? {
-                    Message::Text(t) => {
-                        // Bad input from a page is dropped, never fatal.
-                        let Ok(v) = serde_json::from_str::<Value>(&t) else { continue };
-                        if let Some(report) = v.get("report") {
-                            let mut r = lock(&web.reports);
-                            r.last = report.clone();
-                            r.count += 1;
-                        } else if let Some(sel) = v.get("select") {
-                            selected = sel.as_str().filter(|s| s.len() <= 4).map(str::to_owned);
-                        } else {
-                            let _ = web.controls.send(v);
-                        }
-                    }
+                    Message::Text(t) => on_page_text(&web, &mut selected, t.as_str()),
                     Message::Close(_) => return Ok(()),
                     _ => {}
                 }
             }
         }
+    }
+}
+
+/// What a page sent: a report of what it drew, the robot to show, or a control. Bad input
+/// from a page is dropped, never fatal.
+fn on_page_text(web: &Web, selected: &mut Option<String>, text: &str) {
+    let Ok(v) = serde_json::from_str::<Value>(text) else {
+        return;
+    };
+    if let Some(report) = v.get("report") {
+        let mut r = lock(&web.reports);
+        r.last = report.clone();
+        r.count += 1;
+    } else if let Some(sel) = v.get("select") {
+        *selected = sel.as_str().filter(|s| s.len() <= 4).map(str::to_owned);
+    } else {
+        let _ = web.controls.send(v);
     }
 }
