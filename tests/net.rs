@@ -273,10 +273,15 @@ fn killing_the_pusher_aborts_the_passer_and_the_sim_halts_it() {
     let sim = probe.wait_for("dynpush/sim/status", Duration::from_secs(2), |v| {
         v["robots"][1]["halted"] == true
     });
+    // The pusher commanded its wheels up to its death: the silence the watchdog halted it for
+    // began no earlier than the kill.
+    let since_kill_ms = TeamClock.now_us().saturating_sub(killed_us) as f64 * 1e-3;
+    let silence_ms = sim["robots"][1]["silence_ms"].as_f64().unwrap();
     assert!(
-        sim["robots"][1]["silence_ms"].as_f64().unwrap() >= 100.0,
-        "{sim}"
+        silence_ms <= since_kill_ms + 5.0,
+        "{silence_ms} ms silent, killed {since_kill_ms} ms ago: {sim}"
     );
+    assert!(sim["robots"][1]["halts"].as_u64() >= Some(1), "{sim}");
     assert_eq!(
         sim["robots"][0]["halted"], false,
         "the passer still drives: {sim}"

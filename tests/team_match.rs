@@ -77,10 +77,11 @@ fn a_whole_game_runs_through_both_halves_with_every_role_played() {
             assert!(t.after_pass_s > 0.0 && t.pushed_mps > 0.0, "{t:?}");
         }
     }
-    // The team agrees on its ball player nearly always, though every robot decides alone.
+    // The team agrees on its ball player nearly always, though every robot decides alone: in
+    // 40 games of 2 × 60 s a team is in conflict 1.2 % of play at the median, 2.1 % at worst.
     for f in &r.figures {
         assert!(
-            f.conflict_s < 0.1 * r.running_s,
+            f.conflict_s < 0.03 * r.running_s,
             "{f:?} in {} s of play",
             r.running_s
         );
