@@ -5,8 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS=${TRIALS:-500}
-cargo build --release --quiet
-bin=target/release/dynpush
+# DYNPUSH_BIN: a binary to measure (default: this checkout's release build, built now).
+bin=${DYNPUSH_BIN:-}
+if [ -z "$bin" ]; then cargo build --release --quiet; bin=target/release/dynpush; fi
+echo "<!-- $(git rev-parse --short HEAD 2>/dev/null), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs) ($(nproc) cores), $0 -->"
 echo "| set | drill | field | all trials | of the pushes tried | declined | failures | trials/s |"
 echo "|---|---|---|---|---|---|---|---|"
 for f in deploy/scenarios/family/*.toml deploy/scenarios/family/held-out/*.toml; do

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A team network on one machine (DESIGN §10): one network namespace per robot, each with an
+# A team network on one machine (docs/src/operations/faults.md): one network namespace per robot, each with an
 # `eth0` on one bridge, and real packet faults with nftables inside a robot's namespace. The
 # tests, the fault benchmark and a person at a shell all build it with this script.
 #

@@ -5,8 +5,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 TRIALS=${TRIALS:-500}
-cargo build --release --quiet
-bin=target/release/dynpush
+# DYNPUSH_BIN: a binary to measure (default: this checkout's release build, built now).
+bin=${DYNPUSH_BIN:-}
+if [ -z "$bin" ]; then cargo build --release --quiet; bin=target/release/dynpush; fi
+echo "<!-- $(git rev-parse --short HEAD 2>/dev/null), $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs) ($(nproc) cores), $0 -->"
 cell() {
   "$bin" eval --json --trials "$TRIALS" --scenario "deploy/scenarios/$1.toml" --planner "$2" --loss "${3:-0}" |
     python3 -c 'import json,sys; r=json.load(sys.stdin); lo,hi=r["wilson95"]; p=r["success_rate"]; print("%.1f %% [%.0f–%.0f]" % (100*p, 100*lo, 100*hi), end="")'

@@ -60,7 +60,7 @@ impl BrainConfig {
     }
 }
 
-/// Which push planner a robot runs (DESIGN §6).
+/// Which push planner a robot runs (docs/src/architecture/push.md).
 #[derive(
     Debug,
     Clone,

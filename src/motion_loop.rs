@@ -1,4 +1,4 @@
-//! The motion loop of a robot daemon (DESIGN §3): the brain at 1 kHz, fed from a queue that
+//! The motion loop of a robot daemon (docs/src/architecture/overview.md): the brain at 1 kHz, fed from a queue that
 //! never blocks its senders, handing its command, its share and a snapshot for `status` to a
 //! sink. It is the daemon's loop itself, not a copy: the daemon runs it on its motion thread with
 //! the wall clock, and `tests/drivers.rs` runs it with a manual clock against the lockstep

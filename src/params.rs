@@ -25,7 +25,7 @@ pub struct BallParams {
     /// FIFA size-5 ball.
     pub radius_m: f64,
     pub mass_kg: f64,
-    /// Rolling deceleration on MSL carpet (DESIGN §4; the report's −0.089 is not in m/s²).
+    /// Rolling deceleration on MSL carpet (docs/src/architecture/world.md; the report's −0.089 is not in m/s²).
     pub a_roll_mps2: f64,
     /// Per-run factor on `a_roll_mps2`, drawn uniformly in this range and unknown to the robots,
     /// which must estimate it online. `[1.0, 1.0]` disables it.
@@ -91,7 +91,7 @@ impl RobotParams {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ContactModel {
-    /// Restitution on the relative normal velocity, Coulomb friction (DESIGN §4).
+    /// Restitution on the relative normal velocity, Coulomb friction (docs/src/architecture/world.md).
     #[default]
     Physics,
     /// The report's superposition (eq. 3.2–3.4): for checking the report's planner against

@@ -1,4 +1,4 @@
-//! One code path, two drivers (DESIGN §1): the lab's lockstep driver and the robot daemon's
+//! One code path, two drivers (docs/src/architecture/overview.md): the lab's lockstep driver and the robot daemon's
 //! motion loop give a brain the same inputs at the same times and get the same commands back,
 //! tick for tick. The motion loop here is the daemon's own (`dynpush::motion_loop::run_motion_loop`,
 //! which the daemon's motion thread runs), driven by a scripted clock instead of the wall clock

@@ -80,7 +80,7 @@ fn assert_counted(status: &Value, kinds: &[&str]) {
     }
 }
 
-/// Team A's multicast group as the daemons join it by default (DESIGN §8: the team table's
+/// Team A's multicast group as the daemons join it by default (docs/src/architecture/keys.md: the team table's
 /// group for 127.0.0.*), on `lo` of the test's private namespace.
 const GROUP_A: &str = "224.16.32.127:7450";
 

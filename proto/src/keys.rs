@@ -1,4 +1,4 @@
-//! Zenoh key expressions (DESIGN §8, a contract: the stock tools and other teams rely on them).
+//! Zenoh key expressions (docs/src/architecture/keys.md, a contract: the stock tools and other teams rely on them).
 
 use crate::envelope::{RobotId, Team};
 

@@ -1,4 +1,4 @@
-//! The MSL RefBox protocol (DESIGN §9, facts from the official RefBox): compact JSON objects, each
+//! The MSL RefBox protocol (docs/src/architecture/referee.md, facts from the official RefBox): compact JSON objects, each
 //! followed by one NUL byte, both directions over TCP port 28097. The RefBox sends commands; a
 //! team's base station sends its worldstate (`MSLWMD-schema.json`) at ≥ 10 Hz.
 

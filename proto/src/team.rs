@@ -14,7 +14,7 @@ pub struct TeamShare {
     pub role: RoleTag,
     pub push: PushShare,
     /// The sender's own obstacle tracks (teammates already taken out), sharpest first, at most
-    /// `MAX_SHARED_OBSTACLES`; the team merge fuses them (DESIGN §5).
+    /// `MAX_SHARED_OBSTACLES`; the team merge fuses them (docs/src/architecture/worldmodel.md).
     pub obstacles: Vec<ObstacleShare>,
 }
 

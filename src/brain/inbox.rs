@@ -1,7 +1,7 @@
 //! What reaches a brain between two ticks, and the one way it is handed over. The lockstep
 //! driver and the daemon's motion task both queue their inputs here and call `Inbox::tick`, so
 //! the brain takes its frames, shares, presence changes and referee commands in the same order
-//! whoever drives it (DESIGN §1: one code path, two drivers).
+//! whoever drives it (docs/src/architecture/overview.md: one code path, two drivers).
 
 use dynpush_proto::refbox::RefereeFrame;
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};

@@ -1,5 +1,5 @@
 //! One robot's brain: `tick(now, inputs) -> outputs`. No I/O, no wall clock, no global RNG: the
-//! lab and the robot daemon drive the very same code (DESIGN §1).
+//! lab and the robot daemon drive the very same code (docs/src/architecture/overview.md).
 
 mod inbox;
 mod kick_hold;
@@ -81,7 +81,7 @@ pub struct Brain {
     kick: KickSkill,
     passer: Option<Passer>,
     pusher: Option<Pusher>,
-    /// The team's merged worldmodel (DESIGN §5) as this robot hears it: the very merge the base
+    /// The team's merged worldmodel (docs/src/architecture/worldmodel.md) as this robot hears it: the very merge the base
     /// station and `status` show, in the lab and in the daemon alike.
     team: TeamWorld,
     next_share_us: Micros,
@@ -289,7 +289,7 @@ impl Brain {
         }
     }
 
-    /// A referee command, `for_us` when its `targetTeam` is our team or both (DESIGN §9).
+    /// A referee command, `for_us` when its `targetTeam` is our team or both (docs/src/architecture/referee.md).
     pub fn referee(
         &mut self,
         now: Micros,
@@ -570,7 +570,7 @@ impl Brain {
             .collect()
     }
 
-    /// The team's obstacles (DESIGN §5): this robot's tracks merged with its teammates' shared
+    /// The team's obstacles (docs/src/architecture/worldmodel.md): this robot's tracks merged with its teammates' shared
     /// ones, teammates and itself taken out. An opponent hidden from this robot behind another
     /// is still avoided and kept out of its pass lanes.
     pub fn obstacles(&self, now: Micros) -> Vec<Circle> {
@@ -580,7 +580,7 @@ impl Brain {
         })
     }
 
-    /// Our own tracks with the teammates taken out (DESIGN §5), at `now`.
+    /// Our own tracks with the teammates taken out (docs/src/architecture/worldmodel.md), at `now`.
     fn own_tracks_without_mates(&self, now: Micros) -> Vec<TrackReport> {
         let mates: Vec<Vec2> = self.team.mate_positions(now).collect();
         self.own_tracks(now)

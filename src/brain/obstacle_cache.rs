@@ -1,4 +1,4 @@
-//! The team's obstacles (DESIGN §5), merged again only when something new came in: a vision
+//! The team's obstacles (docs/src/architecture/worldmodel.md), merged again only when something new came in: a vision
 //! frame (68 Hz) or a teammate's share (10 Hz each). Merging every 1 ms tick was a quarter of
 //! the lab's time (callgrind); between merges each merged obstacle moves on at its velocity,
 //! which is what re-predicting every track to the tick and merging again did to within the

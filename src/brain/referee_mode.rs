@@ -1,4 +1,4 @@
-//! What the referee lets a robot do (DESIGN §9, MSL rules): play; stand (STOP, and our own set
+//! What the referee lets a robot do (docs/src/architecture/referee.md, MSL rules): play; stand (STOP, and our own set
 //! piece until START); keep clear of the ball (the other team's set piece, a dropped ball); park
 //! beside the field (PARK); leave the field (SUBSTITUTION of this robot; REPAIR until
 //! REPAIR_END — the official wire names no robot for REPAIR, so the base station picks one).

@@ -18,7 +18,7 @@ pub enum Role {
     /// The pusher of the dynamic push.
     AttackerAssist,
     /// A team player: its role (keeper, defenders, attackers) assigned every tick by the team
-    /// play (DESIGN §11).
+    /// play (docs/src/architecture/team-play.md).
     Team,
 }
 

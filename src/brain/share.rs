@@ -1,4 +1,4 @@
-//! What this robot tells its team every share period (DESIGN §5, §8a): its pose, its ball
+//! What this robot tells its team every share period (docs/src/architecture/worldmodel.md, team-channel.md): its pose, its ball
 //! (kept within what receivers accept), its role and push state, and its own obstacle tracks.
 
 use dynpush_proto::team::{

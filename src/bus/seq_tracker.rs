@@ -1,4 +1,4 @@
-//! Loss and latency per peer from envelope sequence numbers and stamps (DESIGN §5: "every
+//! Loss and latency per peer from envelope sequence numbers and stamps (docs/src/architecture/worldmodel.md: "every
 //! message carries a sequence number so loss is counted per peer"). A gap in the sequence is
 //! frames lost; a sequence number at or below the last one is a late (reordered) or duplicate
 //! frame, counted but not taken as loss.

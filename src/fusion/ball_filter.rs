@@ -1,5 +1,5 @@
 //! Ball filter: an extended Kalman filter over (x, y, vx, vy, a) in the field frame, with the
-//! rolling deceleration `a` as a state so it is estimated online (DESIGN §5; the report assumes
+//! rolling deceleration `a` as a state so it is estimated online (docs/src/architecture/worldmodel.md; the report assumes
 //! a fixed −0.089 in eq. 3.6, which is exactly what a world with an unknown factor punishes).
 //!
 //! The motion model is constant deceleration along the velocity. A bounce or kick shows up as

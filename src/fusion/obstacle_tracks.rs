@@ -1,5 +1,5 @@
 //! Obstacles as tracks: nearest-neighbour association and a constant-velocity Kalman filter per
-//! track; a track not seen for 0.5 s expires (DESIGN §5).
+//! track; a track not seen for 0.5 s expires (docs/src/architecture/worldmodel.md).
 
 use dynpush_proto::sim_to_robot::ObstacleSeen;
 use serde::Serialize;

@@ -1,4 +1,4 @@
-//! Impulse of a ball on a rigid surface that is far heavier than the ball (DESIGN §4).
+//! Impulse of a ball on a rigid surface that is far heavier than the ball (docs/src/architecture/world.md).
 //!
 //! Relative to the surface's velocity `u` at the contact point, the normal part of the ball's
 //! velocity is reversed and scaled by the restitution `e`; in the field frame that is

@@ -1,4 +1,4 @@
-//! Which message travels on which key (DESIGN §8), as JSON with a JSON schema: the one place
+//! Which message travels on which key (docs/src/architecture/keys.md), as JSON with a JSON schema: the one place
 //! the recorder, the view and the replay turn a bus payload into something a person or a
 //! standard tool (Foxglove, `mcap cat`) can read.
 

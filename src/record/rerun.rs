@@ -1,6 +1,6 @@
 //! Replays a robot's recorded ticks into a fresh brain and compares what comes out with what
 //! the robot did, tick for tick: the brain is a pure function of its inputs and its clock
-//! (DESIGN §1), and this is where that claim is checked on a real run.
+//! (docs/src/architecture/overview.md), and this is where that claim is checked on a real run.
 
 use serde::Serialize;
 

@@ -1,4 +1,4 @@
-//! The automatic referee (DESIGN §9): what a person at a real RefBox does, decided from the sim's
+//! The automatic referee (docs/src/architecture/referee.md): what a person at a real RefBox does, decided from the sim's
 //! ground truth. Kick-off flow; a goal → STOP, GOAL, KICKOFF for the other team, START; ball out
 //! → STOP, THROWIN / CORNER / GOALKICK, START; halves of a configurable length, then END_GAME.
 //! Pure: fed the ball and robot positions with the time, it returns the changes to apply.
@@ -35,7 +35,7 @@ pub const DRIBBLE_MAX_M: f64 = 3.0;
 /// Distances at restarts: the other team from the ball; a dropped ball, everyone.
 pub const RESTART_DISTANCE_M: f64 = 3.0;
 pub const DROP_BALL_DISTANCE_M: f64 = 1.0;
-/// The MSL ball's radius (DESIGN §4): a ball is out or in the goal when wholly over the line.
+/// The MSL ball's radius (docs/src/architecture/world.md): a ball is out or in the goal when wholly over the line.
 const BALL_RADIUS_M: f64 = 0.11;
 /// The ball has been played once it moved this far from where it was placed.
 const MOVED_M: f64 = 0.3;

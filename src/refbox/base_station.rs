@@ -16,7 +16,7 @@ use crate::team::{OwnPicture, TeamWorld, TeamWorldView};
 pub struct BaseStation {
     /// Our `targetTeam`, from the RefBox's WELCOME (`None` before it).
     target: Option<String>,
-    /// The team's shares, merged (DESIGN §5).
+    /// The team's shares, merged (docs/src/architecture/worldmodel.md).
     pub team: TeamWorld,
     /// Whether the team agrees on its ball player, as heard on the team channel.
     pub agreement: RoleAgreement,

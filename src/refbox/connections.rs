@@ -1,4 +1,4 @@
-//! Who is connected to the RefBox emulator and how each is addressed (DESIGN §9): the first
+//! Who is connected to the RefBox emulator and how each is addressed (docs/src/architecture/referee.md): the first
 //! team to connect plays side A, the next B; a team's `targetTeam` is its multicast group from
 //! the team table, and a second connection of the same team gets `":1"` after it (the official
 //! RefBox's rule). Pure, so the rules are tested without sockets; `dynpush refbox` holds one.

@@ -1,4 +1,4 @@
-//! The MSL game states (DESIGN §9): PREGAME → stopped/running per part → HALFTIME → … → ENDGAME.
+//! The MSL game states (docs/src/architecture/referee.md): PREGAME → stopped/running per part → HALFTIME → … → ENDGAME.
 //! A set piece is followed by START; STOP cancels it. Cards and repairs given by the referee are
 //! held back and sent at the next state change (the official RefBox shows them at once but the
 //! teams act on them when play stops or restarts); a repaired robot's REPAIR_END comes after

@@ -1,5 +1,5 @@
 //! The referee: the MSL game state machine as a pure `apply(state, change) -> (state, commands)`
-//! (DESIGN §1, like the SSL game controller), the official team table, timed command scripts, who
+//! (docs/src/architecture/overview.md, like the SSL game controller), the official team table, timed command scripts, who
 //! is connected and how each is addressed, and a team's base station. The TCP servers and
 //! clients around them are `dynpush refbox` and `dynpush basestation` in the binary.
 

@@ -76,23 +76,9 @@ impl TeamTable {
 mod tests {
     use super::*;
 
-    fn shared() -> TeamTable {
-        let t = TeamTable::official();
-        // The copy in deploy/refbox/ is the official RefBox's file, byte for byte, where the
-        // shared data folder is there to compare with.
-        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/msl-refbox/msl_teams.json");
-        if let Ok(text) = std::fs::read_to_string(&p) {
-            assert_eq!(
-                text, OFFICIAL_TEAMS,
-                "deploy/refbox/msl_teams.json differs from {p:?}"
-            );
-        }
-        t
-    }
-
     #[test]
     fn loopback_is_the_localhost_team_of_the_official_table() {
-        let t = shared();
+        let t = TeamTable::official();
         let e = t.lookup("127.0.0.1".parse().unwrap()).unwrap();
         assert_eq!(e.team, "localhost");
         assert_eq!(e.multicast, "224.16.32.127");

@@ -1,4 +1,4 @@
-//! Omnivision model (DESIGN §5): ≈68 Hz, 10–20 ms latency, self pose from the lines, ball noise
+//! Omnivision model (docs/src/architecture/worldmodel.md): ≈68 Hz, 10–20 ms latency, self pose from the lines, ball noise
 //! growing with distance and worse along the viewing ray than across it, range, occlusion by
 //! bodies, and missed detections.
 

@@ -1,4 +1,4 @@
-//! The formation per game situation (DESIGN §11; the MRA planner keeps one per game state):
+//! The formation per game situation (docs/src/architecture/team-play.md; the MRA planner keeps one per game state):
 //! where the defenders and the attacker assist stand, as anchors the role assignment measures
 //! distances to and the mu-fields start from. Written once in the team frame (attacking +y).
 

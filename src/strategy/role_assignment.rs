@@ -1,4 +1,4 @@
-//! Dynamic role assignment (DESIGN §11, in the spirit of the MRA team planner): every robot
+//! Dynamic role assignment (docs/src/architecture/team-play.md, in the spirit of the MRA team planner): every robot
 //! assigns the whole team from its own picture, so the team agrees without a leader.
 //!
 //! The keeper stays the keeper. The ball player is the robot that reaches the ball first by the
@@ -51,7 +51,8 @@ pub struct Intercept {
 
 /// The earliest point on the ball's rolling path (constant deceleration) the robot reaches no
 /// later than the ball: straight-line time-optimal bang-bang with the robot's velocity toward
-/// the point (DESIGN §6's planner along one axis; the cheap bound the assignment needs).
+/// the point (the push's trajectory planner along one axis, docs/src/architecture/push.md; the cheap
+/// bound the assignment needs).
 pub fn intercept(pos: Vec2, vel: Vec2, ball: &BallEstimate, lim: &MotionLimits) -> Intercept {
     let speed = ball.vel.norm();
     let dir = ball.vel.normalized().unwrap_or(Vec2::ZERO);

@@ -1,5 +1,5 @@
 //! The team's own frame: the attacked goal at +y for either team. Team A plays in the field
-//! frame as it is (DESIGN §4); team B's frame is the field turned half a turn, so one formation
+//! frame as it is (docs/src/architecture/world.md); team B's frame is the field turned half a turn, so one formation
 //! and one set of mu-fields serve both sides, and handedness (left flank, right flank) is kept.
 
 use dynpush_proto::Team;

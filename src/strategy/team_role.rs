@@ -1,4 +1,4 @@
-//! The five roles of a team (report §2.2, DESIGN §11), as assigned every tick.
+//! The five roles of a team (report §2.2, docs/src/architecture/team-play.md), as assigned every tick.
 
 use dynpush_proto::team::RoleTag;
 use serde::Serialize;

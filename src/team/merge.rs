@@ -15,7 +15,7 @@ use crate::clock::{elapsed_s, Micros};
 use crate::fusion::BallEstimate;
 use crate::geom::Vec2;
 
-/// DESIGN §5: ball 2 s, teammate 2 s.
+/// docs/src/architecture/worldmodel.md: ball 2 s, teammate 2 s.
 pub const BALL_EXPIRE_US: Micros = 2_000_000;
 pub const MATE_EXPIRE_US: Micros = 2_000_000;
 

@@ -1,4 +1,4 @@
-//! The team's merged worldmodel (DESIGN §5): each robot's shared ball estimate predicted to
+//! The team's merged worldmodel (docs/src/architecture/worldmodel.md): each robot's shared ball estimate predicted to
 //! "now" and fused by inverse covariance, everyone's obstacle tracks gated and fused the same
 //! way, teammates' poses, stale data expired. Pure: both drivers feed it shares and the robot's
 //! own estimates through the brain and ask it for the picture.

@@ -1,4 +1,4 @@
-//! The team's obstacles (DESIGN §5): every robot's tracks predicted to one time, gated into
+//! The team's obstacles (docs/src/architecture/worldmodel.md): every robot's tracks predicted to one time, gated into
 //! clusters (one per real obstacle), each cluster fused by inverse covariance. A robot far from
 //! an opponent sees it with a σ of decimetres, one close by with centimetres: the fused track
 //! leans on the close one, and an opponent hidden from one robot is still known through another.
@@ -17,7 +17,7 @@ const SAME_BODY_SHARE: f64 = 0.8;
 /// The gate: the squared distance over the summed variances, χ² with 2 degrees of freedom at
 /// 99 % (an isotropic 2-D Gaussian).
 const GATE_CHI2: f64 = 9.21;
-/// A track closer than this to a teammate (or to the robot itself) is that robot (DESIGN §5):
+/// A track closer than this to a teammate (or to the robot itself) is that robot (docs/src/architecture/worldmodel.md):
 /// vision cannot tell a teammate from an opponent, the shares can. A robot's diameter plus the
 /// shares' age and noise.
 pub const MATE_TRACK_GATE_M: f64 = 0.6;

@@ -1,4 +1,4 @@
-//! `dynpush refbox`: a TCP server speaking the official MSL RefBox protocol (DESIGN §9) around the
+//! `dynpush refbox`: a TCP server speaking the official MSL RefBox protocol (docs/src/architecture/referee.md) around the
 //! pure game state machine. Base stations are identified by source address through the team
 //! table; every command goes to every connected team with its `targetTeam`; WELCOME only to the
 //! team just accepted. Drivers: a timed script, and a control port for `dynpush refbox send`.

@@ -16,7 +16,7 @@ pub struct RobotConfigFile {
     pub scenario: Option<PathBuf>,
     pub seed: Option<u64>,
     pub planner: Option<Planner>,
-    /// Team-bus share rate, Hz (DESIGN §3: 10, up to 50).
+    /// Team-bus share rate, Hz (docs/src/architecture/overview.md: 10, up to 50).
     pub share_hz: Option<f64>,
     /// Injected loss on the team bus, 0..=1.
     pub loss: Option<f64>,

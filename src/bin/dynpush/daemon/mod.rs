@@ -1,4 +1,4 @@
-//! `dynpush robot`: one process per robot (DESIGN §1). The brain runs at 1 kHz on the motion
+//! `dynpush robot`: one process per robot (docs/src/architecture/overview.md). The brain runs at 1 kHz on the motion
 //! thread (`dynpush::motion_loop::run_motion_loop`); tokio tasks around it move sensor frames in, commands
 //! and shares out, answer `status` and watch the teammates' presence tokens. Everything a brain
 //! decides with (the team merge, the kick hold, the referee's mode) lives in the brain itself,

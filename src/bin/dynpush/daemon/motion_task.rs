@@ -1,4 +1,4 @@
-//! The motion thread: `dynpush::motion_loop::run_motion_loop` (the brain at 1 kHz, DESIGN §3) on its own
+//! The motion thread: `dynpush::motion_loop::run_motion_loop` (the brain at 1 kHz, docs/src/architecture/overview.md) on its own
 //! OS thread with the wall clock. It never waits on the network: its inputs arrive on a bounded
 //! queue that it drains each tick; its command goes out through a latest-value slot, its share
 //! and its trace through unbounded std queues and its snapshot through `try_lock`: none of which

@@ -71,7 +71,7 @@ pub fn seconds(s: &str) -> Result<f64, String> {
     within(s, 0.0, 86_400.0)
 }
 
-/// A team-bus share rate: 1 to 50 Hz (DESIGN §3).
+/// A team-bus share rate: 1 to 50 Hz (docs/src/architecture/overview.md).
 pub fn share_hz(s: &str) -> Result<f64, String> {
     within(s, 1.0, 50.0)
 }
