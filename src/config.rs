@@ -124,7 +124,7 @@ impl clap::ValueEnum for Planner {
 /// What one team of a match plays: its push planner, and whether the push is one of its
 /// skills at all. Named on the command line as a planner's name, or `nopush` (the dynpush
 /// team play without the depth pass + push).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TeamSetup {
     pub planner: Planner,
     pub push_skill: bool,

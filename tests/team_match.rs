@@ -53,7 +53,7 @@ fn a_whole_game_runs_through_both_halves_with_every_role_played() {
             .robots
             .iter()
             .filter(|x| x.name.starts_with(side))
-            .flat_map(|x| x.roles.keys().copied())
+            .flat_map(|x| x.roles.keys().map(String::as_str))
             .collect();
         assert_eq!(roles.len(), 5, "team {side} played {roles:?}");
     }
@@ -69,11 +69,12 @@ fn a_whole_game_runs_through_both_halves_with_every_role_played() {
         assert_eq!(f.push_fates.values().sum::<u32>(), f.pushes_tried, "{f:?}");
         let made: u32 = ["scored", "saved", "blocked", "pushed_out", "pushed_lost"]
             .iter()
-            .filter_map(|k| f.push_fates.get(k))
+            .filter_map(|k| f.push_fates.get(*k))
             .sum();
         assert_eq!(f.push_touches.len() as u32, made, "{f:?}");
         for t in &f.push_touches {
-            assert!(f.push_fates.contains_key(t.fate), "{t:?}");
+            let fate = t.fate.expect("a touch reported has its fate");
+            assert!(f.push_fates.contains_key(fate.name()), "{t:?}");
             assert!(t.after_pass_s > 0.0 && t.pushed_mps > 0.0, "{t:?}");
         }
     }
@@ -101,25 +102,40 @@ fn the_same_seed_plays_the_same_game() {
 #[test]
 fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
     use dynpush::config::TeamSetup;
-    use dynpush::lab::{evaluate_matches, MatchEvalOptions};
+    use dynpush::lab::{run_indices, summarize, LabReport, RunKind, RunSpec, Timing};
     let p =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("deploy/scenarios/match-5v5.toml");
-    let file = ScenarioFile::load(&p).unwrap();
+    let text = std::fs::read_to_string(&p).unwrap();
     let nopush = TeamSetup::parse("nopush").unwrap();
     let dynpush = TeamSetup::default();
-    let r = evaluate_matches(
-        &file,
-        &MatchEvalOptions {
+    let spec = RunSpec {
+        kind: RunKind::Match {
             matches: 2,
-            seed: 5,
-            game: GameOptions {
-                half_s: 10.0,
-                teams: [dynpush, nopush],
-                faults: Default::default(),
-            },
+            half_s: 10.0,
+            teams: [dynpush, nopush],
+        },
+        source: p.display().to_string(),
+        scenario_text: text,
+        seed: 5,
+        loss: 0.0,
+        delay_us: 0,
+        jitter_us: 0,
+        version: "test".into(),
+        cell: None,
+    };
+    let file = spec.file().unwrap();
+    let mut records = Vec::new();
+    run_indices(&spec, &file, &[0, 1], 2, false, |r| records.push(r));
+    let LabReport::Match(r) = summarize(
+        &spec,
+        records,
+        Timing {
+            wall_s: 1.0,
             threads: 2,
         },
-    );
+    ) else {
+        panic!("a match run's report")
+    };
     assert_eq!(r.games[0].teams, [dynpush, nopush]);
     assert_eq!(
         r.games[1].teams,
@@ -160,6 +176,6 @@ fn a_push_made_in_a_game_carries_the_world_at_its_touch() {
             t.keeper_along_m.is_some() && t.keeper_beside_m.is_some(),
             "{t:?}"
         );
-        assert!(!t.fate.is_empty());
+        assert!(t.fate.is_some(), "{t:?}");
     }
 }

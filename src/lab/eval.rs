@@ -1,33 +1,18 @@
-//! Many trials across all cores. Each trial's seed comes from the run's seed and the trial's
-//! index only, and results are summed in index order, so a seed gives the same report on one
-//! thread or many.
+//! A drill run's report: its trials summed in index order. Each trial's seed comes from the
+//! run's seed and the trial's index only, so a seed gives the same report on one thread or
+//! many, on one machine or many.
 
 use std::collections::BTreeMap;
-use std::io::{IsTerminal, Write};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
 
 use serde::Serialize;
 
 use super::outcome::{FailureClass, Outcome};
-use super::trial::{run_trial, trial_seed, TrialResult};
+use super::report::Timing;
+use super::run_spec::RunSpec;
+use super::trial::TrialResult;
 use super::wilson::wilson95;
 use super::worldmodel_error::{WorldmodelError, WorldmodelSummary};
-use crate::scenario::ScenarioFile;
-use crate::sim::RunOptions;
-
-#[derive(Debug, Clone)]
-pub struct EvalOptions {
-    pub trials: u64,
-    pub seed: u64,
-    pub run: RunOptions,
-    pub threads: usize,
-    /// Keep paths of this many first trials (for `--plot`).
-    pub record: u64,
-    /// Draw a progress bar on stderr (only when it is a terminal).
-    pub progress: bool,
-}
+use crate::config::Planner;
 
 #[derive(Debug, Clone, Serialize)]
 pub struct EvalReport {
@@ -73,52 +58,16 @@ pub struct FailedTrial {
     pub failure: &'static str,
 }
 
-pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
-    let started = Instant::now();
-    let next = AtomicUsize::new(0);
-    let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<TrialResult>> = Mutex::new(Vec::with_capacity(o.trials as usize));
-    let threads = o.threads.max(1).min(o.trials.max(1) as usize);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed) as u64;
-                if i >= o.trials {
-                    break;
-                }
-                let r = run_trial(file, i, trial_seed(o.seed, i), &o.run, i < o.record);
-                results
-                    .lock()
-                    .expect("no worker panics holding the lock")
-                    .push(r);
-                done.fetch_add(1, Ordering::Relaxed);
-            });
-        }
-        if o.progress && std::io::stderr().is_terminal() {
-            let mut err = std::io::stderr();
-            loop {
-                let d = done.load(Ordering::Relaxed) as u64;
-                let width = 40;
-                let filled = (d * width / o.trials.max(1)) as usize;
-                let _ = write!(
-                    err,
-                    "\r[{}{}] {d}/{} trials",
-                    "#".repeat(filled),
-                    "-".repeat(width as usize - filled),
-                    o.trials
-                );
-                let _ = err.flush();
-                if d >= o.trials {
-                    let _ = writeln!(err);
-                    break;
-                }
-                std::thread::sleep(Duration::from_millis(100));
-            }
-        }
-    });
-    let mut results = results.into_inner().expect("workers finished");
+/// The report of a drill run from its trials' results (any order: they are summed in index
+/// order, so the same trials give the same report however they were run).
+pub(super) fn trial_report(
+    spec: &RunSpec,
+    (trials, planner): (u64, Planner),
+    mut results: Vec<TrialResult>,
+    timing: Timing,
+) -> EvalReport {
     results.sort_by_key(|r| r.index);
-    let wall = started.elapsed().as_secs_f64();
+    let wall = timing.wall_s;
     let mut failures = FailureClass::zero_counts();
     let mut successes = 0;
     let mut declined = 0;
@@ -133,7 +82,7 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
             Outcome::Declined => declined += 1,
         }
     }
-    let attempted = o.trials - declined;
+    let attempted = trials - declined;
     let failed_trials = results
         .iter()
         .filter(|r| r.outcome != Outcome::Success)
@@ -145,19 +94,19 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
         .take(LIST_FAILED)
         .collect();
     EvalReport {
-        scenario: file.name.clone(),
-        planner: o.run.planner.name(),
-        seed: o.seed,
-        loss: o.run.faults.loss,
-        delay_ms: o.run.faults.delay_us as f64 / 1000.0,
-        trials: o.trials,
+        scenario: spec.scenario_name(),
+        planner: planner.name(),
+        seed: spec.seed,
+        loss: spec.loss,
+        delay_ms: spec.delay_us as f64 / 1000.0,
+        trials,
         successes,
-        success_rate: if o.trials > 0 {
-            successes as f64 / o.trials as f64
+        success_rate: if trials > 0 {
+            successes as f64 / trials as f64
         } else {
             0.0
         },
-        wilson95: wilson95(successes, o.trials),
+        wilson95: wilson95(successes, trials),
         declined,
         attempted,
         success_of_attempted: if attempted > 0 {
@@ -169,9 +118,9 @@ pub fn evaluate(file: &ScenarioFile, o: &EvalOptions) -> EvalReport {
         failures,
         sim_time_s,
         wall_time_s: wall,
-        trials_per_s: o.trials as f64 / wall.max(1e-9),
+        trials_per_s: trials as f64 / wall.max(1e-9),
         realtime_factor: sim_time_s / wall.max(1e-9),
-        threads,
+        threads: timing.threads,
         failed_trials,
         worldmodel: worldmodel.summary(),
         results,

@@ -25,7 +25,7 @@ pub struct GameOptions {
 }
 
 /// One referee command as sent, with its sim time.
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
 pub struct Sent {
     pub t_s: f64,
     pub command: String,
@@ -33,7 +33,7 @@ pub struct Sent {
     pub team: Option<Team>,
 }
 
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
 pub struct GameReport {
     pub seed: u64,
     pub teams: [TeamSetup; 2],

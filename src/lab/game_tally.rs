@@ -16,7 +16,7 @@ use crate::world::{Event, EventKind, World};
 /// Roles and conflicts are sampled this often (sim seconds).
 pub const SAMPLE_S: f64 = 0.1;
 
-#[derive(Debug, Clone, Default, Serialize, PartialEq)]
+#[derive(Debug, Clone, Default, Serialize, serde::Deserialize, PartialEq)]
 pub struct TeamFigures {
     pub goals: u32,
     pub shots: u32,
@@ -27,7 +27,7 @@ pub struct TeamFigures {
     /// Pushes the passer declined (no clear depth pass in time), not counted as tried.
     pub pushes_declined: u32,
     /// What became of each push tried (`push_fate.rs`): intercepted, scored, saved, ...
-    pub push_fates: BTreeMap<&'static str, u32>,
+    pub push_fates: BTreeMap<String, u32>,
     /// Every push made (its pass met by a teammate): the world at the touch and its fate.
     pub push_touches: Vec<PushTouch>,
     /// Seconds of running play with the ball held, or last held, by this team.
@@ -55,7 +55,7 @@ impl TeamFigures {
         self.pushes_scored += o.pushes_scored;
         self.pushes_declined += o.pushes_declined;
         for (k, n) in &o.push_fates {
-            *self.push_fates.entry(k).or_insert(0) += n;
+            *self.push_fates.entry(k.clone()).or_insert(0) += n;
         }
         self.push_touches.extend_from_slice(&o.push_touches);
         self.possession_s += o.possession_s;
@@ -67,11 +67,11 @@ impl TeamFigures {
     }
 }
 
-#[derive(Debug, Clone, Serialize, PartialEq)]
+#[derive(Debug, Clone, Serialize, serde::Deserialize, PartialEq)]
 pub struct RobotFigures {
     pub name: String,
     /// Share of running play in each role.
-    pub roles: BTreeMap<&'static str, f64>,
+    pub roles: BTreeMap<String, f64>,
 }
 
 #[derive(Debug, Clone)]
@@ -120,7 +120,7 @@ impl GameTally {
         if let Some((team, f)) = fate {
             push_fate::count(&mut self.teams[ti(team)].push_fates, f);
             if let Some(mut t) = self.pending_touch.take() {
-                t.fate = f.name();
+                t.fate = Some(f);
                 self.teams[ti(team)].push_touches.push(t);
             }
         }
@@ -311,7 +311,7 @@ impl GameTally {
                 for (k, secs) in s.iter().enumerate() {
                     if *secs > 0.0 {
                         let n = TeamRole::ALL.get(k).map_or("-", |r| r.name());
-                        roles.insert(n, secs / all.max(1e-9));
+                        roles.insert(n.to_string(), secs / all.max(1e-9));
                     }
                 }
                 RobotFigures {

@@ -1,26 +1,16 @@
-//! Many headless games of one pairing (`dynpush eval --match`): goals for and against, the goal
-//! difference with its 95 % interval, and the team figures summed, over games played in
-//! parallel and deterministic per seed (game k's seed comes from the run's seed and k alone).
-
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-use std::time::Instant;
+//! The report of many headless games of one pairing (`dynpush eval --match`): goals for and
+//! against, the goal difference with its 95 % interval, and the team figures summed, by setup
+//! (odd games swap the setups between the teams). Deterministic per seed: game k's seed comes
+//! from the run's seed and k alone, and games are summed in index order.
 
 use serde::Serialize;
 
-use super::game::{play_game, GameOptions, GameReport};
+use super::game::GameReport;
 use super::game_tally::TeamFigures;
-use super::trial::trial_seed;
+use super::report::Timing;
+use super::run_spec::RunSpec;
+use super::runner::swapped;
 use crate::config::TeamSetup;
-use crate::scenario::ScenarioFile;
-
-#[derive(Debug, Clone, Copy)]
-pub struct MatchEvalOptions {
-    pub matches: u64,
-    pub seed: u64,
-    pub game: GameOptions,
-    pub threads: usize,
-}
 
 /// The summed figures of one side over every game.
 #[derive(Debug, Clone, Default, Serialize, PartialEq)]
@@ -35,7 +25,7 @@ pub struct SideSummary {
     pub pushes_scored: u32,
     pub pushes_declined: u32,
     /// What became of the pushes tried, by fate (`push_fate.rs`).
-    pub push_fates: std::collections::BTreeMap<&'static str, u32>,
+    pub push_fates: std::collections::BTreeMap<String, u32>,
     pub possession_share: f64,
     pub set_pieces: u32,
     pub role_conflicts: u32,
@@ -75,18 +65,9 @@ pub struct MatchEvalReport {
     pub games: Vec<GameReport>,
 }
 
-/// Game `i` with odd `i` swaps the two setups between team A and team B. Team A kicks off the
-/// first half and attacks +y first; with one setup always A, dynpush against itself came out
-/// 8–1 over 40 games (+0.175 a game, interval +0.06 … +0.29): a side's edge, which every
-/// pairing then credited to its first setup. Summed over the team each setup played as, the
-/// edge cancels.
-fn swapped(game: usize) -> bool {
-    game % 2 == 1
-}
-
 /// The team (0: A, 1: B) that setup `s` (0: the first, 1: the second) played as in game `game`.
 fn team_of(game: usize, s: usize) -> usize {
-    s ^ usize::from(swapped(game))
+    s ^ usize::from(swapped(game as u64))
 }
 
 /// The first setup's goals minus the second's in game `i`.
@@ -126,32 +107,13 @@ fn side(setup: TeamSetup, games: &[GameReport], s: usize) -> SideSummary {
     }
 }
 
-pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalReport {
-    let started = Instant::now();
-    let next = AtomicUsize::new(0);
-    let games: Mutex<Vec<(u64, GameReport)>> = Mutex::new(Vec::new());
-    let threads = o.threads.max(1).min(o.matches.max(1) as usize);
-    std::thread::scope(|s| {
-        for _ in 0..threads {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed) as u64;
-                if i >= o.matches {
-                    break;
-                }
-                let scn = file.resolve(trial_seed(o.seed, i));
-                let mut game = o.game;
-                if swapped(i as usize) {
-                    game.teams.swap(0, 1);
-                }
-                let g = play_game(&scn, &game);
-                games
-                    .lock()
-                    .expect("no worker panics holding the lock")
-                    .push((i, g));
-            });
-        }
-    });
-    let mut games = games.into_inner().expect("workers finished");
+/// The report of a match run from its games (index and report, any order).
+pub(super) fn match_report(
+    spec: &RunSpec,
+    (matches, half_s, teams): (u64, f64, [TeamSetup; 2]),
+    mut games: Vec<(u64, GameReport)>,
+    timing: Timing,
+) -> MatchEvalReport {
     games.sort_by_key(|(i, _)| *i);
     let games: Vec<GameReport> = games.into_iter().map(|(_, g)| g).collect();
     let n = games.len().max(1) as f64;
@@ -167,16 +129,16 @@ pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalR
         0.0
     };
     let half = 1.96 * (var / n).sqrt();
-    let wall = started.elapsed().as_secs_f64();
+    let wall = timing.wall_s;
     let sim: f64 = games.iter().map(|g| g.sim_time_s).sum();
     MatchEvalReport {
-        scenario: file.name.clone(),
-        matches: o.matches,
-        half_s: o.game.half_s,
-        seed: o.seed,
-        loss: o.game.faults.loss,
-        a: side(o.game.teams[0], &games, 0),
-        b: side(o.game.teams[1], &games, 1),
+        scenario: spec.scenario_name(),
+        matches,
+        half_s,
+        seed: spec.seed,
+        loss: spec.loss,
+        a: side(teams[0], &games, 0),
+        b: side(teams[1], &games, 1),
         wins_a: diffs.iter().filter(|d| **d > 0.0).count() as u32,
         draws: diffs.iter().filter(|d| **d == 0.0).count() as u32,
         wins_b: diffs.iter().filter(|d| **d < 0.0).count() as u32,
@@ -190,8 +152,8 @@ pub fn evaluate_matches(file: &ScenarioFile, o: &MatchEvalOptions) -> MatchEvalR
         rejected: games.iter().map(|g| g.rejected).sum(),
         sim_time_s: sim,
         wall_time_s: wall,
-        threads,
-        realtime_per_core: sim / (wall * threads as f64).max(1e-9),
+        threads: timing.threads,
+        realtime_per_core: sim / (wall * timing.threads as f64).max(1e-9),
         games,
     }
 }

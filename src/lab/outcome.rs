@@ -21,6 +21,7 @@ use crate::world::{Event, EventKind};
     Ord,
     Hash,
     Serialize,
+    serde::Deserialize,
     strum::IntoStaticStr,
     strum::VariantArray,
 )]
@@ -54,7 +55,7 @@ impl FailureClass {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     Success,

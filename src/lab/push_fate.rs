@@ -16,8 +16,19 @@ pub const PUSH_FOLLOW_S: f64 = 8.0;
 
 /// One push's fate, named as the game's JSON counts it.
 #[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, strum::IntoStaticStr, strum::VariantArray,
+    Debug,
+    Clone,
+    Copy,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Serialize,
+    serde::Deserialize,
+    strum::IntoStaticStr,
+    strum::VariantArray,
 )]
+#[serde(rename_all = "snake_case")]
 #[strum(serialize_all = "snake_case")]
 pub enum PushFate {
     /// An opponent touched the depth pass before any teammate did.
@@ -48,7 +59,7 @@ impl PushFate {
 /// The world at a push's touch (its depth pass met by a teammate), field frame, with the fate
 /// it came to: where the pushed ball went and where the other side's keeper stood, so that why
 /// a push was saved can be read off a game's JSON (README, *Five against five*, step 16).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 pub struct PushTouch {
     pub t_s: f64,
     /// Since the depth pass was kicked.
@@ -63,8 +74,8 @@ pub struct PushTouch {
     /// beside it (centre to path).
     pub keeper_along_m: Option<f64>,
     pub keeper_beside_m: Option<f64>,
-    /// The push's fate, by name (`PushFate::name`); empty until it has one.
-    pub fate: &'static str,
+    /// The push's fate (`None` until it has one; every touch a game reports has one).
+    pub fate: Option<PushFate>,
 }
 
 impl PushTouch {
@@ -93,7 +104,7 @@ impl PushTouch {
             to_line_m: to_line,
             keeper_along_m: k.map(|k| k.0),
             keeper_beside_m: k.map(|k| k.1),
-            fate: "",
+            fate: None,
         }
     }
 }
@@ -220,8 +231,8 @@ fn lost(o: Open) -> PushFate {
 }
 
 /// The fates counted by name, as `TeamFigures` carries them.
-pub fn count(into: &mut BTreeMap<&'static str, u32>, fate: PushFate) {
-    *into.entry(fate.name()).or_insert(0) += 1;
+pub fn count(into: &mut BTreeMap<String, u32>, fate: PushFate) {
+    *into.entry(fate.name().to_string()).or_insert(0) += 1;
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use crate::sim::{Lockstep, RunOptions};
 use crate::world::{EventKind, DT_US};
 
 /// Paths and impacts of a trial, for plots.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct TrialRecord {
     pub ball: Vec<Vec2>,
     pub robots: Vec<(String, Vec<Vec2>)>,
@@ -24,17 +24,21 @@ pub struct TrialRecord {
     pub intercept: Option<Vec2>,
 }
 
-#[derive(Debug, Clone, Serialize)]
+/// One trial's result: what a lab run sums, and what a shard's part file keeps of each trial.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct TrialResult {
     pub index: u64,
     pub seed: u64,
     pub outcome: Outcome,
     pub sim_time_s: f64,
-    #[serde(skip)]
+    /// Paths and impacts, for the plot of the first trials.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record: Option<TrialRecord>,
     /// The robots' pictures against the truth, sampled every `SAMPLE_EVERY` steps.
-    #[serde(skip)]
     pub worldmodel: WorldmodelError,
+    /// Wall-clock seconds it took (measured, never decided on).
+    #[serde(default)]
+    pub wall_s: f64,
 }
 
 /// The seed of trial `index` of a run seeded `seed`: independent of how trials are spread over
@@ -82,6 +86,7 @@ pub fn run_trial_observed(
     record: bool,
     obs: &mut dyn TrialObserver,
 ) -> TrialResult {
+    let started = std::time::Instant::now();
     let scn = file.resolve(seed);
     let mut ls = Lockstep::with_options(&scn, opts);
     obs.start(&scn, &mut ls);
@@ -165,5 +170,6 @@ pub fn run_trial_observed(
         sim_time_s: micros_to_s(ls.now_us()),
         record: rec,
         worldmodel,
+        wall_s: started.elapsed().as_secs_f64(),
     }
 }

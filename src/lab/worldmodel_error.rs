@@ -22,7 +22,7 @@ fn nearest(estimates: &[Circle], t: Vec2) -> f64 {
 }
 
 /// Squared errors and counts of one kind of estimate; sums add across trials in index order.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct ErrorSum {
     pub sq_sum_m2: f64,
     pub matched: u64,
@@ -91,7 +91,7 @@ impl ErrorSum {
 }
 
 /// Own versus merged, for obstacles and the ball.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct WorldmodelError {
     pub own_obstacles: ErrorSum,
     pub merged_obstacles: ErrorSum,

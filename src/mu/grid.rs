@@ -9,7 +9,7 @@ pub struct Peak {
     pub value: f64,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct MuGrid {
     pub min: Vec2,
     pub step_m: f64,

@@ -74,7 +74,7 @@ pub struct Whistle {
 }
 
 /// What the referee had to step in for, over a game.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct AutoRefStats {
     pub goals: u32,
     pub outs: u32,

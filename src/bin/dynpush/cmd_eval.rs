@@ -8,13 +8,13 @@ use anyhow::Context;
 use clap::Args;
 use dynpush::bus::Faults;
 use dynpush::config::TeamSetup;
-use dynpush::lab::{evaluate, write_svg, EvalOptions};
-use dynpush::lab::{evaluate_matches, GameOptions, MatchEvalOptions};
+use dynpush::lab::{summarize, write_svg, LabReport, RunKind, RunSpec, Shard, Timing};
 use dynpush::play::Planner;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::RunOptions;
 
 use crate::shell::args::FaultArgs;
+use crate::shell::lab_run::{build_version, run_shard};
 use crate::UsageError;
 
 #[derive(Args)]
@@ -66,6 +66,14 @@ pub struct EvalArgs {
     /// `dynpush replay` or Foxglove: `{scenario}-{index}-{failure}.mcap`.
     #[arg(long, value_name = "DIR")]
     record_failures: Option<PathBuf>,
+    /// Run only this shard of the run, I/N (0 <= I < N): the I-th of N blocks of the trials or
+    /// games, written as a part file into --out (`dynpush merge` puts the parts together).
+    #[arg(long, value_name = "I/N")]
+    shard: Option<Shard>,
+    /// Write each trial or game into DIR/part-I-of-N.jsonl as it ends; the same command again
+    /// continues where a stopped run left off.
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
 }
 
 /// At most this many failed trials are written by `--record-failures`.
@@ -76,9 +84,17 @@ const RECORD_FAILURES_MAX: usize = 100;
 fn record_failures(
     dir: &std::path::Path,
     file: &ScenarioFile,
-    opts: &EvalOptions,
+    spec: &RunSpec,
     report: &dynpush::lab::EvalReport,
 ) -> anyhow::Result<Vec<serde_json::Value>> {
+    let RunKind::Drill { planner, .. } = spec.kind else {
+        return Ok(Vec::new());
+    };
+    let run = RunOptions {
+        planner,
+        faults: spec.faults(),
+        teams: None,
+    };
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut written = Vec::new();
     let failed = report
@@ -91,7 +107,7 @@ fn record_failures(
         let out = std::io::BufWriter::new(
             std::fs::File::create(&path).with_context(|| format!("creating {}", path.display()))?,
         );
-        let (again, stats) = dynpush::lab::record_trial(file, r.index, r.seed, &opts.run, out)
+        let (again, stats) = dynpush::lab::record_trial(file, r.index, r.seed, &run, out)
             .with_context(|| format!("writing {}", path.display()))?;
         anyhow::ensure!(
             again.outcome == r.outcome,
@@ -108,200 +124,172 @@ fn record_failures(
     Ok(written)
 }
 
-fn threads(a: &EvalArgs) -> usize {
-    a.threads.map_or_else(
+pub fn threads_or_cores(threads: Option<u64>) -> usize {
+    threads.map_or_else(
         || std::thread::available_parallelism().map_or(1, |n| n.get()),
         |t| t as usize,
     )
 }
 
-fn run_matches(a: &EvalArgs, path: &std::path::Path) -> anyhow::Result<ExitCode> {
-    let file = ScenarioFile::load(path)?;
-    if !file
-        .robots
-        .iter()
-        .any(|r| r.role == dynpush::scenario::RoleSpec::Team)
-    {
-        return Err(UsageError(format!(
-            "{}: a match needs robots in the `team` role",
-            path.display()
-        ))
-        .into());
-    }
-    if !(a.half_s > 0.0 && a.half_s <= 3600.0) {
-        return Err(UsageError(format!("--half-s must lie in (0, 3600], got {}", a.half_s)).into());
-    }
-    let opts = MatchEvalOptions {
-        matches: a.matches,
-        seed: a.seed.unwrap_or(file.seed),
-        game: GameOptions {
+/// The run the flags describe, and its scenario.
+fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
+    let path = a
+        .match_file
+        .as_ref()
+        .or(a.scenario.as_ref())
+        .expect("clap requires --scenario or --match");
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| UsageError(format!("scenario {}: {e}", path.display())))?;
+    let source = path.display().to_string();
+    let file = ScenarioFile::parse(&source, &text)?;
+    let kind = if a.match_file.is_some() {
+        if !file
+            .robots
+            .iter()
+            .any(|r| r.role == dynpush::scenario::RoleSpec::Team)
+        {
+            return Err(
+                UsageError(format!("{source}: a match needs robots in the `team` role")).into(),
+            );
+        }
+        if !(a.half_s > 0.0 && a.half_s <= 3600.0) {
+            return Err(
+                UsageError(format!("--half-s must lie in (0, 3600], got {}", a.half_s)).into(),
+            );
+        }
+        RunKind::Match {
+            matches: a.matches,
             half_s: a.half_s,
             teams: [a.planner_a, a.planner_b],
-            faults: a.faults.faults(Faults::default()),
-        },
-        threads: threads(a),
-    };
-    let r = evaluate_matches(&file, &opts);
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
-        return Ok(ExitCode::SUCCESS);
-    }
-    println!(
-        "{} matches of 2 × {} s (sides swapped every other game), A {} vs B {}: goals {}–{} ({:.2}–{:.2} a match), wins {}/{}/{} (A/draw/B)",
-        r.matches, r.half_s, r.a.setup, r.b.setup, r.a.goals, r.b.goals, r.a.goals_per_match,
-        r.b.goals_per_match, r.wins_a, r.draws, r.wins_b
-    );
-    println!(
-        "goal difference A−B {:+.2} a match (95 % {:+.2} … {:+.2})",
-        r.goal_difference, r.goal_difference_ci95[0], r.goal_difference_ci95[1]
-    );
-    for (name, s) in [("A", &r.a), ("B", &r.b)] {
-        println!(
-            "{name} {}: shots {}, passes {}/{}, pushes {}/{} scored, possession {:.0} %, set pieces {}, role conflicts {:.2}/min ({:.1} % of play)",
-            s.setup, s.shots, s.passes_completed, s.passes_tried, s.pushes_scored, s.pushes_tried,
-            100.0 * s.possession_share, s.set_pieces, s.role_conflicts_per_min, 100.0 * s.conflict_share
-        );
-        if !s.push_fates.is_empty() {
-            let fates: Vec<String> = s
-                .push_fates
-                .iter()
-                .map(|(k, n)| format!("{k} {n}"))
-                .collect();
-            println!("{name} pushes by fate: {}", fates.join(", "));
         }
-    }
-    println!(
-        "referee: {} stuck games, {} stuck drop balls, {} late restarts, {} forced starts, {} dribble fouls, {} rejected",
-        r.stuck, r.stuck_drop_balls, r.restarts_late, r.restarts_forced, r.dribble_fouls, r.rejected
-    );
-    println!(
-        "{:.0} sim s in {:.1} s wall on {} threads: {:.1}× real time per core",
-        r.sim_time_s, r.wall_time_s, r.threads, r.realtime_per_core
-    );
-    Ok(ExitCode::SUCCESS)
+    } else {
+        if !file
+            .robots
+            .iter()
+            .any(|r| r.role == dynpush::scenario::RoleSpec::AttackerAssist)
+        {
+            return Err(UsageError(format!(
+                "{source}: the lab needs a robot with role attacker_assist"
+            ))
+            .into());
+        }
+        RunKind::Drill {
+            trials: a.trials,
+            planner: a.planner,
+        }
+    };
+    let faults: Faults = a.faults.faults(Faults::default());
+    let spec = RunSpec {
+        kind,
+        source,
+        scenario_text: text,
+        seed: a.seed.unwrap_or(file.seed),
+        loss: faults.loss,
+        delay_us: faults.delay_us,
+        jitter_us: faults.jitter_us,
+        version: build_version().to_string(),
+        cell: None,
+    };
+    Ok((spec, file))
 }
 
-pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
-    if let Some(m) = &a.match_file {
-        return run_matches(&a, &m.clone());
-    }
-    let scenario = a
-        .scenario
-        .clone()
-        .expect("clap requires --scenario without --match");
-    let file = ScenarioFile::load(&scenario)?;
-    if !file
-        .robots
-        .iter()
-        .any(|r| r.role == dynpush::scenario::RoleSpec::AttackerAssist)
-    {
-        return Err(UsageError(format!(
-            "{}: the lab needs a robot with role attacker_assist",
-            scenario.display()
-        ))
-        .into());
-    }
-    let opts = EvalOptions {
-        trials: a.trials,
-        seed: a.seed.unwrap_or(file.seed),
-        run: RunOptions {
-            planner: a.planner,
-            faults: a.faults.faults(Faults::default()),
-            teams: None,
-        },
-        threads: threads(&a),
-        record: if a.plot.is_some() { 20 } else { 0 },
-        progress: true,
-    };
-    let report = evaluate(&file, &opts);
-    if let Some(path) = &a.plot {
-        let records: Vec<_> = report
-            .results
-            .iter()
-            .filter_map(|r| r.record.as_ref())
-            .collect();
+/// Prints a whole run's report (text or JSON) and draws its plot: `dynpush eval` and `dynpush
+/// merge` alike.
+pub fn print_report(
+    spec: &RunSpec,
+    file: &ScenarioFile,
+    report: &LabReport,
+    json: bool,
+    plot: Option<&std::path::Path>,
+    extra: Option<(&str, serde_json::Value)>,
+) -> anyhow::Result<()> {
+    if let (Some(path), LabReport::Drill(r)) = (plot, report) {
+        let records: Vec<_> = r.results.iter().filter_map(|t| t.record.as_ref()).collect();
         let title = format!(
             "{} — {} — {}/{} pushed in",
-            file.name, report.planner, report.successes, report.trials
+            file.name, r.planner, r.successes, r.trials
         );
         std::fs::write(path, write_svg(&file.field, &records, &title))
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    let recorded = match &a.record_failures {
-        Some(dir) => Some(record_failures(dir, &file, &opts, &report)?),
-        None => None,
-    };
-    if a.json {
-        let mut v = serde_json::to_value(&report)?;
-        if let Some(r) = &recorded {
-            v["recorded_failures"] = serde_json::json!(r);
+    if json {
+        let mut v = serde_json::to_value(report)?;
+        if let Some((key, value)) = extra {
+            v[key] = value;
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
-        if let Some(r) = &recorded {
-            println!(
-                "{} failed trials recorded (dynpush replay FILE.mcap):",
-                r.len()
-            );
-            for f in r {
-                println!("  {}", f["file"].as_str().unwrap_or("?"));
-            }
-        }
-        println!(
-            "{} with {}: {}/{} = {:.1} % (95 % Wilson {:.1}–{:.1} %)",
-            report.scenario,
-            report.planner,
-            report.successes,
-            report.trials,
-            100.0 * report.success_rate,
-            100.0 * report.wilson95[0],
-            100.0 * report.wilson95[1]
-        );
-        if report.declined > 0 {
-            println!(
-                "declined {} (no feasible depth pass); of the {} tried: {:.1} % (95 % Wilson {:.1}–{:.1} %)",
-                report.declined,
-                report.attempted,
-                100.0 * report.success_of_attempted,
-                100.0 * report.wilson95_attempted[0],
-                100.0 * report.wilson95_attempted[1]
-            );
-        }
-        let fails: Vec<String> = report
-            .failures
-            .iter()
-            .filter(|(_, n)| **n > 0)
-            .map(|(k, n)| format!("{k} {n}"))
-            .collect();
-        if !fails.is_empty() {
-            println!("failures: {}", fails.join(", "));
-            if let Some(f) = report.failed_trials.first() {
-                println!(
-                    "replay the first ({}): dynpush sim --headless --scenario {} --planner {} --seed {}",
-                    f.failure,
-                    scenario.display(),
-                    report.planner,
-                    f.seed
-                );
-            }
-        }
-        let w = &report.worldmodel;
-        println!(
-            "worldmodel vs truth (RMS, recall): obstacles own {:.3} m {:.1} %, merged {:.3} m {:.1} % \
-             (where own knows them: {:.3} vs {:.3} m); ball own {:.3} m, merged {:.3} m",
-            w.own_obstacles.rms_m,
-            100.0 * w.own_obstacles.recall,
-            w.merged_obstacles.rms_m,
-            100.0 * w.merged_obstacles.recall,
-            w.own_paired.rms_m,
-            w.merged_paired.rms_m,
-            w.own_ball.rms_m,
-            w.merged_ball.rms_m
-        );
-        println!(
-            "{:.1} trials/s, {:.0}× real time on {} threads ({:.1} s wall)",
-            report.trials_per_s, report.realtime_factor, report.threads, report.wall_time_s
-        );
+        println!("{}", report.text(&spec.source));
     }
+    Ok(())
+}
+
+pub fn run(a: EvalArgs) -> anyhow::Result<ExitCode> {
+    let (spec, file) = spec_of(&a)?;
+    let shard = a.shard.unwrap_or(Shard::WHOLE);
+    if shard != Shard::WHOLE && a.out.is_none() {
+        return Err(UsageError("a shard writes a part file: give --out DIR".into()).into());
+    }
+    if shard != Shard::WHOLE && (a.plot.is_some() || a.record_failures.is_some()) {
+        return Err(UsageError(
+            "--plot and --record-failures need the whole run: give them to `dynpush merge`".into(),
+        )
+        .into());
+    }
+    let threads = threads_or_cores(a.threads);
+    let run = run_shard(
+        &spec,
+        &file,
+        shard,
+        a.out.as_deref(),
+        threads,
+        a.plot.is_some(),
+        a.json,
+    )?;
+    if shard != Shard::WHOLE {
+        let part = run
+            .part
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default();
+        let line = serde_json::json!({
+            "part": part, "shard": shard.to_string(), "records": run.records.len(),
+            "resumed": run.resumed, "spec_hash": spec.hash(),
+        });
+        if a.json {
+            println!("{line}");
+        } else {
+            println!(
+                "shard {shard}: {} records in {part} ({} from before), run {}",
+                run.records.len(),
+                run.resumed,
+                spec.hash()
+            );
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let report = summarize(
+        &spec,
+        run.records,
+        Timing {
+            wall_s: run.wall_s,
+            threads,
+        },
+    );
+    let recorded = match (&a.record_failures, &report) {
+        (Some(dir), LabReport::Drill(r)) => Some(record_failures(dir, &file, &spec, r)?),
+        _ => None,
+    };
+    if let (Some(r), false) = (&recorded, a.json) {
+        println!(
+            "{} failed trials recorded (dynpush replay FILE.mcap):",
+            r.len()
+        );
+        for f in r {
+            println!("  {}", f["file"].as_str().unwrap_or("?"));
+        }
+    }
+    let extra = recorded.map(|r| ("recorded_failures", serde_json::json!(r)));
+    print_report(&spec, &file, &report, a.json, a.plot.as_deref(), extra)?;
     Ok(ExitCode::SUCCESS)
 }

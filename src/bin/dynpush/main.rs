@@ -6,11 +6,13 @@ mod cmd_bench;
 mod cmd_check;
 mod cmd_eval;
 mod cmd_match;
+mod cmd_merge;
 mod cmd_record;
 mod cmd_refbox;
 mod cmd_replay;
 mod cmd_schema;
 mod cmd_sim;
+mod cmd_sweep;
 mod cmd_view;
 mod daemon;
 mod server;
@@ -85,6 +87,16 @@ enum Command {
     /// Measure world steps/s and the real-time factor of a 2-robot scenario on this machine.
     #[command(after_help = "Example:\n  dynpush bench --seconds 20")]
     Bench(cmd_bench::BenchArgs),
+    /// Put a run's part files (from `eval --shard I/N --out DIR`, or a sweep's) back together:
+    /// the same report as the whole run.
+    #[command(after_help = "Example:\n  dynpush merge parts/ --json")]
+    Merge(cmd_merge::MergeArgs),
+    /// A lab run over a grid of cells (robot figures, vision, field, planners, loss), sharded,
+    /// resumable, with a summary and a heat map.
+    #[command(
+        after_help = "Example:\n  dynpush sweep deploy/sweeps/speed.toml --out sweeps/speed --plot speed.svg"
+    )]
+    Sweep(cmd_sweep::SweepArgs),
     /// Print the JSON schema of a document a command prints (generated from its types).
     #[command(after_help = "Example:\n  dynpush schema match-summary > match-summary.schema.json")]
     Schema(cmd_schema::SchemaArgs),
@@ -103,6 +115,13 @@ impl std::fmt::Display for UsageError {
 impl std::error::Error for UsageError {}
 
 fn main() -> ExitCode {
+    // A closed pipe (`dynpush … | head`) ends the process quietly, as for any command-line tool,
+    // instead of a panic in the next print.
+    #[cfg(unix)]
+    // SAFETY: restoring the default disposition of one signal, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     tracing_subscriber::fmt()
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| "warn".into()),
@@ -122,6 +141,8 @@ fn main() -> ExitCode {
         Command::Replay(a) => cmd_replay::run(a),
         Command::Eval(a) => cmd_eval::run(a),
         Command::Bench(a) => cmd_bench::run(a),
+        Command::Merge(a) => cmd_merge::run(a),
+        Command::Sweep(a) => cmd_sweep::run(a),
         Command::Schema(a) => cmd_schema::run(a),
     };
     match result {

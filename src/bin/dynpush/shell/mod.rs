@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 pub mod args;
+pub mod lab_run;
 pub mod multicast;
 pub mod tap;
 pub mod web;
