@@ -72,8 +72,11 @@ struct BenchReport {
 #[derive(Serialize)]
 struct GameBench {
     half_s: f64,
-    /// Ten brains, world and referee in lockstep: sim seconds per wall second.
+    /// Ten brains, world and referee in lockstep: sim seconds per wall second, on one core.
     realtime_factor: f64,
+    /// The game's world alone (its ten robots and the ball, no brains, no sensors, no
+    /// referee) stepped as long, in the same run: what the brains cost beside it.
+    world_only_realtime_factor: f64,
     brain_tick_us: Vec<RoleCost>,
 }
 
@@ -185,9 +188,17 @@ fn measure_game(half_s: f64) -> anyhow::Result<GameBench> {
         }
     });
     let wall = t0.elapsed().as_secs_f64();
+    let mut w: World = dynpush::sim::build_world(&scn);
+    let steps = (report.sim_time_s * 1000.0) as u64;
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        std::hint::black_box(w.step());
+    }
+    let world_wall = t0.elapsed().as_secs_f64();
     Ok(GameBench {
         half_s,
         realtime_factor: report.sim_time_s / wall,
+        world_only_realtime_factor: steps as f64 / 1000.0 / world_wall,
         brain_tick_us: by_role
             .into_iter()
             .map(|(role, p)| RoleCost {
@@ -255,8 +266,8 @@ pub fn run(a: BenchArgs) -> anyhow::Result<ExitCode> {
         }
         let g = &r.game;
         println!(
-            "5v5 game (2 × {:.0} s, ten brains, refereed): {:.1}× real time",
-            g.half_s, g.realtime_factor
+            "5v5 game (2 × {:.0} s, ten brains, refereed): {:.1}× real time on one core; its world alone {:.0}×",
+            g.half_s, g.realtime_factor, g.world_only_realtime_factor
         );
         for c in &g.brain_tick_us {
             println!(
