@@ -8,33 +8,8 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use common::scenario;
+use common::{scenario, without_timing};
 use serde_json::Value;
-
-const TIMING: [&str; 5] = [
-    "wall_time_s",
-    "trials_per_s",
-    "realtime_factor",
-    "threads",
-    "realtime_per_core",
-];
-
-fn without_timing(mut v: Value) -> Value {
-    fn strip(v: &mut Value) {
-        match v {
-            Value::Object(m) => {
-                for k in TIMING {
-                    m.remove(k);
-                }
-                m.values_mut().for_each(strip);
-            }
-            Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    strip(&mut v);
-    v
-}
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

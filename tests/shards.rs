@@ -10,34 +10,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{bin, scenario};
+use common::{bin, scenario, without_timing};
 use serde_json::Value;
-
-/// The fields that say how a run was run, not what it found.
-const TIMING: [&str; 5] = [
-    "wall_time_s",
-    "trials_per_s",
-    "realtime_factor",
-    "threads",
-    "realtime_per_core",
-];
-
-fn without_timing(mut v: Value) -> Value {
-    fn strip(v: &mut Value) {
-        match v {
-            Value::Object(m) => {
-                for k in TIMING {
-                    m.remove(k);
-                }
-                m.values_mut().for_each(strip);
-            }
-            Value::Array(a) => a.iter_mut().for_each(strip),
-            _ => {}
-        }
-    }
-    strip(&mut v);
-    v
-}
 
 fn dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("dynpush-shards-{name}-{}", std::process::id()));

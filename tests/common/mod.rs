@@ -31,6 +31,33 @@ pub fn eval_json(file: &std::path::Path, args: &[&str]) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// The fields of a lab report that say how a run was run, not what it found.
+pub const TIMING: [&str; 5] = [
+    "wall_time_s",
+    "trials_per_s",
+    "realtime_factor",
+    "threads",
+    "realtime_per_core",
+];
+
+/// A lab report without its timing fields, at every depth: what a merge must reproduce.
+pub fn without_timing(mut v: serde_json::Value) -> serde_json::Value {
+    fn strip(v: &mut serde_json::Value) {
+        match v {
+            serde_json::Value::Object(m) => {
+                for k in TIMING {
+                    m.remove(k);
+                }
+                m.values_mut().for_each(strip);
+            }
+            serde_json::Value::Array(a) => a.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    strip(&mut v);
+    v
+}
+
 /// The trials a lab report counts as failed, over all classes.
 pub fn failures_of(report: &serde_json::Value) -> u64 {
     report["failures"]
