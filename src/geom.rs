@@ -35,8 +35,10 @@ impl Vec2 {
         self.x * o.y - self.y * o.x
     }
 
+    /// √(x² + y²) directly: field vectors (metres, m/s) are nowhere near where `hypot`'s
+    /// guard against overflow matters, and glibc's `hypot` was a sixth of the lab's time.
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        self.norm_sq().sqrt()
     }
 
     pub fn norm_sq(self) -> f64 {

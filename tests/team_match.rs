@@ -162,7 +162,7 @@ fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
 #[test]
 fn a_push_made_in_a_game_carries_the_world_at_its_touch() {
     // A seed whose first half has a push made (found with `dynpush eval --half-s 40`).
-    let r = game(40.0, 11_398_487_453_343_263_740);
+    let r = game(40.0, 9_705_127_710_963_837_000);
     let touches: Vec<_> = r.figures.iter().flat_map(|f| &f.push_touches).collect();
     assert!(!touches.is_empty(), "no push made: {:?}", r.figures);
     for t in touches {

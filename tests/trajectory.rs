@@ -98,3 +98,28 @@ fn synchronised_axes_share_the_end_time() {
         "{t_x} ≤ {t} ≤ {t_diag}"
     );
 }
+
+proptest! {
+    #![proptest_config(cfg())]
+
+    /// A warm start anywhere finds the plan a cold search finds: the same end time and the same
+    /// first command, whatever the hint.
+    #[test]
+    fn a_warm_start_plans_what_a_cold_search_plans(
+        px in -8.0f64..8.0, py in -8.0f64..8.0, tx in -8.0f64..8.0, ty in -8.0f64..8.0,
+        speed in 0.0f64..2.5, dir in -std::f64::consts::PI..std::f64::consts::PI,
+        hint in -3.0f64..3.0, shift in -2e-3f64..2e-3
+    ) {
+        let (p0, target) = (Vec2::new(px, py), Vec2::new(tx, ty));
+        let v0 = Vec2::from_angle(dir) * speed;
+        let cold = Trajectory2D::plan(p0, v0, target, VM, AM);
+        for near in [Some(hint), cold.split_u.map(|u| u + shift)] {
+            let warm = Trajectory2D::plan_near(p0, v0, target, VM, AM, near);
+            prop_assert_eq!(warm.synchronised, cold.synchronised);
+            prop_assert!((warm.duration_s() - cold.duration_s()).abs() < 1e-6);
+            let (_, vw, _) = warm.sample(1e-3);
+            let (_, vc, _) = cold.sample(1e-3);
+            prop_assert!(vw.distance(vc) < 1e-6, "{vw:?} vs {vc:?}");
+        }
+    }
+}

@@ -8,6 +8,7 @@ mod plan_view;
 mod referee_mode;
 mod role;
 mod share;
+mod team_cadence;
 mod team_decide;
 
 pub use crate::config::BrainConfig;
@@ -32,6 +33,7 @@ use crate::strategy::push::PushLife;
 use crate::strategy::{Restart, SetPiece, TeamFrame, TeamPlay, TeamRole};
 use crate::team::{is_a_robot, OwnPicture, TeamWorld, TeamWorldView, TrackReport};
 use obstacle_cache::ObstacleCache;
+use team_cadence::TeamCadence;
 
 /// How long an IS_ALIVE makes the robot signal (its status, lights on a real robot).
 const SIGNAL_US: Micros = 3_000_000;
@@ -103,6 +105,8 @@ pub struct Brain {
     pub push_declines: u32,
     /// The team's obstacles as last merged.
     obstacle_cache: ObstacleCache,
+    /// When the team play decides next, and its last decision.
+    cadence: TeamCadence,
 }
 
 impl Brain {
@@ -131,6 +135,7 @@ impl Brain {
             push_life: PushLife::default(),
             push_declines: 0,
             obstacle_cache: ObstacleCache::default(),
+            cadence: TeamCadence::default(),
             role,
             cfg,
         }
@@ -304,6 +309,7 @@ impl Brain {
             self.signal_until_us = now + SIGNAL_US;
         }
         self.referee = self.referee.after(command, for_us, robot, self.cfg.id);
+        self.cadence.wake();
         match command {
             dynpush_proto::refbox::Command::Start => {
                 let ball = self.team_ball(now).map(|b| b.pos);
@@ -339,6 +345,7 @@ impl Brain {
             return;
         };
         self.obstacle_cache.invalidate();
+        self.cadence.wake();
         let Some(partner_tag) = self.partner_tag() else {
             return;
         };
@@ -380,7 +387,7 @@ impl Brain {
         );
         if self.team_play.is_some() && team_mode {
             let obstacles = self.obstacles(now);
-            let out = self.team_decide(now, &obstacles);
+            let out = self.team_output(now, &obstacles);
             return self.drive(now, out, &obstacles);
         }
         if self.referee != RefereeMode::Play {

@@ -1,5 +1,5 @@
 //! The brain's part in the team play (a robot in the `team` role): the team's ball and the
-//! teammates as the team play needs them, one tick of the team play, and the push play it
+//! teammates as the team play needs them, one decision of the team play at its rate, and the push play it
 //! directs (`strategy::push::PushLife`: its passer or its pusher, and its end).
 
 use super::{Brain, RefereeMode};
@@ -45,7 +45,21 @@ impl Brain {
             .collect()
     }
 
-    /// One tick of the team play (a robot in the `team` role), the push play when one runs.
+    /// The team play's output this tick: a fresh decision when one is due, or every tick while
+    /// a push is in play (its run-up is a feedback law on the ball's time to go), else the last
+    /// decision held (`TeamCadence`).
+    pub(super) fn team_output(&mut self, now: Micros, obstacles: &[Circle]) -> PlayOutput {
+        if self.push_life.side.is_none() {
+            if let Some(out) = self.cadence.held(now) {
+                return out;
+            }
+        }
+        let out = self.team_decide(now, obstacles);
+        self.cadence.decided(now, out);
+        out
+    }
+
+    /// One decision of the team play (a robot in the `team` role), the push play when one runs.
     pub(super) fn team_decide(&mut self, now: Micros, obstacles: &[Circle]) -> PlayOutput {
         let pose = self.fusion.pose(now);
         let vel = self.fusion.velocity();

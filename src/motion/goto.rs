@@ -54,6 +54,9 @@ pub struct GotoController {
     last: Option<(Micros, FieldVel)>,
     /// The last goal and the way point it was steered through (for a person watching).
     goal: Option<(Pose2, Vec2, f64)>,
+    /// The last plan's split of the limits between the axes, where the next plan's search
+    /// starts (`Trajectory2D::plan_near`).
+    split_u: Option<f64>,
 }
 
 impl GotoController {
@@ -62,6 +65,7 @@ impl GotoController {
             limits,
             last: None,
             goal: None,
+            split_u: None,
         }
     }
 
@@ -69,6 +73,7 @@ impl GotoController {
     pub fn reset(&mut self) {
         self.last = None;
         self.goal = None;
+        self.split_u = None;
     }
 
     /// The last goal, the sub-target it steered through and its speed limit; `None` after a
@@ -128,9 +133,10 @@ impl GotoController {
         let v = if p0.distance(target.pos) < POS_DEADBAND_M && start.v_mps.norm() < 0.05 {
             Vec2::ZERO
         } else {
-            let (_, v, _) =
-                Trajectory2D::plan(p0, start.v_mps, aim, v_max, l.a_max_mps2).sample(dt);
-            v
+            let plan =
+                Trajectory2D::plan_near(p0, start.v_mps, aim, v_max, l.a_max_mps2, self.split_u);
+            self.split_u = plan.split_u;
+            plan.sample(dt).1
         };
         let dh = wrap_angle(target.heading_rad - h0);
         let omega = if dh.abs() < HEADING_DEADBAND_RAD && start.omega_radps.abs() < 0.1 {

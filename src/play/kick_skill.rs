@@ -24,7 +24,8 @@ impl KickPhase {
 #[derive(Debug, Clone, Default)]
 pub struct KickSkill {
     pub phase: KickPhase,
-    aligned_ticks: u32,
+    /// Since when the heading has been within the aim tolerance.
+    aligned_since_us: Option<Micros>,
     kicked_at_us: Option<Micros>,
 }
 
@@ -37,8 +38,9 @@ pub struct KickOutput {
 
 /// The kick fires when the heading is this close to the target direction ...
 const AIM_TOLERANCE_RAD: f64 = 0.01;
-/// ... for this many ticks in a row (the rotation has settled).
-const AIM_SETTLE_TICKS: u32 = 20;
+/// ... and has stayed so this long (the rotation has settled): by the clock, not by ticks, since
+/// the team play's ball player decides at its own rate.
+const AIM_SETTLE_US: Micros = 20_000;
 /// Approach speed near the ball, below the handler's capture speed.
 const APPROACH_MPS: f64 = 0.8;
 /// A kick not seen to leave the mouth is asked for again after this long (a lost command).
@@ -71,12 +73,15 @@ impl KickSkill {
             self.phase = KickPhase::Aim;
             let want = (target - pose.pos).angle();
             let err = wrap_angle(want - pose.heading_rad);
-            self.aligned_ticks = if err.abs() < AIM_TOLERANCE_RAD {
-                self.aligned_ticks + 1
+            self.aligned_since_us = if err.abs() < AIM_TOLERANCE_RAD {
+                self.aligned_since_us.or(Some(now))
             } else {
-                0
+                None
             };
-            if self.aligned_ticks >= AIM_SETTLE_TICKS {
+            if self
+                .aligned_since_us
+                .is_some_and(|t| now >= t + AIM_SETTLE_US)
+            {
                 self.phase = KickPhase::Kicked;
                 self.kicked_at_us = Some(now);
                 return KickOutput {
@@ -98,7 +103,7 @@ impl KickSkill {
             };
         }
         self.phase = KickPhase::Fetch;
-        self.aligned_ticks = 0;
+        self.aligned_since_us = None;
         let Some(b) = ball else {
             return KickOutput {
                 goal: None,

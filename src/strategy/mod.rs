@@ -42,4 +42,5 @@ pub use role_assignment::{intercept, Intercept, Member, RoleAssigner};
 pub use situation::{GameRead, Situation};
 pub use team_frame::TeamFrame;
 pub use team_play::{TeamPlay, TeamPlayStatus};
+pub use team_play::{SLICES_PER_DECISION, TEAM_PLAY_PERIOD_US};
 pub use team_role::TeamRole;

@@ -3,9 +3,11 @@
 //! team's roles (`assignment.rs`) → the planner of this robot's role (`planners/`) → its
 //! action (`action.rs`: motion, and apart from it what the push play is told).
 //!
-//! The stages run at the rates their inputs change at: the ball player and the keeper every
-//! tick (the ball moves), the role assignment every 20 ms, the mu-field positions every 100 ms
-//! or when the role changes.
+//! The pipeline runs at the team play's decision rate, `TEAM_PLAY_PERIOD_US` (the brain holds
+//! its output between, and the goto action follows it at 1 kHz), and inside it the stages at
+//! the rates their inputs change at: the ball player and the keeper every decision (the ball
+//! moves), the role assignment every 20 ms, the mu-field positions every 100 ms or when the
+//! role changes.
 
 use dynpush_proto::RobotId;
 use serde::Serialize;
@@ -21,6 +23,18 @@ use super::situation;
 use super::{TeamFrame, TeamPlayInput, TeamRole};
 use crate::clock::Micros;
 use crate::geom::Vec2;
+
+/// The team play decides every 10 ms (100 Hz). Its inputs move slower than that: vision frames
+/// come at 68 Hz, teammates' shares at 10 Hz, and the robot itself covers 2.5 cm in 10 ms at
+/// full speed, which the goto action, re-planned every 1 ms tick, corrects in between. Deciding
+/// every tick was half of the lab's time (callgrind) for no change of what was decided. A push
+/// in play is decided every tick: the run-up is a feedback law on the ball's time to go.
+pub const TEAM_PLAY_PERIOD_US: Micros = 10_000;
+
+/// The team play's background searches (the push's chance, the set play) do this many 1 ms
+/// ticks' shares of their work each decision, so a search takes as long in game time as when
+/// the team play ran every tick.
+pub const SLICES_PER_DECISION: usize = (TEAM_PLAY_PERIOD_US / 1_000) as usize;
 
 /// What a person (and the lab) sees of the team play.
 #[derive(Debug, Clone, Serialize, PartialEq)]

@@ -72,7 +72,8 @@ struct BenchReport {
 #[derive(Serialize)]
 struct GameBench {
     half_s: f64,
-    /// Ten brains, world and referee in lockstep: sim seconds per wall second, on one core.
+    /// Ten brains, world and referee in lockstep: sim seconds per wall second, on one core (the
+    /// best of `ROUNDS - 1` untimed games).
     realtime_factor: f64,
     /// The game's world alone (its ten robots and the ball, no brains, no sensors, no
     /// referee) stepped as long, in the same run: what the brains cost beside it.
@@ -172,10 +173,24 @@ fn measure_game(half_s: f64) -> anyhow::Result<GameBench> {
         teams: [dynpush::config::TeamSetup::default(); 2],
         faults: Default::default(),
     };
+    // As for the small scenarios: the best of `ROUNDS` untimed games, the world alone taken in
+    // turn, then one more game with its brains timed (timing costs a little itself).
+    let (mut game_rate, mut world_rate) = (0.0f64, 0.0f64);
+    for _ in 0..ROUNDS - 1 {
+        let t0 = Instant::now();
+        let report = dynpush::lab::play_game(&scn, &opts);
+        game_rate = game_rate.max(report.sim_time_s / t0.elapsed().as_secs_f64());
+        let mut w: World = dynpush::sim::build_world(&scn);
+        let steps = (report.sim_time_s * 1000.0) as u64;
+        let t0 = Instant::now();
+        for _ in 0..steps {
+            std::hint::black_box(w.step());
+        }
+        world_rate = world_rate.max(steps as f64 / 1000.0 / t0.elapsed().as_secs_f64());
+    }
     let mut by_role: std::collections::BTreeMap<&'static str, dynpush::rt::Percentiles> =
         Default::default();
-    let t0 = Instant::now();
-    let report = play_game_watched(&scn, &opts, |ls, _| {
+    play_game_watched(&scn, &opts, |ls, _| {
         if ls.brain_cost_us.is_none() {
             ls.time_brains();
             return;
@@ -187,18 +202,10 @@ fn measure_game(half_s: f64) -> anyhow::Result<GameBench> {
                 .add(*us);
         }
     });
-    let wall = t0.elapsed().as_secs_f64();
-    let mut w: World = dynpush::sim::build_world(&scn);
-    let steps = (report.sim_time_s * 1000.0) as u64;
-    let t0 = Instant::now();
-    for _ in 0..steps {
-        std::hint::black_box(w.step());
-    }
-    let world_wall = t0.elapsed().as_secs_f64();
     Ok(GameBench {
         half_s,
-        realtime_factor: report.sim_time_s / wall,
-        world_only_realtime_factor: steps as f64 / 1000.0 / world_wall,
+        realtime_factor: game_rate,
+        world_only_realtime_factor: world_rate,
         brain_tick_us: by_role
             .into_iter()
             .map(|(role, p)| RoleCost {

@@ -1,10 +1,11 @@
 //! The ball player's look for a push's spot, spread over ticks: the passer's own spot search
-//! (`SlicedSpots`), a share of it each tick, started again every `CHANCE_PERIOD_US` while the
+//! (`SlicedSpots`), a share of it each decision of the team play, started again every `CHANCE_PERIOD_US` while the
 //! gate is open.
 
 use crate::clock::Micros;
 use crate::config::BrainConfig;
 use crate::play::{SlicedSpots, SpotQuery, GAME_CHECKS_PER_TICK, GAME_ROWS_PER_TICK};
+use crate::strategy::SLICES_PER_DECISION;
 
 /// The ball player looks for a push's spot again this often while one may be chosen (its skill
 /// selector chooses every 400 ms) ...
@@ -30,8 +31,11 @@ impl PushChance {
         if self.job.is_none() && self.last.is_none_or(|(t, _)| now >= t + CHANCE_PERIOD_US) {
             self.job = Some(SlicedSpots::start(q, 1, true));
         }
-        if let Some(job) = &mut self.job {
-            let (field, params) = (&cfg.field, &cfg.play.depth_pass);
+        let (field, params) = (&cfg.field, &cfg.play.depth_pass);
+        for _ in 0..SLICES_PER_DECISION {
+            let Some(job) = &mut self.job else {
+                break;
+            };
             if let Some(found) = job.step(field, params, GAME_ROWS_PER_TICK, GAME_CHECKS_PER_TICK) {
                 self.last = Some((now, found.first().map(|p| p.value)));
                 self.job = None;

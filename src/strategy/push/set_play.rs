@@ -9,7 +9,7 @@
 //! spot that has a plan; from there the passer's search at START finds a spot the pusher
 //! reaches before the ball, so the pass goes at once (`Passer::pusher_in_time`).
 
-use super::super::{SetPiece, TeamPlayInput};
+use super::super::{SetPiece, TeamPlayInput, SLICES_PER_DECISION};
 use crate::clock::Micros;
 use crate::config::{BrainConfig, Planner};
 use crate::field::GoalSide;
@@ -145,13 +145,14 @@ impl SetPlayPrep {
                 c.obstacles,
             ));
         }
-        let done = self
-            .job
-            .as_mut()
-            .and_then(|job| job.step(c.cfg, b, c.pose, GAME_ROWS_PER_TICK, GAME_CHECKS_PER_TICK));
-        if let Some(sp) = done {
-            self.last = Some((c.now, sp));
-            self.job = None;
+        for _ in 0..SLICES_PER_DECISION {
+            let Some(job) = &mut self.job else {
+                break;
+            };
+            if let Some(sp) = job.step(c.cfg, b, c.pose, GAME_ROWS_PER_TICK, GAME_CHECKS_PER_TICK) {
+                self.last = Some((c.now, sp));
+                self.job = None;
+            }
         }
         self.spot().map(|sp| sp.wait)
     }
