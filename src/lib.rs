@@ -14,6 +14,7 @@ pub mod lab;
 pub mod lanes;
 pub mod motion;
 pub mod motion_loop;
+pub mod msl_log;
 pub mod mu;
 mod names;
 pub mod params;

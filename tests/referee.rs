@@ -155,6 +155,7 @@ fn the_process_referee_gives_the_restarts_the_lab_gave_on_the_same_world() {
 
     let (port, zport) = (common::free_port(), common::free_port());
     let log = std::env::temp_dir().join(format!("dynpush-referee-{}.log", std::process::id()));
+    let msl_dir = std::env::temp_dir().join(format!("dynpush-referee-msl-{}", std::process::id()));
     let mut child = common::bin()
         .args([
             "refbox",
@@ -168,6 +169,8 @@ fn the_process_referee_gives_the_restarts_the_lab_gave_on_the_same_world() {
         .args(["--listen", &format!("tcp/127.0.0.1:{zport}")])
         .arg("--log")
         .arg(&log)
+        .arg("--msl-log")
+        .arg(&msl_dir)
         .stdout(Stdio::piped())
         .spawn()
         .expect("start the refbox");
@@ -185,6 +188,18 @@ fn the_process_referee_gives_the_restarts_the_lab_gave_on_the_same_world() {
         welcome.push(byte[0]);
     }
     assert!(String::from_utf8_lossy(&welcome).contains("WELCOME"));
+    // Its base station reports a worldstate, which the official logs keep.
+    {
+        use std::io::Write;
+        let ws = serde_json::json!({"type": "worldstate", "teamName": "TST", "intention": "",
+            "robots": [{"id": 1, "pose": [1.0, 2.0, 0.0], "targetPose": [1.0, 2.0, 0.0],
+                        "velocity": [0.5, 0.0, 0.0], "intention": "", "batteryLevel": 90.0,
+                        "ballEngaged": 0}],
+            "balls": [], "obstacles": [], "ageMs": 0});
+        let mut frame = serde_json::to_vec(&ws).unwrap();
+        frame.push(0);
+        base.write_all(&frame).unwrap();
+    }
     let probe = bus::Probe::connect(zport);
     let publisher = probe.publisher_when_matched("dynpush/sim/world");
     for (k, w) in views.iter().enumerate() {
@@ -200,4 +215,40 @@ fn the_process_referee_gives_the_restarts_the_lab_gave_on_the_same_world() {
     let process_cmds: Vec<String> = serde_json::from_value(v["commands"].clone()).unwrap();
     assert_eq!(process_cmds, lab_cmds);
     assert_eq!(v["score"], serde_json::json!(lab.score));
+
+    // The official RefBox's logs it wrote read back as the same game: its commands in order,
+    // its score, the worldstate the base station sent.
+    use dynpush::msl_log::{EventLog, GameFlow, WsLog};
+    let files: Vec<_> = std::fs::read_dir(&msl_dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let event_log = files
+        .iter()
+        .find(|p| p.to_string_lossy().ends_with(".msl") && !p.to_string_lossy().ends_with(".A.msl"))
+        .expect("an event log");
+    let events = EventLog::parse(&std::fs::read(event_log).unwrap()).unwrap();
+    assert!(events.oddities.is_empty(), "{:?}", events.oddities);
+    let logged: Vec<String> = events
+        .events
+        .iter()
+        .filter(|e| e.command != Some(dynpush::proto::refbox::Command::Welcome))
+        .map(|e| {
+            let c = e.command.expect("a known command").wire();
+            match e.team {
+                Some(t) => format!("{c} {t}"),
+                None => c,
+            }
+        })
+        .collect();
+    assert_eq!(logged, lab_cmds);
+    let flow = GameFlow::of(&events);
+    assert_eq!(flow.goals.map(|g| g as u32), lab.score);
+    assert!(flow.in_play_s > 0.0);
+    let a = event_log.with_extension("A.msl");
+    let ws = WsLog::parse(&std::fs::read(&a).unwrap()).unwrap();
+    assert!(ws.oddities.is_empty(), "{:?}", ws.oddities);
+    assert_eq!(ws.frames.len(), 1);
+    assert_eq!(ws.frames[0].robots[0].pos, Some([1.0, 2.0]));
+    std::fs::remove_dir_all(&msl_dir).unwrap();
 }

@@ -60,6 +60,36 @@ impl Default for GameState {
     }
 }
 
+impl GameState {
+    /// The phase as the official RefBox's event log names it: `Pre-Game`, `1st Half`,
+    /// `1st Half - STOP`, `Halftime`, `Overtime - 2nd Half`, `Penalties/STOP`, `End Game`, …
+    pub fn log_phase(&self) -> String {
+        let part = match self.part {
+            Part::FirstHalf => "1st Half",
+            Part::SecondHalf => "2nd Half",
+            Part::FirstOvertime => "Overtime - 1st Half",
+            Part::SecondOvertime => "Overtime - 2nd Half",
+            Part::Penalties => "Penalties",
+        };
+        match self.phase {
+            Phase::PreGame => "Pre-Game".into(),
+            Phase::Running => part.into(),
+            Phase::Stopped | Phase::SetPiece { .. } if self.part == Part::Penalties => {
+                "Penalties/STOP".into()
+            }
+            Phase::Stopped | Phase::SetPiece { .. } => format!("{part} - STOP"),
+            Phase::HalfTime => match self.part {
+                Part::FirstHalf => "Halftime",
+                Part::SecondHalf => "Pre-Overtime",
+                Part::FirstOvertime => "Overtime - Halftime",
+                Part::SecondOvertime | Part::Penalties => "Pre-Penalties",
+            }
+            .into(),
+            Phase::EndGame => "End Game".into(),
+        }
+    }
+}
+
 /// What happens to the game: a referee's command (with the team and robot it names), or play
 /// time passing.
 #[derive(Debug, Clone, PartialEq)]

@@ -110,6 +110,10 @@ pub struct MatchArgs {
     /// No live view.
     #[arg(long)]
     no_view: bool,
+    /// Have the RefBox emulator write the official RefBox's logs of the game into this
+    /// directory (event log and worldstate logs, for `dynpush stats`).
+    #[arg(long, value_name = "DIR")]
+    msl_log: Option<PathBuf>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -285,6 +289,9 @@ fn start_referee(p: &Plan) -> anyhow::Result<Vec<Proc>> {
     if let Some(half_s) = p.game_half_s {
         refbox_args.extend(["--game".into(), "--half-s".into(), half_s.to_string()]);
     }
+    if let Some(dir) = &p.msl_log {
+        refbox_args.extend(["--msl-log".into(), dir.display().to_string()]);
+    }
     let mut procs = vec![spawn("refbox", &refbox_args, Some(ready_tx))?];
     ready_rx
         .recv_timeout(Duration::from_secs(30))
@@ -376,6 +383,8 @@ struct Plan {
     /// A whole game (`--format 5v5`): the half's length; the teams' setups.
     game_half_s: Option<f64>,
     teams: [dynpush::config::TeamSetup; 2],
+    /// Where the official RefBox's logs go (`--msl-log`).
+    msl_log: Option<PathBuf>,
 }
 
 impl Plan {
@@ -474,6 +483,7 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
         netns: a.netns.clone(),
         host_addr: a.host_addr,
         game_half_s: (a.format == Format::FiveVsFive).then_some(a.half_s),
+        msl_log: a.msl_log.clone(),
         teams: match a.format {
             Format::Drill => {
                 [dynpush::config::TeamSetup {

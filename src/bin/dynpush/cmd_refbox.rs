@@ -22,6 +22,7 @@ use tokio::net::{TcpListener, TcpStream};
 use tokio::sync::mpsc;
 
 use crate::shell::args;
+use crate::shell::msl_logs::MslLogs;
 use crate::shell::{lock, shutdown_signal};
 use crate::UsageError;
 
@@ -53,6 +54,11 @@ pub struct RefboxArgs {
     /// Log file (one JSON object per line); default: stderr.
     #[arg(long)]
     log: Option<PathBuf>,
+    /// Also write the official RefBox's logs into this directory: the event log
+    /// `YYYYMMDD_HHMMSS.msl` (UTC) and each team's worldstate log `….A.msl` / `….B.msl`, for
+    /// `dynpush stats`.
+    #[arg(long)]
+    msl_log: Option<PathBuf>,
     /// Stop after this many seconds (default: run until SIGINT/SIGTERM).
     #[arg(long, value_parser = args::duration_s)]
     duration: Option<f64>,
@@ -109,6 +115,8 @@ struct Referee {
     sent: Vec<String>,
     /// Score-client `event` messages waiting for the next 50 ms push.
     events: Vec<String>,
+    /// The official RefBox's logs, when asked for.
+    msl: Option<MslLogs>,
 }
 
 impl Referee {
@@ -143,6 +151,11 @@ impl Referee {
     }
 
     fn send(&mut self, o: &Out) {
+        // The official log has every command the referee gave, sent or not.
+        let phase = self.game.log_phase();
+        if let Some(m) = &mut self.msl {
+            m.command(o.command, o.target, &phase);
+        }
         let target = match self.conns.target_for(o.target) {
             Ok(t) => t,
             Err(side) => {
@@ -161,6 +174,7 @@ impl Referee {
             Some(side) => format!("{} {side}", o.command.wire()),
             None => o.command.wire(),
         });
+
         self.events.push(
             json!({"type": "event", "command": msg.command, "targetTeam": msg.target_team,
                    "score": self.game.score})
@@ -249,6 +263,13 @@ async fn serve(
     } else {
         None
     };
+    let msl = match &a.msl_log {
+        Some(dir) => Some(
+            MslLogs::create(dir)
+                .map_err(|e| UsageError(format!("--msl-log {}: {e}", dir.display())))?,
+        ),
+        None => None,
+    };
     let referee = Arc::new(Mutex::new(Referee {
         game: GameState::default(),
         conns: Connections::default(),
@@ -258,6 +279,7 @@ async fn serve(
         rejected: Default::default(),
         sent: Vec::new(),
         events: Vec::new(),
+        msl,
     }));
     let _auto_session = if a.auto {
         let field = dynpush::field::Field::by_name(&a.field)
@@ -383,7 +405,10 @@ async fn serve(
         _ = lasts => {}
         _ = game_over => {}
     }
-    let r = lock(&referee);
+    let mut r = lock(&referee);
+    if let Some(m) = &mut r.msl {
+        m.close();
+    }
     let summary = dynpush::summary::RefboxSummary {
         score: r.game.score,
         phase: r.game.phase,
@@ -482,10 +507,18 @@ async fn base_station(
         };
         let _ = tx.try_send(welcome.to_frame());
         r.log(json!({"dir": "accepted", "peer": peer.to_string(), "team": entry.team, "targetTeam": c.target, "side": c.side.as_str()}));
+        if let Some(m) = &mut r.msl {
+            let colour = if c.side == Team::A { "Cyan" } else { "Magenta" };
+            m.note(&format!(
+                "Connection from {} accepted - {colour}",
+                peer.ip()
+            ));
+        }
         r.log(json!({"dir": "out", "to": c.target, "msg": welcome}));
         r.queues.insert(c.id, tx);
-        (c.id, c.target)
+        (c.id, (c.target, c.side))
     };
+    let (target, side) = target;
     let (mut rd, mut wr) = stream.split();
     let writer = async {
         while let Some(frame) = rx.recv().await {
@@ -507,7 +540,12 @@ async fn base_station(
                 match m {
                     Ok(v) if v["type"] == "worldstate" => {
                         match check_worldstate(&v) {
-                            Ok(()) => r.log(json!({"dir": "in", "from": target, "worldstate": v})),
+                            Ok(()) => {
+                                if let Some(m) = &mut r.msl {
+                                    m.worldstate(side, &entry.team, &v);
+                                }
+                                r.log(json!({"dir": "in", "from": target, "worldstate": v}));
+                            }
                             Err(e) => {
                                 r.count(&format!("worldstate_{}", e.kind));
                                 r.log(json!({"dir": "in_rejected", "from": target, "why": e.to_string()}));

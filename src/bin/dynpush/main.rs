@@ -12,6 +12,7 @@ mod cmd_refbox;
 mod cmd_replay;
 mod cmd_schema;
 mod cmd_sim;
+mod cmd_stats;
 mod cmd_sweep;
 mod cmd_view;
 mod daemon;
@@ -97,6 +98,11 @@ enum Command {
         after_help = "Example:\n  dynpush sweep deploy/sweeps/speed.toml --out sweeps/speed --plot speed.svg"
     )]
     Sweep(cmd_sweep::SweepArgs),
+    /// Game statistics from the official MSL RefBox's logs of a game (event log, worldstate logs).
+    #[command(
+        after_help = "Example:\n  dynpush stats logs/20160703_155014.msl\n  dynpush stats robocup2016-20160703_155014.zip --json"
+    )]
+    Stats(cmd_stats::StatsArgs),
     /// Print the JSON schema of a document a command prints (generated from its types).
     #[command(after_help = "Example:\n  dynpush schema match-summary > match-summary.schema.json")]
     Schema(cmd_schema::SchemaArgs),
@@ -143,6 +149,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => cmd_bench::run(a),
         Command::Merge(a) => cmd_merge::run(a),
         Command::Sweep(a) => cmd_sweep::run(a),
+        Command::Stats(a) => cmd_stats::run(a),
         Command::Schema(a) => cmd_schema::run(a),
     };
     match result {

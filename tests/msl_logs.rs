@@ -1,0 +1,135 @@
+//! The official MSL RefBox's logs of a real game (RoboCup 2016, Tech United vs Water,
+//! `data/msl-refbox/`), read by `dynpush stats` as they are, and what is not such a log refused
+//! with its line.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::bin;
+
+fn real_game() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("data/msl-refbox/robocup2016-20160703_155014.zip")
+}
+
+fn stats_json(path: &std::path::Path) -> serde_json::Value {
+    let out = bin().args(["stats", "--json"]).arg(path).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn the_real_game_is_read_with_its_oddities_counted() {
+    let s = stats_json(&real_game());
+    let flow = &s["flow"];
+    // One goal each in normal time (`a MAGENTA Goal+`, `A CYAN Goal+`), then extra time and
+    // penalties.
+    assert_eq!(flow["goals"], serde_json::json!([1, 1]), "{flow}");
+    let in_play = flow["in_play_s"].as_f64().unwrap();
+    assert!(in_play > 200.0 && in_play < 260.0, "{in_play}");
+    assert!(flow["shootout_s"].as_f64().unwrap() > 10.0);
+    assert!(flow["restarts"]["throwin"][1].as_u64().unwrap() >= 6);
+    let teams = s["teams"].as_array().unwrap();
+    assert_eq!(teams.len(), 2);
+    let (tue, water) = (&teams[0], &teams[1]);
+    assert_eq!(tue["frames"], 21_863);
+    assert_eq!(water["frames"], 33_770);
+    for kind in ["target_pose_with_a_space", "dummy_ball", "time_went_back"] {
+        assert!(
+            tue["oddities"][kind].as_u64().unwrap_or(0) > 0,
+            "TUE {kind}: {tue}"
+        );
+    }
+    for kind in [
+        "velocities_all_zero",
+        "null_in_obstacle",
+        "several_balls_a_frame",
+    ] {
+        assert!(
+            water["oddities"][kind].as_u64().unwrap_or(0) > 0,
+            "Water {kind}"
+        );
+    }
+    // Tech United reports velocities; its robots move at MSL speeds with the ball in play.
+    let v = &tue["speed_reported_mps"];
+    assert!(v["samples"].as_u64().unwrap() > 1000);
+    let p90 = v["p90"].as_f64().unwrap();
+    assert!(p90 > 0.5 && p90 < 3.0, "{v}");
+    let from_poses = tue["speed_from_poses_mps"]["p99"].as_f64().unwrap();
+    assert!(from_poses > 1.0 && from_poses < 6.0, "{tue}");
+    // Water's reported velocities are all zero: only its poses say how it moved.
+    assert_eq!(water["speed_reported_mps"]["max"], 0.0);
+    assert!(water["speed_from_poses_mps"]["p90"].as_f64().unwrap() > 0.1);
+}
+
+#[test]
+fn files_beside_the_event_log_are_read_and_what_is_not_a_log_exits_2_with_its_line() {
+    let dir = std::env::temp_dir().join(format!("dynpush-msl-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let events = dir.join("20260101_120000.msl");
+    std::fs::write(
+        &events,
+        "New BaseStation @ 10.0.0.2\n\
+         1767268800000,00:00(00:00),1st Half,s,START\n\
+         1767268810000,00:10(00:10),1st Half - STOP,S,STOP\n\
+         1767268811000,00:11(00:10),1st Half - STOP,A,CYAN Goal+\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("20260101_120000.A.msl"),
+        r#"[{"teamName": "T", "timestamp": 1767268801000, "worldstate": {"robots": [{"id": 1, "pose": [0, 0, 0], "velocity": [1, 0, 0]}]}},
+            {"teamName": "T", "timestamp": 1767268801100, "worldstate": {"robots": [{"id": 1, "pose": [0.1, 0, 0], "velocity": [1, 0, 0]}]}}]"#,
+    )
+    .unwrap();
+    let s = stats_json(&events);
+    assert_eq!(s["flow"]["goals"], serde_json::json!([1, 0]));
+    assert_eq!(
+        s["teams"].as_array().unwrap().len(),
+        1,
+        "no .B.msl: one team"
+    );
+    assert!(
+        (s["teams"][0]["speed_from_poses_mps"]["p50"]
+            .as_f64()
+            .unwrap()
+            - 1.0)
+            .abs()
+            < 1e-9
+    );
+
+    let junk = dir.join("junk.msl");
+    std::fs::write(&junk, "a grocery list\n".repeat(300)).unwrap();
+    let out = bin().arg("stats").arg(&junk).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("line 201") && err.contains("not an MSL RefBox event log"),
+        "{err}"
+    );
+
+    // A worldstate log that is not one: the event log is fine, the team's file is not.
+    std::fs::write(dir.join("20260101_120000.A.msl"), "\n{\"teamName\": 3}\n").unwrap();
+    let out = bin().arg("stats").arg(&events).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("line 2") && err.contains("worldstate"),
+        "{err}"
+    );
+    let out = bin()
+        .arg("stats")
+        .arg(dir.join("missing.zip"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a file that is not there is not bad input"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
