@@ -214,16 +214,20 @@ impl Up {
     }
 }
 
-/// The two compose projects share the image (built by each test) and the host's CPU: one at a
-/// time.
-static DOCKER: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
+/// The two compose projects share the image and the host's CPU, so they run one after the
+/// other, in this order: run right after the 5v5 project's teardown, the drill was seen (twice in
+/// three runs on a 2-core VM) to miss its push in its 18 s, its sim's loop late by a millisecond
+/// at the median; run first, it held every time.
 #[test]
-fn a_refereed_match_in_containers_scores() {
-    let _one_at_a_time = DOCKER.lock().unwrap_or_else(|e| e.into_inner());
+fn a_refereed_drill_and_then_a_5v5_game_run_in_containers() {
     let Some(root) = docker_ready() else {
         return;
     };
+    a_refereed_match_in_containers_scores(&root);
+    a_5v5_game_in_containers_runs_both_halves_to_its_end(&root);
+}
+
+fn a_refereed_match_in_containers_scores(root: &Path) {
     let project = Project::new(None, root.join("deploy/docker/compose.yml"));
     let up = project.up("sim", &[]);
     // The match ends by itself 2.5 s after the push is decided (18 s at most); the bound is for
@@ -335,12 +339,7 @@ fn read_shares(cli: &Path) -> String {
     got
 }
 
-#[test]
-fn a_5v5_game_in_containers_runs_both_halves_to_its_end() {
-    let _one_at_a_time = DOCKER.lock().unwrap_or_else(|e| e.into_inner());
-    let Some(root) = docker_ready() else {
-        return;
-    };
+fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
     let project = Project::new(Some("5v5"), root.join("deploy/docker/compose-5v5.yml"));
     // Two halves of 15 s and their stoppages; the bound is for a broken deployment.
     let (status, up_text) = project
