@@ -33,17 +33,15 @@ struct Project {
 }
 
 /// Every project these tests start is named `dynpush-test[-kind]-{pid}`: the sweep below knows
-/// them, and their test process, by it.
+/// them by it.
 const PROJECT_PREFIX: &str = "dynpush-test";
 
-/// The pid of the test process that started `project`, if it is one of these tests' projects.
-fn test_pid(project: &str) -> Option<u32> {
+/// Whether `project` is one of these tests' projects (`dynpush-test[-kind]-{pid}`).
+fn is_test_project(project: &str) -> bool {
     project
-        .strip_prefix(PROJECT_PREFIX)?
-        .rsplit('-')
-        .next()?
-        .parse()
-        .ok()
+        .strip_prefix(PROJECT_PREFIX)
+        .and_then(|rest| rest.rsplit('-').next())
+        .is_some_and(|pid| pid.parse::<u32>().is_ok())
 }
 
 impl Project {
@@ -86,10 +84,58 @@ fn docker_text(args: &[&str]) -> Option<String> {
         .then(|| String::from_utf8_lossy(&out.stdout).into_owned())
 }
 
-/// Removes the networks of the compose projects `owned` names. An engine can keep a network
-/// after `down` with an endpoint whose container is gone ("has active endpoints"); a later
-/// test's subnet then overlaps it and its project cannot start. Such an endpoint is detached by
-/// force first. Only these tests' projects (`PROJECT_PREFIX`) are ever touched.
+/// The compose projects of these tests (`PROJECT_PREFIX`) that have a running container on
+/// this engine. The engine may be shared with another checkout's run, even from another
+/// container whose processes this one cannot see, so a container's state is what tells whether
+/// its project is alive, not a pid.
+fn running_projects() -> Vec<String> {
+    let list = docker_text(&[
+        "ps",
+        "--filter",
+        "label=com.docker.compose.project",
+        "--format",
+        "{{.Label \"com.docker.compose.project\"}}",
+    ])
+    .unwrap_or_default();
+    let mut projects: Vec<String> = list
+        .lines()
+        .filter(|p| is_test_project(p))
+        .map(str::to_string)
+        .collect();
+    projects.sort();
+    projects.dedup();
+    projects
+}
+
+/// Waits (at most 15 min, a whole other run's pair of games) until no other run of these tests
+/// has its containers up: the projects' networks have fixed subnets, so two at once would
+/// overlap, and they would share the host's two cores besides.
+fn wait_for_other_runs() {
+    let until = Instant::now() + Duration::from_secs(900);
+    let mut said = false;
+    loop {
+        let busy = running_projects();
+        if busy.is_empty() {
+            return;
+        }
+        assert!(
+            Instant::now() < until,
+            "another run's compose projects still run after 15 min: {busy:?}"
+        );
+        if !said {
+            eprintln!("waiting for another run's compose projects to end: {busy:?}");
+            said = true;
+        }
+        std::thread::sleep(Duration::from_secs(1));
+    }
+}
+
+/// Removes the networks of the compose projects `owned` names that have no running container
+/// (an interrupted run's, or this run's own after `down`). An engine can keep a network after
+/// `down` with an endpoint whose container is gone ("has active endpoints"); a later test's
+/// subnet then overlaps it and its project cannot start. Such an endpoint, and a stopped
+/// container left behind, are removed by force first. Only these tests' projects are touched,
+/// and never one whose containers run.
 fn sweep_networks(owned: impl Fn(&str) -> bool) {
     let Some(list) = docker_text(&[
         "network",
@@ -101,9 +147,15 @@ fn sweep_networks(owned: impl Fn(&str) -> bool) {
     ]) else {
         return;
     };
+    let running = running_projects();
     for (network, project) in list.lines().filter_map(|l| l.split_once(' ')) {
-        if test_pid(project).is_none() || !owned(project) {
+        if !is_test_project(project) || !owned(project) || running.iter().any(|r| r == project) {
             continue;
+        }
+        let label = format!("label=com.docker.compose.project={project}");
+        let stopped = docker_text(&["ps", "-aq", "--filter", &label]).unwrap_or_default();
+        for container in stopped.split_whitespace() {
+            let _ = docker_text(&["rm", "-f", container]);
         }
         let endpoints = docker_text(&[
             "network",
@@ -146,11 +198,11 @@ fn docker_ready() -> Option<PathBuf> {
         return None;
     }
     // What an earlier run of these tests left on this engine (an interrupted run, or an
-    // endpoint the engine kept): its subnets would overlap this run's.
-    // A project whose test process still runs (another checkout's) is left alone.
-    sweep_networks(|project| {
-        test_pid(project).is_some_and(|pid| !Path::new(&format!("/proc/{pid}")).exists())
-    });
+    // endpoint the engine kept): its subnets would overlap this run's. Another run still
+    // playing (another checkout's, maybe from another container on a shared engine) is waited
+    // for, never touched.
+    wait_for_other_runs();
+    sweep_networks(|_| true);
     let root = repo();
     build_image(&root);
     Some(root)
@@ -159,6 +211,8 @@ fn docker_ready() -> Option<PathBuf> {
 impl Project {
     /// `compose up` until `service` exits (it ends the match), in the background.
     fn up(&self, service: &str, env: &[(&str, &str)]) -> Up {
+        wait_for_other_runs();
+        sweep_networks(|project| project != self.name);
         let log = std::env::temp_dir().join(format!("{}-up.log", self.name));
         let child = self
             .compose()
