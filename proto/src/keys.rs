@@ -16,6 +16,21 @@ pub fn sim_cmd(team: Team, id: RobotId) -> String {
     format!("{PREFIX}/sim/{team}/{id}/cmd")
 }
 
+/// A robot's hardware through a driver process (docs/src/architecture/hardware.md): the same
+/// frames as the sim's keys, on keys of their own, so a driver in any language can stand
+/// between the daemon and the wheels, the camera and the kicker.
+pub fn hw_vision(team: Team, id: RobotId) -> String {
+    format!("{PREFIX}/hw/{team}/{id}/vision")
+}
+
+pub fn hw_odom(team: Team, id: RobotId) -> String {
+    format!("{PREFIX}/hw/{team}/{id}/odom")
+}
+
+pub fn hw_cmd(team: Team, id: RobotId) -> String {
+    format!("{PREFIX}/hw/{team}/{id}/cmd")
+}
+
 pub fn sim_world() -> String {
     format!("{PREFIX}/sim/world")
 }
@@ -81,11 +96,11 @@ pub fn team_alive_all(team: Team) -> String {
     format!("{PREFIX}/team/{team}/*/alive")
 }
 
-/// The team and robot a per-robot key names (`dynpush/{sim|team}/{team}/{id}/...`), or `None`
+/// The team and robot a per-robot key names (`dynpush/{sim|hw|team}/{team}/{id}/...`), or `None`
 /// for any other key. The only place a key is taken apart.
 pub fn parse_robot(key: &str) -> Option<(Team, RobotId)> {
     let mut parts = key.split('/');
-    if parts.next()? != PREFIX || !matches!(parts.next()?, "sim" | "team") {
+    if parts.next()? != PREFIX || !matches!(parts.next()?, "sim" | "hw" | "team") {
         return None;
     }
     let team = Team::parse(parts.next()?)?;
@@ -103,6 +118,9 @@ mod tests {
         for k in [
             sim_vision(Team::B, 7),
             sim_cmd(Team::B, 7),
+            hw_vision(Team::B, 7),
+            hw_odom(Team::B, 7),
+            hw_cmd(Team::B, 7),
             team_share(Team::B, 7),
             team_alive(Team::B, 7),
             robot_status(Team::B, 7),

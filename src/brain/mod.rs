@@ -7,6 +7,7 @@ mod obstacle_cache;
 mod plan_view;
 mod referee_mode;
 mod role;
+mod sensor_watch;
 mod share;
 mod team_cadence;
 mod team_decide;
@@ -17,6 +18,7 @@ pub use kick_hold::{KickHold, KICK_HOLD_US};
 pub use plan_view::{MuView, PlanView};
 pub use referee_mode::RefereeMode;
 pub use role::Role;
+pub use sensor_watch::{SensorWatch, SensorWatchStats, ODOMETRY_SILENCE_US, VISION_SILENCE_US};
 
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{OdometryFrame, VisionFrame};
@@ -72,6 +74,8 @@ pub struct BrainStatus {
     /// The team play's role and skill (a robot in the `team` role).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub team: Option<crate::strategy::TeamPlayStatus>,
+    /// Its hardware's silences and whether it stands in its safe state now.
+    pub sensors: SensorWatchStats,
 }
 
 #[derive(Debug, Clone)]
@@ -90,6 +94,8 @@ pub struct Brain {
     /// The last kick taken into the ball filter (sender's stamp).
     kick_seen_us: Option<Micros>,
     kick_hold: KickHold,
+    /// The safe state when the wheels or the camera go quiet.
+    sensors: SensorWatch,
     /// What the referee lets this robot do (plays from the start when there is no referee).
     referee: RefereeMode,
     /// IS_ALIVE for this robot: it signals (status, lights on a real robot) until then.
@@ -128,6 +134,7 @@ impl Brain {
             next_share_us: 0,
             kick_seen_us: None,
             kick_hold: KickHold::default(),
+            sensors: SensorWatch::default(),
             referee: RefereeMode::Play,
             signal_until_us: 0,
             team_play: matches!(role, Role::Team).then(TeamPlay::default),
@@ -258,7 +265,15 @@ impl Brain {
         for (id, share) in inputs.team {
             self.hear(now, *id, share);
         }
-        let decided = self.decide(now);
+        self.sensors
+            .heard(now, !inputs.odometry.is_empty(), !inputs.vision.is_empty());
+        let decided = if self.sensors.safe(now) {
+            // Driving blind: stand still, handler off, no kick, until the hardware speaks again.
+            self.goto.reset();
+            RobotCommand::HALT
+        } else {
+            self.decide(now)
+        };
         let cmd = self.kick_hold.apply(now, decided);
         let share =
             (now >= self.next_share_us && self.fusion.self_pose.is_initialized()).then(|| {
@@ -646,6 +661,7 @@ impl Brain {
             aborts: hs.map_or(0, |h| h.aborts),
             push_declines: self.push_declines,
             team: self.team_play.as_ref().map(TeamPlay::status),
+            sensors: self.sensors.stats(),
         }
     }
 }

@@ -21,6 +21,8 @@ pub struct SelfPoseFilter {
     t_us: Micros,
     initialized: bool,
     history: VecDeque<(Micros, Pose2)>,
+    /// Odometry frames older than the newest taken, dropped: their wheel speeds are the past.
+    pub out_of_order: u32,
 }
 
 impl SelfPoseFilter {
@@ -29,6 +31,10 @@ impl SelfPoseFilter {
     }
 
     pub fn on_odometry(&mut self, f: &OdometryFrame) {
+        if f.stamp_us < self.t_us {
+            self.out_of_order += 1;
+            return;
+        }
         if self.initialized && f.stamp_us > self.t_us {
             let dt = elapsed_s(f.stamp_us, self.t_us);
             self.pose.pos += self.vel.v_mps * dt;

@@ -24,6 +24,39 @@ pub struct RobotConfigFile {
     pub delay_ms: Option<f64>,
     /// Zenoh config file (relative to the config).
     pub zenoh: Option<PathBuf>,
+    /// Where the robot's hardware is: `sim` or `driver`.
+    pub hardware: Option<Hardware>,
+}
+
+/// Where a robot's vision, odometry and commands travel (docs/src/architecture/hardware.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum Hardware {
+    /// The sim server's keys, `dynpush/sim/{team}/{id}/vision|odom|cmd`.
+    #[default]
+    Sim,
+    /// A driver process's keys, `dynpush/hw/{team}/{id}/vision|odom|cmd`: a real robot's
+    /// drivers, or the Python reference driver in front of the sim.
+    Driver,
+}
+
+impl Hardware {
+    /// The keys of `team`'s robot `id`: vision, odometry, commands.
+    pub fn keys(self, team: dynpush::proto::Team, id: u8) -> [String; 3] {
+        use dynpush::proto::keys;
+        match self {
+            Hardware::Sim => [
+                keys::sim_vision(team, id),
+                keys::sim_odom(team, id),
+                keys::sim_cmd(team, id),
+            ],
+            Hardware::Driver => [
+                keys::hw_vision(team, id),
+                keys::hw_odom(team, id),
+                keys::hw_cmd(team, id),
+            ],
+        }
+    }
 }
 
 impl RobotConfigFile {

@@ -35,7 +35,7 @@ use zenoh::qos::CongestionControl;
 use zenoh::sample::SampleKind;
 
 use self::bus_state::BusState;
-use self::config::RobotConfigFile;
+use self::config::{Hardware, RobotConfigFile};
 use self::motion_task::{MotionTask, MotionWiring};
 use self::outbox::{Commands, OutboxIn, ShareOut, Shares};
 use crate::shell::args::{self, FaultArgs};
@@ -87,6 +87,10 @@ pub struct RobotArgs {
     /// robot waits up to 5 s for a listener before its first tick, so the trace is whole.
     #[arg(long)]
     trace: bool,
+    /// Where the robot's hardware is: the sim server's keys, or a driver process's
+    /// (`dynpush/hw/{team}/{id}/…`; docs/src/architecture/hardware.md). Default: sim.
+    #[arg(long, value_enum)]
+    hardware: Option<Hardware>,
     #[command(flatten)]
     team_net: TeamNetArgs,
     #[command(flatten)]
@@ -113,6 +117,7 @@ struct Daemon {
     /// What the brain was built from; published when tracing.
     boot: BootSpec,
     trace: bool,
+    hardware: Hardware,
 }
 
 pub fn run(a: RobotArgs) -> anyhow::Result<ExitCode> {
@@ -183,6 +188,7 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
         zenoh,
         boot,
         trace: a.trace,
+        hardware: a.hardware.or(file_cfg.hardware).unwrap_or_default(),
     })
 }
 
@@ -359,14 +365,16 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         bus: bus.clone(),
     };
 
+    let [vision_key, odom_key, cmd_key] = d.hardware.keys(team, id);
+    tracing::info!(vision = %vision_key, odometry = %odom_key, commands = %cmd_key, "hardware");
     let subscribers = vec![
         session
-            .declare_subscriber(keys::sim_vision(team, id))
+            .declare_subscriber(vision_key)
             .callback(w.sensor::<VisionFrame>(BrainInput::Vision))
             .await
             .map_err(zerr)?,
         session
-            .declare_subscriber(keys::sim_odom(team, id))
+            .declare_subscriber(odom_key)
             .callback(w.sensor::<OdometryFrame>(BrainInput::Odometry))
             .await
             .map_err(zerr)?,
@@ -424,7 +432,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     // Commands to the sim, latest value only; express: no batching delay on a 1 kHz stream.
     let cmd_pub = Arc::new(
         session
-            .declare_publisher(keys::sim_cmd(team, id))
+            .declare_publisher(cmd_key)
             .congestion_control(CongestionControl::Drop)
             .express(true)
             .await
