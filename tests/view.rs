@@ -277,6 +277,147 @@ fn the_replay_pauses_steps_seeks_and_plays() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A real game's RefBox logs in the view (RoboCup 2016, Tech United vs Water): paused 870 s
+/// into the logs, between the two goals, the page draws every robot where its team's latest
+/// worldstate before that moment puts it (team B's reports turned into team A's frame) on the
+/// 22 × 14 m field, and the score the referee had given.
+#[test]
+fn the_replay_of_a_real_game_draws_its_robots_where_its_logs_put_them() {
+    use dynpush::msl_log::{EventLog, WsLog};
+    use dynpush::proto::refbox::Command;
+    use dynpush::proto::Team;
+    use serde_json::json;
+    use std::io::Read;
+    let Some(browser) = chromium() else { return };
+    if !in_private_netns("the_replay_of_a_real_game_draws_its_robots_where_its_logs_put_them") {
+        return;
+    }
+    let game = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("data/msl-refbox/robocup2016-20160703_155014.zip");
+    let port = free_port();
+    let mut replay = bin()
+        .arg("replay")
+        .arg(&game)
+        .args([
+            "--view",
+            &format!("127.0.0.1:{port}"),
+            "--paused",
+            "--start",
+            "870",
+        ])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    // The logs as the library reads them, for what the page should show.
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&game).unwrap()).unwrap();
+    let mut read = |name: &str| {
+        let mut bytes = Vec::new();
+        zip.by_name(name).unwrap().read_to_end(&mut bytes).unwrap();
+        bytes
+    };
+    let events = EventLog::parse(&read("20160703_155014.msl")).unwrap();
+    let teams = [
+        (
+            Team::A,
+            WsLog::parse(&read("20160703_155014.A.msl")).unwrap(),
+        ),
+        (
+            Team::B,
+            WsLog::parse(&read("20160703_155014.B.msl")).unwrap(),
+        ),
+    ];
+    let first = poll(60.0, || {
+        let f: Value = serde_json::from_str(&http_get(port, "/frame")?).ok()?;
+        (f["view"]["mode"] == "replay" && !f["robots"].as_array()?.is_empty()).then_some(f)
+    })
+    .expect("the replay's view");
+    let at_ms = first["view"]["at_ns"].as_u64().unwrap() / 1_000_000;
+    let start_ms = first["view"]["start_ns"].as_u64().unwrap() / 1_000_000;
+    assert_eq!(at_ms - start_ms, 870_000);
+    let dir = std::env::temp_dir().join(format!("dynpush-msl-view-{}", std::process::id()));
+    let mut page = headless(
+        &browser,
+        &format!("http://127.0.0.1:{port}/"),
+        &dir.join("profile"),
+    );
+    let report = poll(60.0, || {
+        let r: Value = serde_json::from_str(&http_get(port, "/report")?).ok()?;
+        let last = r["last"].clone();
+        (!last["robots"].as_array()?.is_empty()).then_some(last)
+    })
+    .expect("a report from the page");
+    kill(&mut page);
+    kill(&mut replay);
+    let _ = std::fs::remove_dir_all(&dir);
+
+    // The world the page drew was made at a worldstate's time at most 100 ms before `at`.
+    let world_ms = report["sim_t_us"].as_u64().unwrap() / 1000;
+    assert!(
+        world_ms <= at_ms && at_ms - world_ms <= 100,
+        "{world_ms} vs {at_ms}"
+    );
+    let (cw, ch) = (
+        report["canvas"][0].as_f64().unwrap(),
+        report["canvas"][1].as_f64().unwrap(),
+    );
+    // The 22 × 14 m field with its run-off fitted to the canvas, +y to the right.
+    let field = &first["field"];
+    assert_eq!(
+        (&field["length_m"], &field["width_m"]),
+        (&json!(22.0), &json!(14.0))
+    );
+    let runoff = field["runoff_m"].as_f64().unwrap();
+    let s = (cw / (22.0 + 2.0 * runoff)).min(ch / (14.0 + 2.0 * runoff));
+    let drawn = report["robots"].as_array().unwrap();
+    let mut expected = 0;
+    for (team, log) in &teams {
+        // The team's newest frame by then (equal stamps: the later in the file).
+        let newest = log
+            .frames
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.t_ms <= world_ms)
+            .max_by_key(|(i, f)| (f.t_ms, *i))
+            .map(|(_, f)| f)
+            .expect("a frame before then");
+        assert!(world_ms - newest.t_ms < 2_000, "{team}: silent");
+        for r in newest.robots.iter().filter(|r| r.pos.is_some()) {
+            let [x, y] = r.pos.unwrap();
+            let (x, y) = if *team == Team::B { (-x, -y) } else { (x, y) };
+            let d = drawn
+                .iter()
+                .find(|d| d["team"] == team.as_str() && d["id"] == r.id)
+                .unwrap_or_else(|| panic!("{team}{} not drawn: {report}", r.id));
+            let (px, py) = (cw / 2.0 + y * s, ch / 2.0 - x * s);
+            assert!(
+                (d["px"].as_f64().unwrap() - px).abs() < 0.5,
+                "{d} vs {x}, {y}"
+            );
+            assert!(
+                (d["py"].as_f64().unwrap() - py).abs() < 0.5,
+                "{d} vs {x}, {y}"
+            );
+            expected += 1;
+        }
+    }
+    assert!(expected >= 6, "only {expected} robots with a position");
+    assert_eq!(drawn.len(), expected, "{report}");
+    // The score: the referee's goals before then (Water's, team B's, at 861 s).
+    let goals = |team| {
+        events
+            .events
+            .iter()
+            .filter(|e| {
+                e.epoch_ms <= at_ms && e.command == Some(Command::Goal) && e.team == Some(team)
+            })
+            .count()
+    };
+    let score = format!("A {} – {} B", goals(Team::A), goals(Team::B));
+    assert_eq!(score, "A 0 – 1 B");
+    assert_eq!(report["score_text"], score.as_str(), "{report}");
+}
+
 /// The view's server stands bad clients: garbage, a request that never ends, a 1 MiB header.
 #[test]
 fn the_view_keeps_serving_through_garbage_half_requests_and_huge_headers() {

@@ -261,14 +261,14 @@ mod tests {
                 t_ms: 1_000_000_000_000 + k * 100,
                 robots: vec![robot(3, k as f64 * 0.1, 1.0, k >= 5)],
                 balls: vec![],
-                obstacles: 0,
+                obstacles: vec![],
             })
             .collect();
         frames.push(WsFrame {
             t_ms: 1_000_000_002_000,
             robots: vec![robot(3, 11.0, 0.0, false)],
             balls: vec![],
-            obstacles: 0,
+            obstacles: vec![],
         });
         let log = WsLog {
             team_name: "T".into(),

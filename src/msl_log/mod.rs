@@ -8,6 +8,7 @@ mod events;
 mod game_stats;
 mod oddities;
 mod play_time;
+mod view_feed;
 mod worldstates;
 mod writer;
 
@@ -15,5 +16,6 @@ pub use events::{Event, EventLog, LogError};
 pub use game_stats::{GameStats, Spread, TeamStats};
 pub use oddities::Oddities;
 pub use play_time::{GameFlow, Restart};
+pub use view_feed::{view_feed, ViewMessage};
 pub use worldstates::{WsFrame, WsLog, WsRobotPose};
 pub use writer::{worldstate_frame, EventLogWriter};

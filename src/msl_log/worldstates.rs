@@ -28,7 +28,8 @@ pub struct WsFrame {
     pub robots: Vec<WsRobotPose>,
     /// Balls with a confidence of at least 0, their positions (m).
     pub balls: Vec<[f64; 2]>,
-    pub obstacles: usize,
+    /// Obstacles with a position (m); those with a `null` in them are counted and left out.
+    pub obstacles: Vec<[f64; 2]>,
 }
 
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -126,14 +127,19 @@ impl WsLog {
                 balls.push(p);
             }
         }
-        let obstacles = array(ws.get("obstacles"));
-        let nulls = obstacles.iter().filter(|o| has_null(o)).count();
+        let all_obstacles = array(ws.get("obstacles"));
+        let nulls = all_obstacles.iter().filter(|o| has_null(o)).count();
         self.oddities.add("null_in_obstacle", nulls as u64);
+        let obstacles = all_obstacles
+            .iter()
+            .filter(|o| !has_null(o))
+            .filter_map(|o| xy(o.get("position")))
+            .collect();
         self.frames.push(WsFrame {
             t_ms,
             robots,
             balls,
-            obstacles: obstacles.len() - nulls,
+            obstacles,
         });
     }
 
@@ -231,7 +237,7 @@ mod tests {
         );
         assert!(log.frames[0].balls.is_empty(), "the dummy ball is left out");
         assert_eq!(log.frames[1].balls.len(), 2);
-        assert_eq!(log.frames[1].obstacles, 1);
+        assert_eq!(log.frames[1].obstacles, [[2.0, 1.0]]);
         for (kind, n) in [
             ("target_pose_with_a_space", 1),
             ("dummy_ball", 1),

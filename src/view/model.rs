@@ -55,6 +55,10 @@ impl ViewModel {
                 self.first_world_t_us.get_or_insert(self.world_t_us);
                 self.ball = w["ball"].clone();
                 self.obstacles = w["obstacles"].clone();
+                // A robot the world no longer has (a real game's silent team) is not drawn.
+                for r in self.robots.values_mut() {
+                    r.truth = Value::Null;
+                }
                 for r in w["robots"].as_array().into_iter().flatten() {
                     let k = (
                         r["team"].as_str().unwrap_or("?").to_owned(),

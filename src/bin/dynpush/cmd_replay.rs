@@ -1,5 +1,7 @@
 //! `dynpush replay FILE.mcap`: a recording played into the view (pause, step, seek, speed), or
 //! with `--rerun ROBOT` a robot's recorded ticks fed to a fresh brain and compared tick for tick.
+//! `dynpush replay GAME.msl|GAME.zip`: a real game's official RefBox logs played into the same
+//! view (`dynpush::msl_log::view_feed`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -23,6 +25,8 @@ use crate::shell::web::FrameFn;
 
 #[derive(Args, Debug)]
 pub struct ReplayArgs {
+    /// A recording (`.mcap`), or a game's official RefBox logs: the event log
+    /// `YYYYMMDD_HHMMSS.msl` (its `.A.msl` and `.B.msl` beside it) or a `.zip` of the three.
     file: PathBuf,
     /// Feed this robot's recorded inputs (e.g. `A2`, or `all`) into a fresh brain and compare its
     /// outputs with the recorded ones, tick for tick; prints `identical` or the first difference.
@@ -37,6 +41,9 @@ pub struct ReplayArgs {
     /// Start paused.
     #[arg(long)]
     paused: bool,
+    /// Begin this many seconds after the start of the recording or the logs.
+    #[arg(long, default_value_t = 0.0, value_parser = crate::shell::args::seconds)]
+    start: f64,
     /// Stop when the recording has played to its end (default: wait for SIGINT, for seeking).
     #[arg(long)]
     exit_at_end: bool,
@@ -45,20 +52,45 @@ pub struct ReplayArgs {
 }
 
 pub fn run(a: ReplayArgs) -> anyhow::Result<ExitCode> {
+    if crate::shell::msl_game::is_game_log(&a.file) {
+        if a.rerun.is_some() {
+            return Err(crate::UsageError(
+                "--rerun needs a recording with traces (.mcap), not RefBox logs".into(),
+            )
+            .into());
+        }
+        let game = crate::shell::msl_game::load(&a.file)?;
+        let teams: Vec<_> = game.names.iter().map(|(t, _)| *t).zip(&game.logs).collect();
+        let (msgs, field) = dynpush::msl_log::view_feed(&game.events, &teams);
+        drop(teams);
+        let name = game.events_name.clone();
+        // The logs themselves are not needed once their messages are made (Water's alone are
+        // 86 MB of JSON).
+        drop(game);
+        eprintln!(
+            "{}: {} messages for the view, field {}",
+            name,
+            msgs.len(),
+            field.name
+        );
+        return serve(msgs, a);
+    }
     let rec = Recording::open(&a.file)
         .with_context(|| format!("reading {}", a.file.display()))
         .map_err(|e| crate::UsageError(format!("{e:#}")))?;
     match &a.rerun {
         Some(who) => rerun_robots(&rec, who, a.json),
-        None => {
-            let rt = tokio::runtime::Builder::new_multi_thread()
-                .worker_threads(2)
-                .enable_all()
-                .build()
-                .context("starting the tokio runtime")?;
-            rt.block_on(play(rec, a))
-        }
+        None => serve(viewable(&rec), a),
     }
+}
+
+fn serve(msgs: Vec<(String, u64, Value)>, a: ReplayArgs) -> anyhow::Result<ExitCode> {
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .worker_threads(2)
+        .enable_all()
+        .build()
+        .context("starting the tokio runtime")?;
+    rt.block_on(play(msgs, a))
 }
 
 /// Each traced robot's boot record and ticks, in the order they were sent.
@@ -171,8 +203,7 @@ fn viewable(rec: &Recording) -> Vec<(String, u64, Value)> {
     v
 }
 
-async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
-    let msgs = viewable(&rec);
+async fn play(msgs: Vec<(String, u64, Value)>, a: ReplayArgs) -> anyhow::Result<ExitCode> {
     let (start, end) = match (msgs.first(), msgs.last()) {
         (Some(f), Some(l)) => (f.1, l.1),
         _ => return Err(crate::UsageError("nothing to show in this recording".into()).into()),
@@ -188,7 +219,7 @@ async fn play(rec: Recording, a: ReplayArgs) -> anyhow::Result<ExitCode> {
         })
     };
     let mut served = Served::start(&a.view, "replay", frame).await?;
-    let (mut next, mut at) = (0usize, start);
+    let (mut next, mut at) = (0usize, start.saturating_add((a.start * 1e9) as u64));
     let (mut paused, mut speed) = (a.paused, a.speed);
     let dt_ns = (1e9 / VIEW_HZ) as u64;
     let mut tick = tokio::time::interval(std::time::Duration::from_secs_f64(1.0 / VIEW_HZ));

@@ -2,15 +2,13 @@
 //! (`dynpush::msl_log`): the event log, with each team's worldstate log beside it, or the zip
 //! the RefBox's logs of a game came in.
 
-use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
-use anyhow::Context;
 use clap::Args;
-use dynpush::msl_log::{EventLog, GameFlow, GameStats, LogError, WsLog};
+use dynpush::msl_log::{GameFlow, GameStats};
 
-use crate::UsageError;
+use crate::shell::msl_game::Game;
 
 #[derive(Args, Debug)]
 pub struct StatsArgs {
@@ -22,99 +20,24 @@ pub struct StatsArgs {
     json: bool,
 }
 
-/// The three files' bytes: the event log and the worldstate logs found (A, then B).
-struct GameFiles {
-    events: (String, Vec<u8>),
-    worldstates: Vec<(String, Vec<u8>)>,
-}
-
 pub fn run(a: StatsArgs) -> anyhow::Result<ExitCode> {
-    let files = if a
-        .game
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("zip"))
-    {
-        from_zip(&a.game)?
-    } else {
-        beside(&a.game)?
-    };
-    let usage = |name: &str, e: LogError| anyhow::Error::new(UsageError(format!("{name}: {e}")));
-    let events = EventLog::parse(&files.events.1).map_err(|e| usage(&files.events.0, e))?;
-    let mut teams = Vec::new();
-    for (name, bytes) in &files.worldstates {
-        teams.push(WsLog::parse(bytes).map_err(|e| usage(name, e))?);
-    }
-    let stats = GameStats::of(GameFlow::of(&events), events.oddities.clone(), &teams);
+    let game = crate::shell::msl_game::load(&a.game)?;
+    let stats = GameStats::of(
+        GameFlow::of(&game.events),
+        game.events.oddities.clone(),
+        &game.logs,
+    );
     if a.json {
         println!("{}", serde_json::to_string_pretty(&stats)?);
     } else {
-        print_stats(&files, &stats);
+        print_stats(&game, &stats);
     }
     Ok(ExitCode::SUCCESS)
 }
 
-fn beside(path: &Path) -> anyhow::Result<GameFiles> {
-    let read = |p: &Path| std::fs::read(p).with_context(|| format!("reading {}", p.display()));
-    let events = (path.display().to_string(), read(path)?);
-    let stem = path.with_extension("");
-    let mut worldstates = Vec::new();
-    for side in ["A", "B"] {
-        let p = stem.with_extension(format!("{side}.msl"));
-        if p.exists() {
-            worldstates.push((p.display().to_string(), read(&p)?));
-        }
-    }
-    Ok(GameFiles {
-        events,
-        worldstates,
-    })
-}
-
-/// The event log is the zip's `*.msl` that is not a team's (`*.A.msl`, `*.B.msl`).
-fn from_zip(path: &Path) -> anyhow::Result<GameFiles> {
-    let file = std::fs::File::open(path).with_context(|| format!("reading {}", path.display()))?;
-    let mut zip = zip::ZipArchive::new(file).map_err(|e| {
-        anyhow::Error::new(UsageError(format!(
-            "{}: not a zip archive: {e}",
-            path.display()
-        )))
-    })?;
-    let mut events = None;
-    let mut worldstates = Vec::new();
-    for i in 0..zip.len() {
-        let mut entry = zip.by_index(i)?;
-        let name = entry.name().to_string();
-        let lower = name.to_ascii_lowercase();
-        if !lower.ends_with(".msl") || entry.is_dir() {
-            continue;
-        }
-        let mut bytes = Vec::new();
-        entry
-            .read_to_end(&mut bytes)
-            .with_context(|| format!("unzipping {name} from {}", path.display()))?;
-        let label = format!("{}:{name}", path.display());
-        if lower.ends_with(".a.msl") || lower.ends_with(".b.msl") {
-            worldstates.push((label, bytes));
-        } else {
-            events = Some((label, bytes));
-        }
-    }
-    worldstates.sort_by(|a, b| a.0.cmp(&b.0));
-    let events = events.ok_or_else(|| {
-        anyhow::Error::new(UsageError(format!(
-            "{}: no RefBox event log (`YYYYMMDD_HHMMSS.msl`) in it",
-            path.display()
-        )))
-    })?;
-    Ok(GameFiles {
-        events,
-        worldstates,
-    })
-}
-
-fn print_stats(files: &GameFiles, s: &GameStats) {
+fn print_stats(game: &Game, s: &GameStats) {
     let f = &s.flow;
-    println!("{}", files.events.0);
+    println!("{}", game.events_name);
     println!(
         "  in play {:.0} s of {:.0} s ({:.0} %); shoot-out kicks {:.0} s",
         f.in_play_s,
@@ -133,7 +56,7 @@ fn print_stats(files: &GameFiles, s: &GameStats) {
         .collect();
     println!("  restarts (A–B): {}", restarts.join(", "));
     print_oddities("  event log", &s.oddities);
-    for (t, (name, _)) in s.teams.iter().zip(&files.worldstates) {
+    for (t, (_, name)) in s.teams.iter().zip(&game.names) {
         println!("{name} ({})", t.team_name);
         println!(
             "  {} frames, {:.1} a second, {} gaps over 1 s (longest {:.1} s)",

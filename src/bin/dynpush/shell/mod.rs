@@ -7,6 +7,7 @@ use anyhow::Context;
 use clap::Args;
 pub mod args;
 pub mod lab_run;
+pub mod msl_game;
 pub mod msl_logs;
 pub mod multicast;
 pub mod tap;
