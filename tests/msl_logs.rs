@@ -133,3 +133,131 @@ fn files_beside_the_event_log_are_read_and_what_is_not_a_log_exits_2_with_its_li
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A lab report of whole games goes through the same statistics as a real game's logs: its
+/// games' commands laid end to end, as the RefBox would have logged them.
+#[test]
+fn a_lab_report_s_games_give_the_same_statistics() {
+    let dir = std::env::temp_dir().join(format!("dynpush-stats-eval-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let report = dir.join("eval.json");
+    let out = bin()
+        .args([
+            "eval",
+            "--json",
+            "--matches",
+            "2",
+            "--half-s",
+            "30",
+            "--match",
+        ])
+        .arg(common::scenario("match-5v5.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    std::fs::write(&report, &out.stdout).unwrap();
+    let eval: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = stats_json(&report);
+    let games = eval["games"].as_array().unwrap();
+    let running: f64 = games.iter().map(|g| g["running_s"].as_f64().unwrap()).sum();
+    let in_play = s["flow"]["in_play_s"].as_f64().unwrap();
+    assert!(
+        (in_play - running).abs() < 0.01 * running,
+        "{in_play} vs {running}"
+    );
+    let goals: u64 = games
+        .iter()
+        .flat_map(|g| g["score"].as_array().unwrap())
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    let flow_goals: i64 = s["flow"]["goals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_i64().unwrap())
+        .sum();
+    assert_eq!(flow_goals, goals as i64, "{s}");
+    let restarts = [
+        "KICKOFF", "FREEKICK", "GOALKICK", "THROWIN", "CORNER", "PENALTY",
+    ];
+    let given = games
+        .iter()
+        .flat_map(|g| g["commands"].as_array().unwrap())
+        .filter(|c| restarts.contains(&c["command"].as_str().unwrap()))
+        .count() as u64;
+    let counted: u64 = s["flow"]["restarts"]
+        .as_object()
+        .unwrap()
+        .iter()
+        .filter(|(k, _)| *k != "dropped_ball")
+        .flat_map(|(_, v)| v.as_array().unwrap().iter().map(|n| n.as_u64().unwrap()))
+        .sum();
+    assert_eq!(counted, given, "{s}");
+    assert!(
+        s["teams"].as_array().unwrap().is_empty(),
+        "a report has no worldstates"
+    );
+    // Not a report: exit 2 with a clear error.
+    std::fs::write(dir.join("other.json"), "{\"trials\": 3}").unwrap();
+    let out = bin()
+        .arg("stats")
+        .arg(dir.join("other.json"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("eval --match"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A recorded refereed drill (processes, its own network namespace): the referee's commands and
+/// the worldstates its base station sent give the game's flow and its robots' speeds, as a real
+/// game's logs do.
+#[test]
+fn a_recorded_game_gives_the_same_statistics() {
+    if !common::in_private_netns("a_recorded_game_gives_the_same_statistics") {
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("dynpush-stats-mcap-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("drill.mcap");
+    let out = bin()
+        .args(["match", "--port", "0", "--json", "--record"])
+        .arg(&file)
+        .arg("--scenario")
+        .arg(common::scenario("push-no-obstacles.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = stats_json(&file);
+    let goals: i64 = s["flow"]["goals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_i64().unwrap())
+        .sum();
+    assert_eq!(goals, summary["goals"].as_i64().unwrap(), "{s}");
+    assert!(
+        s["flow"]["restarts"]["kickoff"][0].as_u64() >= Some(1),
+        "{s}"
+    );
+    assert!(s["flow"]["in_play_s"].as_f64().unwrap() > 1.0, "{s}");
+    let teams = s["teams"].as_array().unwrap();
+    assert_eq!(teams.len(), 1, "team A's base station only: {s}");
+    let a = &teams[0];
+    assert!(a["frames"].as_u64().unwrap() > 30, "{a}");
+    // The pusher runs and the passer's ball rolls: someone moved at a metre a second.
+    assert!(
+        a["speed_reported_mps"]["max"].as_f64().unwrap() > 1.0,
+        "{a}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -5,6 +5,7 @@
 //! Pure: text in, values out; the files are opened by the binary.
 
 mod events;
+mod from_game;
 mod game_stats;
 mod oddities;
 mod play_time;
@@ -13,6 +14,7 @@ mod worldstates;
 mod writer;
 
 pub use events::{Event, EventLog, LogError};
+pub use from_game::{event_log_of, ws_log_of};
 pub use game_stats::{GameStats, Spread, TeamStats};
 pub use oddities::Oddities;
 pub use play_time::{GameFlow, Restart};

@@ -1,6 +1,7 @@
 //! `dynpush stats`: one set of game statistics from the official MSL RefBox's logs of a game
 //! (`dynpush::msl_log`): the event log, with each team's worldstate log beside it, or the zip
-//! the RefBox's logs of a game came in.
+//! the RefBox's logs of a game came in; and of a simulated game's recording or a lab report, as
+//! the RefBox would have logged them (`shell::msl_game`).
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -13,7 +14,8 @@ use crate::shell::msl_game::Game;
 #[derive(Args, Debug)]
 pub struct StatsArgs {
     /// The game's RefBox event log `YYYYMMDD_HHMMSS.msl` (its `.A.msl` and `.B.msl` are read
-    /// from beside it), or a zip holding the three.
+    /// from beside it), a zip holding the three, a recording (`.mcap`) of a game, or the JSON
+    /// report of `dynpush eval --match` (its games one after another).
     game: PathBuf,
     /// Print the statistics as JSON.
     #[arg(long)]

@@ -1,14 +1,18 @@
 //! A game's official RefBox logs opened from disk (`dynpush stats`, `dynpush replay`): the
-//! event log with each team's worldstate log beside it, or the zip a game's logs came in. The
-//! reading itself is the library's (`dynpush::msl_log`); a file that is not such a log is a
-//! usage error (exit 2) naming the file and the line.
+//! event log with each team's worldstate log beside it, or the zip a game's logs came in; or a
+//! simulated game's as the RefBox would have written them, from a recording (`.mcap`: the
+//! referee's commands and the worldstates the base stations sent) or a lab report (`EVAL.json`
+//! of `eval --match`: every game's commands, one after another). The reading itself is the
+//! library's (`dynpush::msl_log`); a file that is not such a log is a usage error (exit 2)
+//! naming the file and the line.
 
 use std::io::Read;
 use std::path::Path;
 
 use anyhow::Context;
-use dynpush::msl_log::{EventLog, LogError, WsLog};
-use dynpush::proto::Team;
+use dynpush::msl_log::{event_log_of, ws_log_of, EventLog, LogError, WsLog};
+use dynpush::proto::refbox::Command;
+use dynpush::proto::{keys, Team};
 
 use crate::UsageError;
 
@@ -31,8 +35,18 @@ pub fn is_game_log(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("msl") || e.eq_ignore_ascii_case("zip"))
 }
 
-/// Reads the event log `path` (its `.A.msl` and `.B.msl` from beside it) or the zip `path`.
+/// Reads the event log `path` (its `.A.msl` and `.B.msl` from beside it), the zip `path`, a
+/// recording or a lab report.
 pub fn load(path: &Path) -> anyhow::Result<Game> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("mcap") => return from_recording(path),
+        Some("json") => return from_report(path),
+        _ => {}
+    }
     let (events, worldstates) = if path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("zip"))
@@ -54,6 +68,145 @@ pub fn load(path: &Path) -> anyhow::Result<Game> {
         events: parsed,
         names,
         logs,
+    })
+}
+
+/// A lab report's games laid end to end on one clock (from an arbitrary epoch the event log's
+/// ten-digit stamps can hold).
+const REPORT_EPOCH_MS: u64 = 1_700_000_000_000;
+
+fn bad(path: &Path, why: impl std::fmt::Display) -> anyhow::Error {
+    anyhow::Error::new(UsageError(format!("{}: {why}", path.display())))
+}
+
+fn command_named(name: &str) -> Option<Command> {
+    serde_json::from_value(serde_json::Value::String(name.to_string())).ok()
+}
+
+/// The team a referee frame on team A's channel is for: a team's command is ours (`for_us`) or
+/// theirs; a both-teams command is nobody's.
+fn team_for(command: Command, for_us: bool, channel: Team) -> Option<Team> {
+    command
+        .is_team_specific()
+        .then(|| if for_us { channel } else { channel.other() })
+}
+
+fn from_recording(path: &Path) -> anyhow::Result<Game> {
+    use dynpush::record::catalogue::Kind;
+    let rec = dynpush::record::Recording::open(path).map_err(|e| bad(path, e))?;
+    let mut commands = Vec::new();
+    let mut worldstates: [Vec<(u64, serde_json::Value)>; 2] = Default::default();
+    // Both base stations relay every command: one channel is read (A's, else B's).
+    let channel = if rec
+        .messages
+        .iter()
+        .any(|m| rec.topic(m) == keys::team_referee(Team::A))
+    {
+        Team::A
+    } else {
+        Team::B
+    };
+    for m in &rec.messages {
+        let topic = rec.topic(m);
+        let t_ms = m.log_ns / 1_000_000;
+        match Kind::of_key(topic) {
+            Some(Kind::Referee) if topic == keys::team_referee(channel) => {
+                let Ok(v) = serde_json::from_slice::<serde_json::Value>(&m.data) else {
+                    continue;
+                };
+                let body = &v["body"];
+                let Some(command) = body["command"].as_str().and_then(command_named) else {
+                    continue;
+                };
+                let for_us = body["for_us"].as_bool().unwrap_or(false);
+                commands.push((t_ms, command, team_for(command, for_us, channel)));
+            }
+            Some(Kind::Worldstate) => {
+                let Some((team, _)) = [Team::A, Team::B]
+                    .iter()
+                    .map(|t| (*t, keys::team_worldstate(*t)))
+                    .find(|(_, k)| k == topic)
+                else {
+                    continue;
+                };
+                if let Ok(v) = serde_json::from_slice(&m.data) {
+                    worldstates[usize::from(team == Team::B)].push((t_ms, v));
+                }
+            }
+            _ => {}
+        }
+    }
+    let usage = |e: LogError| bad(path, format!("{e}"));
+    let events = event_log_of(&commands).map_err(|_| {
+        bad(
+            path,
+            "no referee command in this recording: nothing to count",
+        )
+    })?;
+    let (mut names, mut logs) = (Vec::new(), Vec::new());
+    for (team, frames) in [Team::A, Team::B].into_iter().zip(&worldstates) {
+        if frames.is_empty() {
+            continue;
+        }
+        let frames: Vec<(u64, &serde_json::Value)> = frames.iter().map(|(t, v)| (*t, v)).collect();
+        logs.push(ws_log_of(&format!("dynpush {team}"), &frames).map_err(usage)?);
+        names.push((
+            team,
+            format!("{}:{}", path.display(), keys::team_worldstate(team)),
+        ));
+    }
+    Ok(Game {
+        events_name: format!("{} (the referee's commands)", path.display()),
+        events,
+        names,
+        logs,
+    })
+}
+
+/// `eval --match`'s report: every game's commands, each game after the one before.
+fn from_report(path: &Path) -> anyhow::Result<Game> {
+    let text = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    let report: serde_json::Value =
+        serde_json::from_slice(&text).map_err(|e| bad(path, format!("not JSON: {e}")))?;
+    let games = report["games"]
+        .as_array()
+        .filter(|g| g.iter().all(|g| g["commands"].is_array()))
+        .ok_or_else(|| {
+            bad(
+                path,
+                "not a report of `dynpush eval --match` (no games with commands)",
+            )
+        })?;
+    let mut commands = Vec::new();
+    let mut offset_ms = REPORT_EPOCH_MS;
+    for g in games {
+        for c in g["commands"].as_array().into_iter().flatten() {
+            let (Some(command), Some(t_s)) = (
+                c["command"].as_str().and_then(command_named),
+                c["t_s"].as_f64(),
+            ) else {
+                continue;
+            };
+            let team = c["team"].as_str().and_then(Team::parse);
+            commands.push((
+                offset_ms + (t_s.max(0.0) * 1000.0).round() as u64,
+                command,
+                team,
+            ));
+        }
+        offset_ms += (g["sim_time_s"].as_f64().unwrap_or(0.0).max(0.0) * 1000.0).round() as u64 + 1;
+    }
+    let events = event_log_of(&commands)
+        .map_err(|_| bad(path, "no referee command in this report: nothing to count"))?;
+    Ok(Game {
+        events_name: format!(
+            "{} ({} games, one after another)",
+            path.display(),
+            games.len()
+        ),
+        events,
+        names: Vec::new(),
+        logs: Vec::new(),
     })
 }
 
