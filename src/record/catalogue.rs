@@ -56,6 +56,16 @@ impl Kind {
             ["dynpush", "team", t, "worldstate"] if dynpush_proto::Team::parse(t).is_some() => {
                 Some(Kind::Worldstate)
             }
+            // A robot's driver frames (`--hardware driver`): the sim's three, on keys of their own.
+            ["dynpush", "hw", _, _, last] => {
+                dynpush_proto::keys::parse_robot(key)?;
+                Some(match *last {
+                    "vision" => Kind::Vision,
+                    "odom" => Kind::Odometry,
+                    "cmd" => Kind::Command,
+                    _ => return None,
+                })
+            }
             ["dynpush", "sim", _, _, last] | ["dynpush", "team", _, _, last] => {
                 dynpush_proto::keys::parse_robot(key)?;
                 Some(match *last {
@@ -181,6 +191,9 @@ mod tests {
             (keys::sim_vision(Team::A, 2), Kind::Vision),
             (keys::sim_odom(Team::B, 3), Kind::Odometry),
             (keys::sim_cmd(Team::A, 1), Kind::Command),
+            (keys::hw_vision(Team::A, 2), Kind::Vision),
+            (keys::hw_odom(Team::B, 3), Kind::Odometry),
+            (keys::hw_cmd(Team::A, 1), Kind::Command),
             (keys::sim_world(), Kind::World),
             (keys::sim_place(), Kind::Place),
             (keys::sim_status(), Kind::Status),
