@@ -3,6 +3,7 @@
 
 pub mod brain;
 pub mod bus;
+pub mod calibration;
 pub mod clock;
 pub mod config;
 pub mod decoders;

@@ -173,6 +173,7 @@ fn a_changed_input_is_found_at_its_tick_and_a_damaged_recording_is_refused() {
         push_skill: true,
         share_hz: 10.0,
         wait_for_start: false,
+        calibration_toml: None,
     };
     let mut ticks = ls.recording.as_ref().unwrap().ticks[0].clone();
     assert_eq!(

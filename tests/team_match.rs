@@ -122,6 +122,7 @@ fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
         jitter_us: 0,
         version: "test".into(),
         cell: None,
+        hardware: Vec::new(),
     };
     let file = spec.file().unwrap();
     let mut records = Vec::new();

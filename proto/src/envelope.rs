@@ -2,8 +2,8 @@ use serde::{Deserialize, Serialize};
 
 /// Bumped on every change of any wire type; receivers reject other versions.
 /// 2: shares carry obstacle tracks. 3: the keeper's and the defenders' role tags. 4: the world
-/// snapshot says who touched the ball last.
-pub const PROTOCOL_VERSION: u16 = 4;
+/// snapshot says who touched the ball last. 5: a robot's boot record carries its calibration.
+pub const PROTOCOL_VERSION: u16 = 5;
 
 /// The two sides of a match. MSL teams are many, but a match has two; the team's real name and
 /// multicast group live in the deployment config, not on the wire.

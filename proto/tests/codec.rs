@@ -30,7 +30,7 @@ fn command() -> Envelope<RobotCommand> {
 fn robot_command_golden_bytes() {
     let bytes = encode(&command());
     let expected: Vec<u8> = [
-        &[4u8, 0][..],                      // version 4, u16 LE
+        &[5u8, 0][..],                      // version 5, u16 LE
         &[0, 0, 0, 0],                      // Team::A, variant index u32 LE
         &[2],                               // robot 2
         &[7, 0, 0, 0],                      // seq 7, u32 LE

@@ -76,6 +76,8 @@ pub struct BrainStatus {
     pub team: Option<crate::strategy::TeamPlayStatus>,
     /// Its hardware's silences and whether it stands in its safe state now.
     pub sensors: SensorWatchStats,
+    /// Whether a calibration is applied.
+    pub calibrated: bool,
 }
 
 #[derive(Debug, Clone)]
@@ -96,6 +98,8 @@ pub struct Brain {
     kick_hold: KickHold,
     /// The safe state when the wheels or the camera go quiet.
     sensors: SensorWatch,
+    /// The robot's own calibration, applied to what its hardware reports and is sent.
+    calibration: Option<crate::calibration::Calibration>,
     /// What the referee lets this robot do (plays from the start when there is no referee).
     referee: RefereeMode,
     /// IS_ALIVE for this robot: it signals (status, lights on a real robot) until then.
@@ -135,6 +139,7 @@ impl Brain {
             kick_seen_us: None,
             kick_hold: KickHold::default(),
             sensors: SensorWatch::default(),
+            calibration: None,
             referee: RefereeMode::Play,
             signal_until_us: 0,
             team_play: matches!(role, Role::Team).then(TeamPlay::default),
@@ -254,12 +259,24 @@ impl Brain {
         })
     }
 
+    /// Applies `c` from now on: to every vision and odometry frame before fusion, and to every
+    /// command before it leaves (docs/src/guide/robot-config.md#calibration).
+    pub fn calibrate(&mut self, c: crate::calibration::Calibration) {
+        self.calibration = Some(c);
+    }
+
     pub fn tick(&mut self, now: Micros, inputs: &BrainInputs) -> BrainOutput {
         for f in inputs.odometry {
-            self.fusion.on_odometry(f);
+            match &self.calibration {
+                Some(c) => self.fusion.on_odometry(&c.odometry(f)),
+                None => self.fusion.on_odometry(f),
+            }
         }
         for f in inputs.vision {
-            self.fusion.on_vision(f);
+            match &self.calibration {
+                Some(c) => self.fusion.on_vision(&c.vision(f)),
+                None => self.fusion.on_vision(f),
+            }
             self.obstacle_cache.invalidate();
         }
         for (id, share) in inputs.team {
@@ -275,6 +292,10 @@ impl Brain {
             self.decide(now)
         };
         let cmd = self.kick_hold.apply(now, decided);
+        let cmd = match &self.calibration {
+            Some(c) => c.command(cmd),
+            None => cmd,
+        };
         let share =
             (now >= self.next_share_us && self.fusion.self_pose.is_initialized()).then(|| {
                 self.next_share_us = now + self.cfg.play.share_period_us;
@@ -662,6 +683,7 @@ impl Brain {
             push_declines: self.push_declines,
             team: self.team_play.as_ref().map(TeamPlay::status),
             sensors: self.sensors.stats(),
+            calibrated: self.calibration.is_some(),
         }
     }
 }

@@ -72,6 +72,7 @@ pub fn play_game_watched(
             planner: o.teams[0].planner,
             faults: o.faults,
             teams: Some(o.teams),
+            hardware: Vec::new(),
         },
     );
     for b in &mut ls.brains {

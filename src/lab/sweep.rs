@@ -325,6 +325,7 @@ impl Sweep {
                 cells: self.cell_count(),
                 values,
             }),
+            hardware: Vec::new(),
         })
     }
 }

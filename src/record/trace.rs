@@ -28,6 +28,8 @@ pub struct BootSpec {
     pub push_skill: bool,
     pub share_hz: f64,
     pub wait_for_start: bool,
+    /// The robot's calibration file's text, if it runs with one (a rerun applies it too).
+    pub calibration_toml: Option<String>,
 }
 
 impl BootSpec {
@@ -49,6 +51,11 @@ impl BootSpec {
         let mut brain = Brain::new(cfg, setup.role.clone());
         if self.wait_for_start {
             brain.wait_for_start();
+        }
+        if let Some(text) = &self.calibration_toml {
+            let cal = crate::calibration::Calibration::parse("the boot record's calibration", text)
+                .map_err(|e| ScenarioError::new(&self.scenario_source, "calibration", e))?;
+            brain.calibrate(cal);
         }
         Ok((index, brain))
     }

@@ -20,12 +20,25 @@ use crate::world::{Event, World, DT_US};
 use super::world_side::WorldSide;
 
 /// How a run is played beyond what the scenario file says.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunOptions {
     pub planner: Planner,
     pub faults: Faults,
     /// Per team (A, B), what it plays; `None`: `planner` for everyone, the push skill on.
     pub teams: Option<[TeamSetup; 2]>,
+    /// Robots with imperfect hardware (and maybe the calibration that undoes it).
+    pub hardware: Vec<RobotHardware>,
+}
+
+/// A robot whose sim hardware has the imperfections a calibration describes (its camera turned
+/// and off centre, its wheels mis-reading, its kicker off); `calibrated`: its brain applies that
+/// calibration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotHardware {
+    pub team: dynpush_proto::Team,
+    pub id: dynpush_proto::RobotId,
+    pub imperfections: crate::calibration::Calibration,
+    pub calibrated: bool,
 }
 
 impl Default for RunOptions {
@@ -34,6 +47,7 @@ impl Default for RunOptions {
             planner: Planner::Dynpush,
             faults: Faults::default(),
             teams: None,
+            hardware: Vec::new(),
         }
     }
 }
@@ -87,8 +101,23 @@ impl Lockstep {
             .collect();
         let n = scn.robots.len();
         let members = scn.robots.iter().map(|r| (r.team, r.id)).collect();
+        let mut side = WorldSide::new(scn);
+        let mut brains: Vec<Brain> = brains;
+        for h in &opts.hardware {
+            let Some(i) = scn
+                .robots
+                .iter()
+                .position(|r| r.team == h.team && r.id == h.id)
+            else {
+                continue;
+            };
+            side.imperfect(i, h.imperfections.clone());
+            if h.calibrated {
+                brains[i].calibrate(h.imperfections.clone());
+            }
+        }
         Lockstep {
-            side: WorldSide::new(scn),
+            side,
             brains,
             inboxes: vec![Inbox::default(); n],
             channel: TeamChannel::new(opts.faults, members, scn.seed),
@@ -142,7 +171,7 @@ impl Lockstep {
         }
         for i in 0..self.brains.len() {
             let out = self.tick_brain(i, now);
-            self.side.world.set_command(i, out.cmd);
+            self.side.set_command(i, out.cmd);
             if let Some(share) = out.share {
                 self.channel.send(now, i, &share);
             }

@@ -7,7 +7,7 @@ mod team_channel;
 mod watchdog;
 mod world_side;
 
-pub use lockstep::{Lockstep, RunOptions, TickRecord, TickRecording};
+pub use lockstep::{Lockstep, RobotHardware, RunOptions, TickRecord, TickRecording};
 pub use report::{FinalBall, FinalRobot, FinalState, Report};
 pub use team_channel::TeamChannel;
 pub use watchdog::{Watchdog, COMMAND_TIMEOUT_US};

@@ -9,7 +9,7 @@ use dynpush_proto::world::WorldSnapshot;
 use crate::clock::Micros;
 use crate::refbox::REFEREE_LOOK_EVERY_STEPS;
 use crate::scenario::Scenario;
-use crate::sensors::{Delivery, InFlight, Sensors};
+use crate::sensors::{Delivery, InFlight, SensorFrame, Sensors};
 use crate::world::{Event, Obstacle, RobotSpec, World};
 
 /// The world of a scenario as its first step finds it.
@@ -49,6 +49,8 @@ pub struct WorldSide {
     in_flight: InFlight,
     steps: u64,
     view_every: u64,
+    /// Per robot, the imperfections of its hardware (`imperfect`); none: ideal hardware.
+    imperfections: Vec<Option<crate::calibration::Calibration>>,
 }
 
 impl WorldSide {
@@ -61,6 +63,7 @@ impl WorldSide {
             in_flight: InFlight::default(),
             steps: 0,
             view_every: REFEREE_LOOK_EVERY_STEPS,
+            imperfections: vec![None; scn.robots.len()],
         };
         ws.sensors.sample(&ws.world, &mut ws.in_flight);
         ws
@@ -76,9 +79,34 @@ impl WorldSide {
         self.world.now_us()
     }
 
-    /// The next frame due at `now` (frames come out in delivery order; ties in sampling order).
+    /// Gives robot `i` the hardware `c` describes: its camera turned and off centre, its wheels
+    /// mis-reading, its kicker off (`Calibration::distort_*`). The world's physics is not
+    /// touched: the robot's own sensors and kicker are.
+    pub fn imperfect(&mut self, i: usize, c: crate::calibration::Calibration) {
+        if let Some(slot) = self.imperfections.get_mut(i) {
+            *slot = Some(c);
+        }
+    }
+
+    /// The next frame due at `now` (frames come out in delivery order; ties in sampling order),
+    /// as the robot's own hardware reports it.
     pub fn pop_due(&mut self, now: Micros) -> Option<Delivery> {
-        self.in_flight.pop_due(now).map(|(_, d)| d)
+        let mut d = self.in_flight.pop_due(now).map(|(_, d)| d)?;
+        if let Some(Some(c)) = self.imperfections.get(d.robot) {
+            d.frame = match &d.frame {
+                SensorFrame::Vision(f) => SensorFrame::Vision(c.distort_vision(f)),
+                SensorFrame::Odometry(f) => SensorFrame::Odometry(c.distort_odometry(f)),
+            };
+        }
+        Some(d)
+    }
+
+    /// Robot `i`'s command to its hardware: an imperfect kicker kicks as its table says.
+    pub fn set_command(&mut self, i: usize, mut cmd: dynpush_proto::robot_to_sim::RobotCommand) {
+        if let Some(Some(c)) = self.imperfections.get(i) {
+            cmd.kick_effort = c.distort_kick(cmd.kick_effort);
+        }
+        self.world.set_command(i, cmd);
     }
 
     /// One 1 ms step of the world, then the sensors sampled on its new state. Returns the

@@ -8,7 +8,9 @@ use anyhow::Context;
 use clap::Args;
 use dynpush::bus::Faults;
 use dynpush::config::TeamSetup;
-use dynpush::lab::{summarize, write_svg, LabReport, RunKind, RunSpec, Shard, Timing};
+use dynpush::lab::{
+    summarize, write_svg, HardwareSpec, LabReport, RunKind, RunSpec, Shard, Timing,
+};
 use dynpush::play::Planner;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::RunOptions;
@@ -29,6 +31,13 @@ pub struct EvalArgs {
     /// A match scenario (robots in the `team` role): play whole refereed games instead.
     #[arg(long = "match", value_name = "FILE")]
     match_file: Option<PathBuf>,
+    /// Give a robot's hardware the imperfections a calibration file describes (its camera
+    /// turned and off centre, its wheels mis-reading, its kicker off): `A2=cal.toml`, repeatable.
+    #[arg(long, value_name = "ROBOT=FILE")]
+    imperfect: Vec<String>,
+    /// The imperfect robots' brains apply their calibration files (without: they do not know).
+    #[arg(long, requires = "imperfect")]
+    calibrated: bool,
     /// Games to play with --match.
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     matches: u64,
@@ -94,6 +103,7 @@ fn record_failures(
         planner,
         faults: spec.faults(),
         teams: None,
+        hardware: spec.hardware(),
     };
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut written = Vec::new();
@@ -189,8 +199,37 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
         jitter_us: faults.jitter_us,
         version: build_version().to_string(),
         cell: None,
+        hardware: hardware_of(a, &file)?,
     };
     Ok((spec, file))
+}
+
+/// `--imperfect ROBOT=FILE`: each file read and checked, each robot one of the scenario's.
+fn hardware_of(a: &EvalArgs, file: &ScenarioFile) -> anyhow::Result<Vec<HardwareSpec>> {
+    let scn = file.resolve(file.seed);
+    let mut out = Vec::new();
+    for item in &a.imperfect {
+        let bad = |why: String| UsageError(format!("--imperfect {item}: {why}"));
+        let (robot, path) = item
+            .split_once('=')
+            .ok_or_else(|| bad("expected ROBOT=FILE, e.g. A2=cal.toml".into()))?;
+        let team = robot.get(..1).and_then(dynpush::proto::Team::parse);
+        let id = robot.get(1..).and_then(|s| s.parse::<u8>().ok());
+        let (Some(team), Some(id)) = (team, id) else {
+            return Err(bad(format!("`{robot}` is not a robot (A2, B5)")).into());
+        };
+        if scn.robot(team, id).is_none() {
+            return Err(bad(format!("the scenario has no robot {robot}")).into());
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+        dynpush::calibration::Calibration::parse(path, &text).map_err(bad)?;
+        out.push(HardwareSpec {
+            robot: robot.to_string(),
+            calibration_toml: text,
+            calibrated: a.calibrated,
+        });
+    }
+    Ok(out)
 }
 
 /// Prints a whole run's report (text or JSON) and draws its plot: `dynpush eval` and `dynpush

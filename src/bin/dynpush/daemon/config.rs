@@ -26,6 +26,8 @@ pub struct RobotConfigFile {
     pub zenoh: Option<PathBuf>,
     /// Where the robot's hardware is: `sim` or `driver`.
     pub hardware: Option<Hardware>,
+    /// The robot's calibration file (relative to the config).
+    pub calibration: Option<PathBuf>,
 }
 
 /// Where a robot's vision, odometry and commands travel (docs/src/architecture/hardware.md).
@@ -68,7 +70,10 @@ impl RobotConfigFile {
         cfg.check()
             .map_err(|e| format!("robot config {}: {e}", path.display()))?;
         let base = path.parent().unwrap_or(Path::new("."));
-        for p in [&mut cfg.scenario, &mut cfg.zenoh].into_iter().flatten() {
+        for p in [&mut cfg.scenario, &mut cfg.zenoh, &mut cfg.calibration]
+            .into_iter()
+            .flatten()
+        {
             if p.is_relative() {
                 *p = base.join(&*p);
             }

@@ -91,6 +91,10 @@ pub struct RobotArgs {
     /// (`dynpush/hw/{team}/{id}/…`; docs/src/architecture/hardware.md). Default: sim.
     #[arg(long, value_enum)]
     hardware: Option<Hardware>,
+    /// The robot's calibration file (TOML: camera offset and yaw, odometry scale, kicker table,
+    /// limits; docs/src/guide/robot-config.md#calibration), applied to its frames and commands.
+    #[arg(long)]
+    calibration: Option<PathBuf>,
     #[command(flatten)]
     team_net: TeamNetArgs,
     #[command(flatten)]
@@ -156,6 +160,18 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
             UsageError(format!("scenario {source} has no robot {}{}", a.team, a.id)).into(),
         );
     }
+    let calibration_toml = match a.calibration.as_ref().or(file_cfg.calibration.as_ref()) {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| UsageError(format!("calibration {}: {e}", path.display())))?;
+            // Checked here, with the file's name, before the brain is built from it.
+            dynpush::calibration::Calibration::parse(&path.display().to_string(), &text)
+                .map_err(|e| UsageError(format!("calibration {e}")))?;
+            tracing::info!(file = %path.display(), "calibration applied");
+            Some(text)
+        }
+        None => None,
+    };
     // The daemon's brain and a replay's are built by the same function from the same spec.
     let boot = BootSpec {
         team: a.team,
@@ -167,6 +183,7 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
         push_skill: !a.no_push,
         share_hz,
         wait_for_start: a.wait_for_start,
+        calibration_toml,
     };
     let (index, brain) = boot.brain()?;
     let share_period_us = s_to_micros(1.0 / share_hz);
