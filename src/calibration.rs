@@ -6,11 +6,11 @@
 
 use dynpush_proto::robot_to_sim::RobotCommand;
 use dynpush_proto::sim_to_robot::{OdometryFrame, PoseMsg, VisionFrame};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 use crate::geom::{wrap_angle, Vec2};
 
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Calibration {
     #[serde(default)]
@@ -25,7 +25,7 @@ pub struct Calibration {
 
 /// Where the omnivision camera sits: its centre in the robot frame (x forward, y left) and its
 /// yaw against the robot's x axis. Self-localisation finds the camera's pose, not the robot's.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Camera {
     #[serde(default)]
@@ -36,7 +36,7 @@ pub struct Camera {
 
 /// What the wheels report over what the robot does, per axis (vx, vy, ω): a worn wheel or a
 /// wrong radius makes it 0.95 or 1.05.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Odometry {
     pub scale: [f64; 3],
@@ -53,7 +53,7 @@ impl Default for Odometry {
 /// The kicker's table: rows `[effort, effort to send]`, the effort the brain asks for (report
 /// eq. 3.8 units, the nominal kicker's) and the effort that gives this robot's kicker the same
 /// ball speed, measured on the robot. Between rows linear; empty: the nominal kicker.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Kicker {
     #[serde(default)]
@@ -61,7 +61,7 @@ pub struct Kicker {
 }
 
 /// The robot's own limits, under the scenario's: a robot with a weaker motor or a software cap.
-#[derive(Debug, Clone, PartialEq, Default, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Limits {
     pub speed_mps: Option<f64>,

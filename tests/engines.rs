@@ -24,18 +24,9 @@ fn dir(name: &str) -> PathBuf {
 
 /// The one-machine report of `eval ARGS… --json`.
 fn local(args: &[String]) -> Value {
-    let out = common::bin()
-        .arg("eval")
-        .args(args)
-        .arg("--json")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    without_timing(serde_json::from_slice(&out.stdout).unwrap())
+    without_timing(common::stdout_json(
+        common::bin().arg("eval").args(args).arg("--json"),
+    ))
 }
 
 fn merged(out: &Path) -> Value {

@@ -14,13 +14,17 @@ fn real_game() -> PathBuf {
 }
 
 fn stats_json(path: &std::path::Path) -> serde_json::Value {
-    let out = bin().args(["stats", "--json"]).arg(path).output().unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
+    common::stdout_json(bin().args(["stats", "--json"]).arg(path))
+}
+
+/// Both teams' goals in a statistics' flow.
+fn goals_of(stats: &serde_json::Value) -> i64 {
+    stats["flow"]["goals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_i64().unwrap())
+        .sum()
 }
 
 #[test]
@@ -141,26 +145,20 @@ fn a_lab_report_s_games_give_the_same_statistics() {
     let dir = std::env::temp_dir().join(format!("dynpush-stats-eval-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let report = dir.join("eval.json");
-    let out = bin()
-        .args([
-            "eval",
-            "--json",
-            "--matches",
-            "2",
-            "--half-s",
-            "30",
-            "--match",
-        ])
-        .arg(common::scenario("match-5v5.toml"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let eval = common::stdout_json(
+        bin()
+            .args([
+                "eval",
+                "--json",
+                "--matches",
+                "2",
+                "--half-s",
+                "30",
+                "--match",
+            ])
+            .arg(common::scenario("match-5v5.toml")),
     );
-    std::fs::write(&report, &out.stdout).unwrap();
-    let eval: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    std::fs::write(&report, eval.to_string()).unwrap();
     let s = stats_json(&report);
     let games = eval["games"].as_array().unwrap();
     let running: f64 = games.iter().map(|g| g["running_s"].as_f64().unwrap()).sum();
@@ -174,13 +172,7 @@ fn a_lab_report_s_games_give_the_same_statistics() {
         .flat_map(|g| g["score"].as_array().unwrap())
         .map(|v| v.as_u64().unwrap())
         .sum();
-    let flow_goals: i64 = s["flow"]["goals"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_i64().unwrap())
-        .sum();
-    assert_eq!(flow_goals, goals as i64, "{s}");
+    assert_eq!(goals_of(&s), goals as i64, "{s}");
     let restarts = [
         "KICKOFF", "FREEKICK", "GOALKICK", "THROWIN", "CORNER", "PENALTY",
     ];
@@ -224,27 +216,15 @@ fn a_recorded_game_gives_the_same_statistics() {
     let dir = std::env::temp_dir().join(format!("dynpush-stats-mcap-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("drill.mcap");
-    let out = bin()
-        .args(["match", "--port", "0", "--json", "--record"])
-        .arg(&file)
-        .arg("--scenario")
-        .arg(common::scenario("push-no-obstacles.toml"))
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    let summary = common::stdout_json(
+        bin()
+            .args(["match", "--port", "0", "--json", "--record"])
+            .arg(&file)
+            .arg("--scenario")
+            .arg(common::scenario("push-no-obstacles.toml")),
     );
-    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let s = stats_json(&file);
-    let goals: i64 = s["flow"]["goals"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_i64().unwrap())
-        .sum();
-    assert_eq!(goals, summary["goals"].as_i64().unwrap(), "{s}");
+    assert_eq!(goals_of(&s), summary["goals"].as_i64().unwrap(), "{s}");
     assert!(
         s["flow"]["restarts"]["kickoff"][0].as_u64() >= Some(1),
         "{s}"

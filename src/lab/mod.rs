@@ -34,7 +34,7 @@ pub use part::{Part, PartError, PartHeader, PartWriter, Record, PART_FORMAT};
 pub use plot::write_svg;
 pub use push_fate::PushFate;
 pub use report::{summarize, LabReport, Timing};
-pub use run_spec::{CellSpec, HardwareSpec, RunKind, RunSpec};
+pub use run_spec::{CellSpec, RunKind, RunSpec};
 pub use runner::{run_indices, run_one, swapped, PLOT_TRIALS};
 pub use shard::{ranges, Shard};
 pub use sweep::{

@@ -54,38 +54,10 @@ pub struct RunSpec {
     /// Robots whose hardware in the sim has a calibration file's imperfections (`eval
     /// --imperfect A2=FILE`), and whether their brains apply that file (`--calibrated`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub hardware: Vec<HardwareSpec>,
-}
-
-/// One robot's imperfect hardware in a run: the calibration file's text describes it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct HardwareSpec {
-    /// `A2`.
-    pub robot: String,
-    pub calibration_toml: String,
-    pub calibrated: bool,
+    pub hardware: Vec<crate::sim::RobotHardware>,
 }
 
 impl RunSpec {
-    /// The imperfect robots, their files read (each was checked when the run was made).
-    pub fn hardware(&self) -> Vec<crate::sim::RobotHardware> {
-        self.hardware
-            .iter()
-            .filter_map(|h| {
-                let team = dynpush_proto::Team::parse(h.robot.get(..1)?)?;
-                let id = h.robot.get(1..)?.parse().ok()?;
-                let cal =
-                    crate::calibration::Calibration::parse(&h.robot, &h.calibration_toml).ok()?;
-                Some(crate::sim::RobotHardware {
-                    team,
-                    id,
-                    imperfections: cal,
-                    calibrated: h.calibrated,
-                })
-            })
-            .collect()
-    }
-
     pub fn faults(&self) -> Faults {
         Faults {
             loss: self.loss,

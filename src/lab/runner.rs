@@ -32,7 +32,7 @@ pub fn run_one(spec: &RunSpec, file: &ScenarioFile, i: u64, plot: bool) -> Recor
                 planner,
                 faults: spec.faults(),
                 teams: None,
-                hardware: spec.hardware(),
+                hardware: spec.hardware.clone(),
             };
             Record::Trial(run_trial(
                 file,

@@ -33,7 +33,7 @@ pub struct RunOptions {
 /// A robot whose sim hardware has the imperfections a calibration describes (its camera turned
 /// and off centre, its wheels mis-reading, its kicker off); `calibrated`: its brain applies that
 /// calibration.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RobotHardware {
     pub team: dynpush_proto::Team,
     pub id: dynpush_proto::RobotId,
@@ -83,7 +83,7 @@ impl Lockstep {
     }
 
     pub fn with_options(scn: &Scenario, opts: &RunOptions) -> Self {
-        let brains = scn
+        let mut brains: Vec<Brain> = scn
             .robots
             .iter()
             .map(|r| {
@@ -102,7 +102,6 @@ impl Lockstep {
         let n = scn.robots.len();
         let members = scn.robots.iter().map(|r| (r.team, r.id)).collect();
         let mut side = WorldSide::new(scn);
-        let mut brains: Vec<Brain> = brains;
         for h in &opts.hardware {
             let Some(i) = scn
                 .robots

@@ -17,12 +17,17 @@ pub fn scenario(name: &str) -> PathBuf {
 
 /// `dynpush eval --json --scenario FILE ARGS…`: it must succeed; its report.
 pub fn eval_json(file: &std::path::Path, args: &[&str]) -> serde_json::Value {
-    let out = bin()
-        .args(["eval", "--json", "--scenario"])
-        .arg(file)
-        .args(args)
-        .output()
-        .unwrap();
+    stdout_json(
+        bin()
+            .args(["eval", "--json", "--scenario"])
+            .arg(file)
+            .args(args),
+    )
+}
+
+/// What `cmd` prints as JSON, once it has succeeded (its stderr in the failure otherwise).
+pub fn stdout_json(cmd: &mut Command) -> serde_json::Value {
+    let out = cmd.output().unwrap();
     assert!(
         out.status.success(),
         "{}",

@@ -8,12 +8,10 @@ use anyhow::Context;
 use clap::Args;
 use dynpush::bus::Faults;
 use dynpush::config::TeamSetup;
-use dynpush::lab::{
-    summarize, write_svg, HardwareSpec, LabReport, RunKind, RunSpec, Shard, Timing,
-};
+use dynpush::lab::{summarize, write_svg, LabReport, RunKind, RunSpec, Shard, Timing};
 use dynpush::play::Planner;
 use dynpush::scenario::ScenarioFile;
-use dynpush::sim::RunOptions;
+use dynpush::sim::{RobotHardware, RunOptions};
 
 use crate::shell::args::FaultArgs;
 use crate::shell::lab_run::{build_version, run_shard};
@@ -103,7 +101,7 @@ fn record_failures(
         planner,
         faults: spec.faults(),
         teams: None,
-        hardware: spec.hardware(),
+        hardware: spec.hardware.clone(),
     };
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut written = Vec::new();
@@ -205,7 +203,7 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
 }
 
 /// `--imperfect ROBOT=FILE`: each file read and checked, each robot one of the scenario's.
-fn hardware_of(a: &EvalArgs, file: &ScenarioFile) -> anyhow::Result<Vec<HardwareSpec>> {
+fn hardware_of(a: &EvalArgs, file: &ScenarioFile) -> anyhow::Result<Vec<RobotHardware>> {
     let scn = file.resolve(file.seed);
     let mut out = Vec::new();
     for item in &a.imperfect {
@@ -222,10 +220,10 @@ fn hardware_of(a: &EvalArgs, file: &ScenarioFile) -> anyhow::Result<Vec<Hardware
             return Err(bad(format!("the scenario has no robot {robot}")).into());
         }
         let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
-        dynpush::calibration::Calibration::parse(path, &text).map_err(bad)?;
-        out.push(HardwareSpec {
-            robot: robot.to_string(),
-            calibration_toml: text,
+        out.push(RobotHardware {
+            team,
+            id,
+            imperfections: dynpush::calibration::Calibration::parse(path, &text).map_err(bad)?,
             calibrated: a.calibrated,
         });
     }

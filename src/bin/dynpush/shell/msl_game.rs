@@ -97,20 +97,19 @@ fn from_recording(path: &Path) -> anyhow::Result<Game> {
     let mut commands = Vec::new();
     let mut worldstates: [Vec<(u64, serde_json::Value)>; 2] = Default::default();
     // Both base stations relay every command: one channel is read (A's, else B's).
-    let channel = if rec
-        .messages
-        .iter()
-        .any(|m| rec.topic(m) == keys::team_referee(Team::A))
-    {
+    let referee_a = keys::team_referee(Team::A);
+    let channel = if rec.messages.iter().any(|m| rec.topic(m) == referee_a) {
         Team::A
     } else {
         Team::B
     };
+    let referee = keys::team_referee(channel);
+    let worldstate_keys = [Team::A, Team::B].map(keys::team_worldstate);
     for m in &rec.messages {
         let topic = rec.topic(m);
         let t_ms = m.log_ns / 1_000_000;
         match Kind::of_key(topic) {
-            Some(Kind::Referee) if topic == keys::team_referee(channel) => {
+            Some(Kind::Referee) if topic == referee => {
                 let Ok(v) = serde_json::from_slice::<serde_json::Value>(&m.data) else {
                     continue;
                 };
@@ -122,15 +121,11 @@ fn from_recording(path: &Path) -> anyhow::Result<Game> {
                 commands.push((t_ms, command, team_for(command, for_us, channel)));
             }
             Some(Kind::Worldstate) => {
-                let Some((team, _)) = [Team::A, Team::B]
-                    .iter()
-                    .map(|t| (*t, keys::team_worldstate(*t)))
-                    .find(|(_, k)| k == topic)
-                else {
+                let Some(side) = worldstate_keys.iter().position(|k| k == topic) else {
                     continue;
                 };
                 if let Ok(v) = serde_json::from_slice(&m.data) {
-                    worldstates[usize::from(team == Team::B)].push((t_ms, v));
+                    worldstates[side].push((t_ms, v));
                 }
             }
             _ => {}
