@@ -21,6 +21,7 @@ mod names;
 pub mod params;
 pub mod physics;
 pub mod play;
+pub mod profile;
 pub mod push;
 pub mod record;
 pub mod refbox;

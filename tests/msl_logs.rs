@@ -154,6 +154,8 @@ fn a_lab_report_s_games_give_the_same_statistics() {
                 "2",
                 "--half-s",
                 "30",
+                "--profile",
+                "falcons-2022",
                 "--match",
             ])
             .arg(common::scenario("match-5v5.toml")),
@@ -189,10 +191,29 @@ fn a_lab_report_s_games_give_the_same_statistics() {
         .flat_map(|(_, v)| v.as_array().unwrap().iter().map(|n| n.as_u64().unwrap()))
         .sum();
     assert_eq!(counted, given, "{s}");
-    assert!(
-        s["teams"].as_array().unwrap().is_empty(),
-        "a report has no worldstates"
-    );
+    // No worldstate logs, but each setup's motion summed over its games (setup 1 is team A
+    // in game 0 and team B in game 1), as a worldstate log's would be counted.
+    let teams = s["teams"].as_array().unwrap();
+    assert_eq!(teams.len(), 2, "{s}");
+    for (k, t) in teams.iter().enumerate() {
+        assert_eq!(t["team_name"], "dynpush@falcons-2022", "{t}");
+        let samples = |g: &serde_json::Value, team: usize| {
+            g["motion"][team]["speed_from_poses_mps"]["counts"]
+                .as_object()
+                .unwrap()
+                .values()
+                .map(|n| n.as_u64().unwrap())
+                .sum::<u64>()
+        };
+        let summed = samples(&games[0], k) + samples(&games[1], 1 - k);
+        let v = &t["speed_from_poses_mps"];
+        assert_eq!(v["samples"].as_u64().unwrap(), summed, "{t}");
+        assert!(summed > 100, "{t}");
+        // The Falcons' robots top out at 1.8 m/s (the world's own at 2.5): what their base
+        // station reports of them stays near their profile's figure.
+        let p99 = v["p99"].as_f64().unwrap();
+        assert!(p99 > 1.0 && p99 < 2.2, "{t}");
+    }
     // Not a report: exit 2 with a clear error.
     std::fs::write(dir.join("other.json"), "{\"trials\": 3}").unwrap();
     let out = bin()

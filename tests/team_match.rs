@@ -123,6 +123,7 @@ fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
         version: "test".into(),
         cell: None,
         hardware: Vec::new(),
+        profiles: [None, None],
     };
     let file = spec.file().unwrap();
     let mut records = Vec::new();

@@ -9,9 +9,11 @@ use dynpush_proto::refbox::{Command, RefereeFrame};
 use dynpush_proto::Team;
 use serde::Serialize;
 
+use super::game_motion::GameMotion;
 use super::game_tally::{GameTally, RobotFigures, TeamFigures, SAMPLE_S};
 use crate::clock::micros_to_s;
 use crate::config::TeamSetup;
+use crate::msl_log::TeamMotion;
 use crate::refbox::{apply, AutoRef, AutoRefStats, Change, GameState, Phase};
 use crate::scenario::Scenario;
 use crate::sim::{Lockstep, RunOptions};
@@ -51,6 +53,10 @@ pub struct GameReport {
     pub wall_time_s: f64,
     /// Commands the game state machine refused (a referee bug if ever non-zero).
     pub rejected: u32,
+    /// Team A's and team B's motion in play, as their worldstate logs would show it (reports
+    /// written before it was kept read as none).
+    #[serde(default)]
+    pub motion: Box<[TeamMotion; 2]>,
 }
 
 /// Plays the game to END_GAME (or to a hard cap of two halves plus ten minutes of stoppages).
@@ -83,6 +89,7 @@ pub fn play_game_watched(
     let mut tally = GameTally::new(&ls.side.world);
     let mut commands = Vec::new();
     let mut rejected = 0;
+    let mut motion = GameMotion::default();
     let cap_steps = ((2.0 * o.half_s + 600.0) * 1e6 / DT_US as f64) as u64;
     let sample_every = (SAMPLE_S * 1e6 / DT_US as f64).round() as u64;
     for step in 0..cap_steps {
@@ -91,6 +98,9 @@ pub fn play_game_watched(
         tally.on_step(&ls.side.world, &ls.brains, &events, t_s);
         if step % sample_every == 0 && game.phase == Phase::Running {
             tally.sample(&ls.side.world, &ls.brains, SAMPLE_S);
+        }
+        if step % sample_every == 0 {
+            motion.sample(&ls, t_s, game.phase == Phase::Running);
         }
         watch(&mut ls, &game);
         if !ls.side.referee_looks() {
@@ -159,6 +169,7 @@ pub fn play_game_watched(
         wall_time_s: started.elapsed().as_secs_f64(),
         rejected,
         commands,
+        motion: Box::new(motion.teams),
     }
 }
 

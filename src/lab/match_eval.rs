@@ -75,7 +75,7 @@ fn setup_difference(i: usize, g: &GameReport) -> i64 {
     i64::from(g.score[team_of(i, 0)]) - i64::from(g.score[team_of(i, 1)])
 }
 
-fn side(setup: TeamSetup, games: &[GameReport], s: usize) -> SideSummary {
+fn side(setup: String, games: &[GameReport], s: usize) -> SideSummary {
     let mut f = TeamFigures::default();
     let mut running = 0.0;
     let mut poss = 0.0;
@@ -89,7 +89,7 @@ fn side(setup: TeamSetup, games: &[GameReport], s: usize) -> SideSummary {
     }
     let n = games.len().max(1) as f64;
     SideSummary {
-        setup: setup.name().to_string(),
+        setup,
         goals,
         goals_per_match: f64::from(goals) / n,
         shots: f.shots,
@@ -110,7 +110,7 @@ fn side(setup: TeamSetup, games: &[GameReport], s: usize) -> SideSummary {
 /// The report of a match run from its games (index and report, any order).
 pub(super) fn match_report(
     spec: &RunSpec,
-    (matches, half_s, teams): (u64, f64, [TeamSetup; 2]),
+    (matches, half_s, _): (u64, f64, [TeamSetup; 2]),
     mut games: Vec<(u64, GameReport)>,
     timing: Timing,
 ) -> MatchEvalReport {
@@ -137,8 +137,8 @@ pub(super) fn match_report(
         half_s,
         seed: spec.seed,
         loss: spec.loss,
-        a: side(teams[0], &games, 0),
-        b: side(teams[1], &games, 1),
+        a: side(spec.setup_label(0), &games, 0),
+        b: side(spec.setup_label(1), &games, 1),
         wins_a: diffs.iter().filter(|d| **d > 0.0).count() as u32,
         draws: diffs.iter().filter(|d| **d == 0.0).count() as u32,
         wins_b: diffs.iter().filter(|d| **d < 0.0).count() as u32,

@@ -4,6 +4,7 @@
 mod ball_tally;
 mod eval;
 mod game;
+mod game_motion;
 mod game_tally;
 mod match_eval;
 mod match_tally;

@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::bus::Faults;
 use crate::config::{Planner, TeamSetup};
+use crate::profile::Profile;
 use crate::scenario::{ScenarioError, ScenarioFile};
 
 /// Drill trials, or whole refereed games.
@@ -55,6 +56,15 @@ pub struct RunSpec {
     /// --imperfect A2=FILE`), and whether their brains apply that file (`--calibrated`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub hardware: Vec<crate::sim::RobotHardware>,
+    /// The first and the second setup's robot profiles (`eval --profile-a/-b`; a drill: team
+    /// A's and team B's), laid over what the scenario's own `[profiles]` gives. In a match a
+    /// profile follows its setup when the sides swap.
+    #[serde(default, skip_serializing_if = "no_profiles")]
+    pub profiles: [Option<Profile>; 2],
+}
+
+fn no_profiles(p: &[Option<Profile>; 2]) -> bool {
+    p.iter().all(Option::is_none)
 }
 
 impl RunSpec {
@@ -77,6 +87,19 @@ impl RunSpec {
     /// The scenario's name, as its file gives it.
     pub fn scenario_name(&self) -> String {
         self.file().map_or_else(|_| self.source.clone(), |f| f.name)
+    }
+
+    /// The first (`k` = 0) or second setup's name, with its profile when it has one
+    /// (`dynpush@falcons-2022`).
+    pub fn setup_label(&self, k: usize) -> String {
+        let name = match &self.kind {
+            RunKind::Match { teams, .. } => teams[k].name(),
+            RunKind::Drill { planner, .. } => planner.name(),
+        };
+        match self.profiles[k] {
+            Some(p) => format!("{name}@{}", p.name()),
+            None => name.to_string(),
+        }
     }
 
     /// The scenario, parsed again from the text the spec carries.

@@ -9,8 +9,10 @@ use super::game::{play_game, GameOptions};
 use super::part::Record;
 use super::run_spec::{RunKind, RunSpec};
 use super::trial::{run_trial, trial_seed};
+use crate::profile::Profile;
 use crate::scenario::ScenarioFile;
 use crate::sim::RunOptions;
+use dynpush_proto::Team;
 
 /// The first trials of a drill keep their paths, for the plot.
 pub const PLOT_TRIALS: u64 = 20;
@@ -34,8 +36,9 @@ pub fn run_one(spec: &RunSpec, file: &ScenarioFile, i: u64, plot: bool) -> Recor
                 teams: None,
                 hardware: spec.hardware.clone(),
             };
+            let file = with_profiles(file, spec.profiles);
             Record::Trial(run_trial(
-                file,
+                &file,
                 i,
                 trial_seed(spec.seed, i),
                 &opts,
@@ -43,7 +46,20 @@ pub fn run_one(spec: &RunSpec, file: &ScenarioFile, i: u64, plot: bool) -> Recor
             ))
         }
         RunKind::Match { half_s, teams, .. } => {
-            let scn = file.resolve(trial_seed(spec.seed, i));
+            let mut scn = file.resolve(trial_seed(spec.seed, i));
+            for (k, p) in spec.profiles.iter().enumerate() {
+                if let Some(p) = *p {
+                    // The k-th setup plays as team B when exactly one of (k is the second,
+                    // the game swaps) holds: its profile goes with it.
+                    let team = if (k == 1) != swapped(i) {
+                        Team::B
+                    } else {
+                        Team::A
+                    };
+                    scn.set_profile(team, p)
+                        .expect("checked over the scenario's params when the run was set up");
+                }
+            }
             let mut game = GameOptions {
                 half_s,
                 teams,
@@ -58,6 +74,23 @@ pub fn run_one(spec: &RunSpec, file: &ScenarioFile, i: u64, plot: bool) -> Recor
             }
         }
     }
+}
+
+/// A drill's scenario with the run's profiles laid over its own (team A's, team B's).
+fn with_profiles(
+    file: &ScenarioFile,
+    profiles: [Option<Profile>; 2],
+) -> std::borrow::Cow<'_, ScenarioFile> {
+    if profiles.iter().all(Option::is_none) {
+        return std::borrow::Cow::Borrowed(file);
+    }
+    let mut f = file.clone();
+    for (k, p) in profiles.into_iter().enumerate() {
+        if p.is_some() {
+            f.profiles[k] = p;
+        }
+    }
+    std::borrow::Cow::Owned(f)
 }
 
 /// Runs `indices` on `threads` threads, calling `done` with each record as it ends.

@@ -55,6 +55,8 @@ enum AxisKey {
     Planner,
     PlannerA,
     PlannerB,
+    /// Both teams' robot profile (the scenario's `[profiles]`).
+    Profile,
     Loss,
     DelayMs,
 }
@@ -187,6 +189,7 @@ impl Sweep {
                 "planner" => AxisKey::Planner,
                 "planner_a" => AxisKey::PlannerA,
                 "planner_b" => AxisKey::PlannerB,
+                "profile" => AxisKey::Profile,
                 "loss" => AxisKey::Loss,
                 "delay_ms" => AxisKey::DelayMs,
                 k => match k.split_once('.') {
@@ -290,6 +293,13 @@ impl Sweep {
                         .ok_or_else(|| bad("not a table"))?
                         .insert(key.clone(), v.clone());
                 }
+                (AxisKey::Profile, _) => {
+                    let name = toml::Value::String(value_text(v));
+                    let t: toml::Table = [("A".to_string(), name.clone()), ("B".to_string(), name)]
+                        .into_iter()
+                        .collect();
+                    scn.insert("profiles".into(), toml::Value::Table(t));
+                }
                 (AxisKey::Field, _) => {
                     scn.insert("field".into(), v.clone());
                 }
@@ -326,6 +336,7 @@ impl Sweep {
                 values,
             }),
             hardware: Vec::new(),
+            profiles: [None, None],
         })
     }
 }

@@ -9,47 +9,11 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::{GameFlow, Oddities, WsLog, WsRobotPose};
+use super::motion::{MotionCounter, Spread, TeamMotion};
+use super::{GameFlow, Oddities, WsLog};
 
 /// Frames further apart than this are a gap in the worldstate.
 const GAP_S: f64 = 1.0;
-/// Pose differences are taken over at least this long: a frame's stamp is when it reached the
-/// RefBox, not when its poses were measured, and the network's few tens of ms of jitter would
-/// be most of a shorter step (Water's base station sends in bursts ms apart) ...
-const MIN_DT_S: f64 = 0.1;
-/// ... and at most this long (longer: a gap, not a motion).
-const MAX_DT_S: f64 = 0.5;
-/// A pose that moved faster than this between frames jumped (a localisation flip, a robot
-/// put back on the field): counted, not taken as motion. MSL robots reach 3–4 m/s.
-const JUMP_MPS: f64 = 8.0;
-
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
-pub struct Spread {
-    pub samples: usize,
-    pub p50: f64,
-    pub p90: f64,
-    pub p99: f64,
-    pub max: f64,
-}
-
-impl Spread {
-    pub fn of(mut v: Vec<f64>) -> Spread {
-        v.retain(|x| x.is_finite());
-        if v.is_empty() {
-            return Spread::default();
-        }
-        v.sort_by(f64::total_cmp);
-        // Nearest rank.
-        let at = |q: f64| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1];
-        Spread {
-            samples: v.len(),
-            p50: at(0.5),
-            p90: at(0.9),
-            p99: at(0.99),
-            max: v[v.len() - 1],
-        }
-    }
-}
 
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct TeamStats {
@@ -87,6 +51,19 @@ pub struct GameStats {
     pub teams: Vec<TeamStats>,
 }
 
+impl TeamStats {
+    /// The statistics of a team's motion (a worldstate log's, or the lab's sum over games).
+    pub fn fill_motion(&mut self, m: &TeamMotion) {
+        self.speed_reported_mps = m.speed_reported_mps.spread();
+        self.speed_from_poses_mps = m.speed_from_poses_mps.spread();
+        self.accel_reported_mps2 = m.accel_reported_mps2.spread();
+        self.accel_from_poses_mps2 = m.accel_from_poses_mps2.spread();
+        self.distance_m = m.distance_m.clone();
+        self.ball_engaged_s = m.ball_engaged_s;
+        self.pose_jumps = m.pose_jumps;
+    }
+}
+
 impl GameStats {
     pub fn of(flow: GameFlow, oddities: Oddities, teams: &[WsLog]) -> GameStats {
         GameStats {
@@ -104,77 +81,6 @@ impl GameStats {
 
 fn in_play(t_ms: u64, play: &[(u64, u64)]) -> Option<usize> {
     play.iter().position(|(a, b)| t_ms >= *a && t_ms < *b)
-}
-
-/// One robot's last sample in play: when, in which stretch, where, its reported and its
-/// pose-difference velocity.
-#[derive(Clone, Copy)]
-struct Last {
-    t_ms: u64,
-    stretch: usize,
-    pos: Option<[f64; 2]>,
-    vel: Option<[f64; 2]>,
-    pose_vel: Option<[f64; 2]>,
-}
-
-/// A team's motion samples in play.
-#[derive(Default)]
-struct Motion {
-    v_rep: Vec<f64>,
-    v_pose: Vec<f64>,
-    a_rep: Vec<f64>,
-    a_pose: Vec<f64>,
-    distance_m: BTreeMap<u32, f64>,
-    jumps: usize,
-}
-
-impl Motion {
-    /// One robot's new frame after `prev` (its last kept sample in this stretch of play): the
-    /// samples it gives, and the sample to keep (`None`: keep `prev`, for a frame with no
-    /// position or one of a burst, under `MIN_DT_S` after it).
-    fn step(
-        &mut self,
-        prev: Option<Last>,
-        r: &WsRobotPose,
-        t_ms: u64,
-        stretch: usize,
-    ) -> Option<Last> {
-        let p = r.pos?;
-        let mut next = Last {
-            t_ms,
-            stretch,
-            pos: Some(p),
-            vel: r.vel,
-            pose_vel: None,
-        };
-        let Some(l) = prev else {
-            return Some(next);
-        };
-        let dt = t_ms.saturating_sub(l.t_ms) as f64 * 1e-3;
-        if dt < MIN_DT_S {
-            return None;
-        }
-        let Some(q) = l.pos.filter(|_| dt <= MAX_DT_S) else {
-            return Some(next);
-        };
-        let d = [p[0] - q[0], p[1] - q[1]];
-        let speed = d[0].hypot(d[1]) / dt;
-        if speed > JUMP_MPS {
-            self.jumps += 1;
-            return Some(next);
-        }
-        self.v_pose.push(speed);
-        *self.distance_m.entry(r.id).or_default() += speed * dt;
-        let v = [d[0] / dt, d[1] / dt];
-        if let Some(u) = l.pose_vel {
-            self.a_pose.push((v[0] - u[0]).hypot(v[1] - u[1]) / dt);
-        }
-        next.pose_vel = Some(v);
-        if let (Some(u), Some(w)) = (l.vel, r.vel) {
-            self.a_rep.push((w[0] - u[0]).hypot(w[1] - u[1]) / dt);
-        }
-        Some(next)
-    }
 }
 
 fn team_stats(log: &WsLog, play: &[(u64, u64)]) -> TeamStats {
@@ -198,46 +104,19 @@ fn team_stats(log: &WsLog, play: &[(u64, u64)]) -> TeamStats {
             s.longest_gap_s = s.longest_gap_s.max(dt);
         }
     }
-    let mut m = Motion::default();
-    let mut lasts: BTreeMap<u32, Last> = BTreeMap::new();
-    let mut prev_frame: Option<(u64, usize, bool)> = None;
+    let mut m = TeamMotion::default();
+    let mut counter = MotionCounter::default();
     for f in &log.frames {
-        let Some(stretch) = in_play(f.t_ms, play) else {
-            prev_frame = None;
-            continue;
-        };
-        let engaged = f.robots.iter().any(|r| r.ball_engaged);
-        // The ball engaged from one frame to the next of the same stretch of play.
-        if let Some((t0, _, true)) = prev_frame.filter(|p| p.1 == stretch) {
-            let dt = f.t_ms.saturating_sub(t0) as f64 * 1e-3;
-            if dt <= MAX_DT_S {
-                s.ball_engaged_s += dt;
-            }
-        }
-        prev_frame = Some((f.t_ms, stretch, engaged));
-        for r in &f.robots {
-            if let Some(v) = r.vel {
-                m.v_rep.push(v[0].hypot(v[1]));
-            }
-            let prev = lasts.get(&r.id).copied().filter(|l| l.stretch == stretch);
-            if let Some(next) = m.step(prev, r, f.t_ms, stretch) {
-                lasts.insert(r.id, next);
-            }
-        }
+        counter.frame(&mut m, f, in_play(f.t_ms, play));
     }
-    s.pose_jumps = m.jumps;
-    s.distance_m = m.distance_m;
-    s.speed_reported_mps = Spread::of(m.v_rep);
-    s.speed_from_poses_mps = Spread::of(m.v_pose);
-    s.accel_reported_mps2 = Spread::of(m.a_rep);
-    s.accel_from_poses_mps2 = Spread::of(m.a_pose);
+    s.fill_motion(&m);
     s
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::msl_log::{EventLog, WsFrame};
+    use crate::msl_log::{EventLog, WsFrame, WsRobotPose};
 
     fn robot(id: u32, x: f64, vx: f64, engaged: bool) -> WsRobotPose {
         WsRobotPose {
@@ -285,15 +164,5 @@ mod tests {
         assert!((t.ball_engaged_s - 0.4).abs() < 1e-9, "{t:?}");
         assert_eq!(t.gaps, 0);
         assert!((t.rate_hz - 12.0 / 2.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn spreads_take_the_nearest_rank() {
-        let s = Spread::of((1..=100).map(f64::from).collect());
-        assert_eq!(
-            (s.p50, s.p90, s.p99, s.max, s.samples),
-            (50.0, 90.0, 99.0, 100.0, 100)
-        );
-        assert_eq!(Spread::of(vec![]), Spread::default());
     }
 }

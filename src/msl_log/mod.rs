@@ -7,6 +7,7 @@
 mod events;
 mod from_game;
 mod game_stats;
+mod motion;
 mod oddities;
 mod play_time;
 mod view_feed;
@@ -15,7 +16,8 @@ mod writer;
 
 pub use events::{Event, EventLog, LogError};
 pub use from_game::{event_log_of, ws_log_of};
-pub use game_stats::{GameStats, Spread, TeamStats};
+pub use game_stats::{GameStats, TeamStats};
+pub use motion::{Histogram, MotionCounter, Spread, TeamMotion};
 pub use oddities::Oddities;
 pub use play_time::{GameFlow, Restart};
 pub use view_feed::{view_feed, ViewMessage};

@@ -15,6 +15,7 @@ use crate::field::Field;
 use crate::geom::{FieldVel, Pose2, Vec2};
 use crate::params::WorldParams;
 use crate::play::{Planner, PlayParams};
+use crate::profile::Profile;
 use crate::rng::{SimRng, Stream};
 
 /// A value fixed in the file, or drawn uniformly per run from `[min, max]`.
@@ -92,6 +93,8 @@ pub struct ScenarioFile {
     pub robots: Vec<RobotEntry>,
     pub obstacles: Vec<ObstacleEntry>,
     pub params: WorldParams,
+    /// Team A's and team B's robot profiles (`[profiles]`), laid over `params` for that team.
+    pub profiles: [Option<Profile>; 2],
     /// Where pushes go; `None`: the centre of the attacked goal.
     pub push_target: Option<Spec<2>>,
 }
@@ -121,7 +124,12 @@ pub struct Scenario {
     pub ball_vel: Vec2,
     pub robots: Vec<RobotSetup>,
     pub obstacles: Vec<ObstacleSetup>,
+    /// The world's parameters: the field's, the ball's, the contact laws.
     pub params: WorldParams,
+    /// Team A's and team B's hardware: `params` with the team's profile laid over it. Its
+    /// robots move, sense and kick by these, and their brains plan with them.
+    pub team_params: [WorldParams; 2],
+    pub profiles: [Option<Profile>; 2],
     pub push_target: Option<Vec2>,
 }
 
@@ -134,13 +142,31 @@ impl Scenario {
             r.team,
             r.id,
             self.field,
-            &self.params,
+            self.params_of(r.team),
             PlayParams {
                 planner,
                 push_target: self.push_target,
                 ..PlayParams::default()
             },
         )
+    }
+
+    /// Team `team`'s hardware (its profile over the world's parameters).
+    pub fn params_of(&self, team: Team) -> &WorldParams {
+        &self.team_params[usize::from(team == Team::B)]
+    }
+
+    /// Gives team `team` the robots of `profile` (the lab's `--profile-a`, a sweep's profile
+    /// axis), over the world's own parameters.
+    pub fn set_profile(
+        &mut self,
+        team: Team,
+        profile: Profile,
+    ) -> Result<(), crate::params::ParamError> {
+        let k = usize::from(team == Team::B);
+        self.team_params[k] = profile.apply(&self.params)?;
+        self.profiles[k] = Some(profile);
+        Ok(())
     }
 
     /// The robot `team`/`id` and its index in the scenario.
@@ -249,6 +275,12 @@ impl ScenarioFile {
             ball_vel,
             robots,
             obstacles,
+            // Checked when the file was read: a profile that does not apply is a parse error.
+            team_params: self.profiles.map(|p| {
+                p.and_then(|p| p.apply(&self.params).ok())
+                    .unwrap_or_else(|| self.params.clone())
+            }),
+            profiles: self.profiles,
             params: self.params.clone(),
             push_target,
         }

@@ -7,10 +7,12 @@ use super::{ObstacleEntry, RobotEntry, RoleSpec, ScenarioError, ScenarioFile, Sp
 use crate::brain::Role;
 use crate::field::Field;
 use crate::params::WorldParams;
+use crate::profile::Profile;
 use dynpush_proto::Team;
 
-const TOP_KEYS: [&str; 9] = [
+const TOP_KEYS: [&str; 10] = [
     "push_target",
+    "profiles",
     "name",
     "field",
     "duration_s",
@@ -293,6 +295,8 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
         }
     };
 
+    let profiles = profiles(&cx, top.get("profiles"), &params)?;
+
     let (ball_pos, ball_vel) = match top.get("ball") {
         None => (Spec::Fixed([0.0, 0.0]), Spec::Fixed([0.0, 0.0])),
         Some(Value::Table(b)) => {
@@ -454,8 +458,36 @@ pub(super) fn parse(file: &str, text: &str) -> Result<ScenarioFile, ScenarioErro
         robots,
         obstacles,
         params,
+        profiles,
         push_target,
     })
+}
+
+/// `[profiles] A = "falcons-2022"`: each team's robot profile (`crate::profile`), checked
+/// over the scenario's own `[params]`.
+fn profiles(
+    cx: &Ctx,
+    v: Option<&Value>,
+    params: &WorldParams,
+) -> Result<[Option<Profile>; 2], ScenarioError> {
+    let mut out = [None, None];
+    let Some(v) = v else {
+        return Ok(out);
+    };
+    let Value::Table(t) = v else {
+        return Err(cx.err(
+            "profiles",
+            format!("expected a table, found {}", v.type_str()),
+        ));
+    };
+    cx.only_keys(t, &["A", "B"], "profiles")?;
+    for (k, name) in t {
+        let key = format!("profiles.{k}");
+        let p = Profile::parse(cx.string(name, &key)?).map_err(|e| cx.err(&key, e))?;
+        p.apply(params).map_err(|e| cx.err(&key, e.reason))?;
+        out[usize::from(k == "B")] = Some(p);
+    }
+    Ok(out)
 }
 
 fn robot(cx: &Ctx, t: &Table, path: &str, field: &Field) -> Result<RobotEntry, ScenarioError> {

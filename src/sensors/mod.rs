@@ -37,13 +37,19 @@ pub struct Sensors {
 }
 
 impl Sensors {
+    /// Every robot with the same sensors.
     pub fn new(params: &WorldParams, robots: usize, seed: u64) -> Self {
+        Self::each(&vec![params; robots], seed)
+    }
+
+    /// Robot `i` with the sensors of `params[i]` (its team's profile).
+    pub fn each(params: &[&WorldParams], seed: u64) -> Self {
         Sensors {
-            vision: (0..robots)
-                .map(|i| VisionSensor::new(&params.vision, seed, i))
+            vision: (params.iter().enumerate())
+                .map(|(i, p)| VisionSensor::new(&p.vision, seed, i))
                 .collect(),
-            odometry: (0..robots)
-                .map(|i| OdometrySensor::new(&params.odometry, seed, i))
+            odometry: (params.iter().enumerate())
+                .map(|(i, p)| OdometrySensor::new(&p.odometry, seed, i))
                 .collect(),
         }
     }

@@ -67,6 +67,8 @@ pub struct Lockstep {
     /// Each brain's last tick, wall-clock µs, while `time_brains` is on (a game's bench files
     /// it under the role the robot plays at that tick).
     pub last_brain_us: Vec<f64>,
+    /// Each robot's last team share sent: what its base station would report of it.
+    pub last_shares: Vec<Option<dynpush_proto::team::TeamShare>>,
 }
 
 /// Per robot, every tick's inputs and outputs: the very record a traced daemon publishes
@@ -124,6 +126,7 @@ impl Lockstep {
             recording: None,
             brain_cost_us: None,
             last_brain_us: vec![0.0; n],
+            last_shares: vec![None; n],
         }
     }
 
@@ -173,6 +176,7 @@ impl Lockstep {
             self.side.set_command(i, out.cmd);
             if let Some(share) = out.share {
                 self.channel.send(now, i, &share);
+                self.last_shares[i] = Some(share);
             }
         }
         let first_new = self.events.len();

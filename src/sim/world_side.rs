@@ -5,12 +5,13 @@
 //! referee's view as ground truth. Commands go in with `World::set_command` in both.
 
 use dynpush_proto::world::WorldSnapshot;
+use dynpush_proto::Team;
 
 use crate::clock::Micros;
 use crate::refbox::REFEREE_LOOK_EVERY_STEPS;
 use crate::scenario::Scenario;
 use crate::sensors::{Delivery, InFlight, SensorFrame, Sensors};
-use crate::world::{Event, Obstacle, RobotSpec, World};
+use crate::world::{Event, Obstacle, RobotSpec, TeamHardware, World};
 
 /// The world of a scenario as its first step finds it.
 pub fn build_world(scn: &Scenario) -> World {
@@ -32,7 +33,7 @@ pub fn build_world(scn: &Scenario) -> World {
             radius_m: scn.params.obstacle.radius_m,
         })
         .collect();
-    World::new(
+    let mut world = World::new(
         scn.params.clone(),
         scn.field,
         &specs,
@@ -40,7 +41,12 @@ pub fn build_world(scn: &Scenario) -> World {
         scn.ball_pos,
         scn.ball_vel,
         scn.seed,
-    )
+    );
+    // Each team drives and kicks by its own profile; the field and the ball are the world's.
+    for team in [Team::A, Team::B] {
+        world.set_team_hardware(team, TeamHardware::of(scn.params_of(team)));
+    }
+    world
 }
 
 pub struct WorldSide {
@@ -58,7 +64,12 @@ impl WorldSide {
     pub fn new(scn: &Scenario) -> Self {
         let world = build_world(scn);
         let mut ws = WorldSide {
-            sensors: Sensors::new(&scn.params, scn.robots.len(), scn.seed),
+            sensors: Sensors::each(
+                &(scn.robots.iter())
+                    .map(|r| scn.params_of(r.team))
+                    .collect::<Vec<_>>(),
+                scn.seed,
+            ),
             world,
             in_flight: InFlight::default(),
             steps: 0,

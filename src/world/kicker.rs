@@ -19,13 +19,15 @@ pub(super) fn handle_commands(w: &mut World, events: &mut Vec<Event>) {
         )
     };
     let p = &w.params;
+    // The kicker is the robot's team's (its profile); the mouth and the ball are the world's.
+    let kicker = &w.team_hw[super::side(w.robots[i].team)].kicker;
     let block_us = (p.handler.release_block_s * 1e6) as u64;
     if effort > 0.0 && ready {
-        let speed = (p.kicker.speed_for_effort(effort)
-            * (1.0 + w.kick_rng.normal(p.kicker.speed_sigma_rel)))
+        let speed = (kicker.speed_for_effort(effort)
+            * (1.0 + w.kick_rng.normal(kicker.speed_sigma_rel)))
         .max(0.0);
         let dir = w.robots[i].pose.heading_rad
-            + w.kick_rng.normal(p.kicker.direction_sigma_deg.to_radians());
+            + w.kick_rng.normal(kicker.direction_sigma_deg.to_radians());
         let r = &mut w.robots[i];
         // The ball leaves from just in front of the mouth, so it does not start in contact.
         let start = r.pose.robot_to_field(Vec2::new(
@@ -37,7 +39,7 @@ pub(super) fn handle_commands(w: &mut World, events: &mut Vec<Event>) {
         w.ball.pos = start;
         w.ball.held_by = None;
         w.ball.last_touch = Some(i);
-        r.kick_ready_at_us = t + (p.kicker.recharge_s * 1e6) as u64;
+        r.kick_ready_at_us = t + (kicker.recharge_s * 1e6) as u64;
         r.handler_blocked_until_us = t + block_us;
         let mut e = Event::new(micros_to_s(t), EventKind::Kick, start);
         e.robot = Some(r.name());

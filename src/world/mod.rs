@@ -19,7 +19,7 @@ use dynpush_proto::world::{BallState, ObstacleState, RobotState, WorldSnapshot};
 use crate::clock::Micros;
 use crate::field::Field;
 use crate::geom::Vec2;
-use crate::params::WorldParams;
+use crate::params::{KickerParams, RobotParams, WorldParams};
 use crate::physics::footprint::Footprint;
 use crate::physics::roll::roll;
 use crate::rng::{SimRng, Stream};
@@ -57,6 +57,29 @@ pub struct World {
     a_roll_mps2: f64,
     footprint: Footprint,
     kick_rng: SimRng,
+    /// Team A's and team B's drive and kicker (their robot profiles); the footprint and the
+    /// ball's handling stay `params`'s, one for everybody.
+    team_hw: [TeamHardware; 2],
+}
+
+/// What a team's robots drive and kick with: its profile's figures.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TeamHardware {
+    pub robot: RobotParams,
+    pub kicker: KickerParams,
+}
+
+impl TeamHardware {
+    pub fn of(p: &WorldParams) -> Self {
+        TeamHardware {
+            robot: p.robot.clone(),
+            kicker: p.kicker.clone(),
+        }
+    }
+}
+
+fn side(t: dynpush_proto::Team) -> usize {
+    usize::from(t == dynpush_proto::Team::B)
 }
 
 impl World {
@@ -87,6 +110,7 @@ impl World {
             last_housing: None,
             a_roll_mps2,
             kick_rng: SimRng::new(seed, Stream::Kicker, 0),
+            team_hw: [TeamHardware::of(&params), TeamHardware::of(&params)],
             params,
             field,
         }
@@ -94,6 +118,16 @@ impl World {
 
     pub fn now_us(&self) -> Micros {
         self.t_us
+    }
+
+    /// Team `team`'s robots drive and kick with `hw` from now on (a scenario's profiles).
+    pub fn set_team_hardware(&mut self, team: dynpush_proto::Team, hw: TeamHardware) {
+        self.team_hw[side(team)] = hw;
+    }
+
+    /// What robot `i` drives and kicks with.
+    pub fn hardware_of(&self, i: usize) -> &TeamHardware {
+        &self.team_hw[self.robots.get(i).map_or(0, |r| side(r.team))]
     }
 
     pub fn footprint(&self) -> &Footprint {
@@ -119,7 +153,8 @@ impl World {
 
     /// Queues a robot's command; it acts after the actuation delay.
     pub fn set_command(&mut self, robot: usize, cmd: RobotCommand) {
-        let delay_us = (self.params.robot.actuation_delay_ms * 1000.0).round() as Micros;
+        let delay_us =
+            (self.hardware_of(robot).robot.actuation_delay_ms * 1000.0).round() as Micros;
         if let Some(r) = self.robots.get_mut(robot) {
             r.queue(self.t_us + delay_us, cmd);
         }
@@ -130,7 +165,7 @@ impl World {
         let mut events = Vec::new();
         let t = self.t_us;
         for r in &mut self.robots {
-            r.actuate(t, &self.params.robot, DT_S);
+            r.actuate(t, &self.team_hw[side(r.team)].robot, DT_S);
         }
         kicker::handle_commands(self, &mut events);
         for o in &mut self.obstacles {

@@ -10,6 +10,7 @@ use dynpush::bus::Faults;
 use dynpush::config::TeamSetup;
 use dynpush::lab::{summarize, write_svg, LabReport, RunKind, RunSpec, Shard, Timing};
 use dynpush::play::Planner;
+use dynpush::profile::Profile;
 use dynpush::scenario::ScenarioFile;
 use dynpush::sim::{RobotHardware, RunOptions};
 
@@ -49,6 +50,18 @@ pub struct EvalArgs {
     /// What the second setup plays (--match; team B in even games, team A in odd ones).
     #[arg(long, default_value = "dynpush")]
     planner_b: TeamSetup,
+    /// Both setups' robots are this real team's (`data/profiles/`: default, falcons-2022,
+    /// robotsports-mra, cambada-2015): their speed, acceleration, kicker and vision.
+    #[arg(long, value_name = "PROFILE", value_parser = Profile::parse,
+          conflicts_with_all = ["profile_a", "profile_b"])]
+    profile: Option<Profile>,
+    /// The first setup's robot profile (a drill: team A's). It follows the setup when the
+    /// sides swap.
+    #[arg(long, value_name = "PROFILE", value_parser = Profile::parse)]
+    profile_a: Option<Profile>,
+    /// The second setup's robot profile (a drill: team B's).
+    #[arg(long, value_name = "PROFILE", value_parser = Profile::parse)]
+    profile_b: Option<Profile>,
     /// Number of randomized trials.
     #[arg(long, default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=1_000_000))]
     trials: u64,
@@ -198,7 +211,12 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
         version: build_version().to_string(),
         cell: None,
         hardware: hardware_of(a, &file)?,
+        profiles: [a.profile.or(a.profile_a), a.profile.or(a.profile_b)],
     };
+    for p in spec.profiles.iter().flatten() {
+        p.apply(&file.params)
+            .map_err(|e| UsageError(format!("--profile {}: {}", p.name(), e.reason)))?;
+    }
     Ok((spec, file))
 }
 

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::Args;
-use dynpush::msl_log::{GameFlow, GameStats};
+use dynpush::msl_log::{GameFlow, GameStats, TeamStats};
 
 use crate::shell::msl_game::Game;
 
@@ -24,11 +24,19 @@ pub struct StatsArgs {
 
 pub fn run(a: StatsArgs) -> anyhow::Result<ExitCode> {
     let game = crate::shell::msl_game::load(&a.game)?;
-    let stats = GameStats::of(
+    let mut stats = GameStats::of(
         GameFlow::of(&game.events),
         game.events.oddities.clone(),
         &game.logs,
     );
+    for (_, setup, m) in &game.motions {
+        let mut t = TeamStats {
+            team_name: setup.clone(),
+            ..TeamStats::default()
+        };
+        t.fill_motion(m);
+        stats.teams.push(t);
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&stats)?);
     } else {
@@ -58,12 +66,16 @@ fn print_stats(game: &Game, s: &GameStats) {
         .collect();
     println!("  restarts (A–B): {}", restarts.join(", "));
     print_oddities("  event log", &s.oddities);
-    for (t, (_, name)) in s.teams.iter().zip(&game.names) {
+    let names = (game.names.iter().map(|(_, n)| n)).chain(game.motions.iter().map(|(n, _, _)| n));
+    for (t, name) in s.teams.iter().zip(names) {
         println!("{name} ({})", t.team_name);
-        println!(
-            "  {} frames, {:.1} a second, {} gaps over 1 s (longest {:.1} s)",
-            t.frames, t.rate_hz, t.gaps, t.longest_gap_s
-        );
+        // A lab report keeps its games' motion, not their frames.
+        if t.frames > 0 {
+            println!(
+                "  {} frames, {:.1} a second, {} gaps over 1 s (longest {:.1} s)",
+                t.frames, t.rate_hz, t.gaps, t.longest_gap_s
+            );
+        }
         let row = |what: &str, v: &dynpush::msl_log::Spread| {
             println!(
                 "  {what}: p50 {:.2}, p90 {:.2}, p99 {:.2}, max {:.2} ({} samples)",

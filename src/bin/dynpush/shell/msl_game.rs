@@ -10,7 +10,7 @@ use std::io::Read;
 use std::path::Path;
 
 use anyhow::Context;
-use dynpush::msl_log::{event_log_of, ws_log_of, EventLog, LogError, WsLog};
+use dynpush::msl_log::{event_log_of, ws_log_of, EventLog, LogError, TeamMotion, WsLog};
 use dynpush::proto::refbox::Command;
 use dynpush::proto::{keys, Team};
 
@@ -25,6 +25,9 @@ pub struct Game {
     /// the order of `logs`.
     pub names: Vec<(Team, String)>,
     pub logs: Vec<WsLog>,
+    /// A lab report's motion per setup, summed over its games (name, setup, motion): the
+    /// worldstate logs' figures without the logs.
+    pub motions: Vec<(String, String, TeamMotion)>,
 }
 
 /// Whether `path` names a game's RefBox logs (`.msl`, or a `.zip` of them) rather than a
@@ -68,6 +71,7 @@ pub fn load(path: &Path) -> anyhow::Result<Game> {
         events: parsed,
         names,
         logs,
+        motions: Vec::new(),
     })
 }
 
@@ -155,6 +159,7 @@ fn from_recording(path: &Path) -> anyhow::Result<Game> {
         events,
         names,
         logs,
+        motions: Vec::new(),
     })
 }
 
@@ -202,7 +207,42 @@ fn from_report(path: &Path) -> anyhow::Result<Game> {
         events,
         names: Vec::new(),
         logs: Vec::new(),
+        motions: motions_of(&report, games).map_err(|e| bad(path, e))?,
     })
+}
+
+/// Each setup's motion summed over the report's games (setup 1 is team A in even games, B in
+/// odd ones); none when the report's games do not carry it.
+fn motions_of(
+    report: &serde_json::Value,
+    games: &[serde_json::Value],
+) -> Result<Vec<(String, String, TeamMotion)>, String> {
+    if games.is_empty() || games.iter().any(|g| g.get("motion").is_none()) {
+        return Ok(Vec::new());
+    }
+    let mut sums = [TeamMotion::default(), TeamMotion::default()];
+    for (i, g) in games.iter().enumerate() {
+        let m: [TeamMotion; 2] = serde_json::from_value(g["motion"].clone())
+            .map_err(|e| format!("game {i}'s motion: {e}"))?;
+        let swap = usize::from(dynpush::lab::swapped(i as u64));
+        for (s, sum) in sums.iter_mut().enumerate() {
+            sum.merge(&m[s ^ swap])
+                .map_err(|e| format!("game {i}: {e}"))?;
+        }
+    }
+    Ok(["a", "b"]
+        .into_iter()
+        .zip(sums)
+        .enumerate()
+        .map(|(k, (key, m))| {
+            let setup = report[key]["setup"].as_str().unwrap_or("?").to_string();
+            (
+                format!("setup {} of {} games", k + 1, games.len()),
+                setup,
+                m,
+            )
+        })
+        .collect())
 }
 
 type Named = (String, Vec<u8>);
