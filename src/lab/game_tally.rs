@@ -9,6 +9,7 @@ use dynpush_proto::Team;
 use serde::Serialize;
 
 use super::push_fate::{self, PushFate, PushFollower, PushTouch, Touch};
+use super::push_reaction::ReactionWatch;
 use crate::brain::Brain;
 use crate::strategy::{BallSkill, RoleAgreement, TeamFrame, TeamRole};
 use crate::world::{Event, EventKind, World};
@@ -86,6 +87,8 @@ pub struct GameTally {
     push_follower: PushFollower,
     /// The touch of the push followed, until its fate is known.
     pending_touch: Option<PushTouch>,
+    /// The defence's answer to that push, followed until its fate.
+    reaction: Option<ReactionWatch>,
     agreement: [RoleAgreement; 2],
     pub running_s: f64,
 }
@@ -106,6 +109,7 @@ impl GameTally {
             open_pass: None,
             push_follower: PushFollower::default(),
             pending_touch: None,
+            reaction: None,
             agreement: [RoleAgreement::default(); 2],
             running_s: 0.0,
         }
@@ -121,6 +125,9 @@ impl GameTally {
             push_fate::count(&mut self.teams[ti(team)].push_fates, f);
             if let Some(mut t) = self.pending_touch.take() {
                 t.fate = Some(f);
+                if let Some(w) = self.reaction.take() {
+                    [t.keeper_reaction, t.defender_reaction] = w.reactions();
+                }
                 self.teams[ti(team)].push_touches.push(t);
             }
         }
@@ -150,6 +157,11 @@ impl GameTally {
                     .field
                     .goal_centre(TeamFrame::of(team).attacked_goal())
                     .y;
+                let defending: Vec<usize> = (0..brains.len())
+                    .filter(|&i| self.teams_of[i] != team)
+                    .collect();
+                self.reaction =
+                    ReactionWatch::start(world, brains, t_s, world.ball.vel, &defending);
                 self.pending_touch = Some(PushTouch::at(
                     t_s,
                     t_s - kicked_s,
@@ -228,6 +240,9 @@ impl GameTally {
                     self.open_pass = None;
                 }
             }
+        }
+        if let Some(w) = &mut self.reaction {
+            w.step(world, brains, t_s);
         }
         self.follow(world, brains, t_s, |f| f.tick(t_s, world.ball.in_play));
         let holder = world.ball.held_by;

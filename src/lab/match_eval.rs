@@ -7,6 +7,7 @@ use serde::Serialize;
 
 use super::game::GameReport;
 use super::game_tally::TeamFigures;
+use super::push_reaction::ReactionSummary;
 use super::report::Timing;
 use super::run_spec::RunSpec;
 use super::runner::swapped;
@@ -31,6 +32,9 @@ pub struct SideSummary {
     pub role_conflicts: u32,
     pub role_conflicts_per_min: f64,
     pub conflict_share: f64,
+    /// The other side's keeper and nearest defender answering this side's pushes made.
+    pub keeper_reaction: Box<ReactionSummary>,
+    pub defender_reaction: Box<ReactionSummary>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -104,6 +108,16 @@ fn side(setup: String, games: &[GameReport], s: usize) -> SideSummary {
         role_conflicts: f.role_conflicts,
         role_conflicts_per_min: f64::from(f.role_conflicts) / (running / 60.0).max(1e-9),
         conflict_share: f.conflict_s / running.max(1e-9),
+        keeper_reaction: Box::new(ReactionSummary::of(
+            f.push_touches
+                .iter()
+                .filter_map(|t| t.keeper_reaction.as_ref()),
+        )),
+        defender_reaction: Box::new(ReactionSummary::of(
+            f.push_touches
+                .iter()
+                .filter_map(|t| t.defender_reaction.as_ref()),
+        )),
     }
 }
 

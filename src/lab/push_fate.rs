@@ -9,6 +9,7 @@ use std::collections::BTreeMap;
 use dynpush_proto::Team;
 use serde::Serialize;
 
+use super::push_reaction::Reaction;
 use crate::geom::Vec2;
 
 /// How long a push is followed after its depth pass (the same window `pushes_scored` uses).
@@ -76,6 +77,12 @@ pub struct PushTouch {
     pub keeper_beside_m: Option<f64>,
     /// The push's fate (`None` until it has one; every touch a game reports has one).
     pub fate: Option<PushFate>,
+    /// How the other side's keeper and its defender nearest the path answered the push
+    /// (`push_reaction.rs`; reports written before it was measured read as none).
+    #[serde(default)]
+    pub keeper_reaction: Option<Reaction>,
+    #[serde(default)]
+    pub defender_reaction: Option<Reaction>,
 }
 
 impl PushTouch {
@@ -105,6 +112,8 @@ impl PushTouch {
             keeper_along_m: k.map(|k| k.0),
             keeper_beside_m: k.map(|k| k.1),
             fate: None,
+            keeper_reaction: None,
+            defender_reaction: None,
         }
     }
 }

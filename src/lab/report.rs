@@ -147,6 +147,19 @@ fn match_text(r: &MatchEvalReport) -> String {
                 .collect();
             out.push(format!("{name} pushes by fate: {}", fates.join(", ")));
         }
+        for (who, x) in [
+            ("keeper", &s.keeper_reaction),
+            ("nearest defender", &s.defender_reaction),
+        ] {
+            if x.pushes == 0 {
+                continue;
+            }
+            let secs = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.2} s"));
+            out.push(format!(
+                "{name}'s pushes, the other {who}: target moved in {} of {} (p50 {}, p90 {}), in the path before the ball {}; ball there p50 {}",
+                x.moved, x.pushes, secs(x.target_moved_p50_s), secs(x.target_moved_p90_s), x.in_time, secs(x.ball_there_p50_s)
+            ));
+        }
     }
     out.push(format!(
         "referee: {} stuck games, {} stuck drop balls, {} late restarts, {} forced starts, {} dribble fouls, {} rejected",
