@@ -150,3 +150,52 @@ fn in_the_lab_an_uncalibrated_pair_scores_less_than_a_calibrated_one() {
         assert!(err.contains(says), "{arg}: {err}");
     }
 }
+
+/// The sim gives a robot the file's imperfections too (`sim --imperfect`): headless, the run
+/// with an imperfect passer is another run than the ideal one; a robot the scenario lacks, or a
+/// file that is not one, is refused before anything runs.
+#[test]
+fn the_sim_gives_a_robot_a_calibration_file_s_imperfections() {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("deploy/robots/calibration-example.toml");
+    let run = |extra: &[String]| {
+        let out = bin()
+            .args(["sim", "--headless", "--json", "--scenario"])
+            .arg(scenario("push-two-obstacles.toml"))
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        v.as_object_mut().unwrap().remove("wall_time_s");
+        v
+    };
+    let imperfect = ["--imperfect".to_string(), format!("A1={}", file.display())];
+    let ideal = run(&[]);
+    let off = run(&imperfect);
+    assert_ne!(ideal, off, "the imperfect passer's run is another run");
+    assert_eq!(off, run(&imperfect), "and the same one every time");
+    let refused = |args: &[String]| {
+        let out = bin()
+            .args(["sim", "--headless", "--scenario"])
+            .arg(scenario("push-two-obstacles.toml"))
+            .args(args)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8_lossy(&out.stderr).to_string()
+    };
+    let err = refused(&["--imperfect".into(), format!("B7={}", file.display())]);
+    assert!(err.contains("no robot B7"), "{err}");
+    let err = refused(&["--imperfect".into(), "A1=/nonexistent.toml".into()]);
+    assert!(err.contains("--imperfect A1="), "{err}");
+}

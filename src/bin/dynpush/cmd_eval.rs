@@ -222,30 +222,7 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
 
 /// `--imperfect ROBOT=FILE`: each file read and checked, each robot one of the scenario's.
 fn hardware_of(a: &EvalArgs, file: &ScenarioFile) -> anyhow::Result<Vec<RobotHardware>> {
-    let scn = file.resolve(file.seed);
-    let mut out = Vec::new();
-    for item in &a.imperfect {
-        let bad = |why: String| UsageError(format!("--imperfect {item}: {why}"));
-        let (robot, path) = item
-            .split_once('=')
-            .ok_or_else(|| bad("expected ROBOT=FILE, e.g. A2=cal.toml".into()))?;
-        let team = robot.get(..1).and_then(dynpush::proto::Team::parse);
-        let id = robot.get(1..).and_then(|s| s.parse::<u8>().ok());
-        let (Some(team), Some(id)) = (team, id) else {
-            return Err(bad(format!("`{robot}` is not a robot (A2, B5)")).into());
-        };
-        if scn.robot(team, id).is_none() {
-            return Err(bad(format!("the scenario has no robot {robot}")).into());
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
-        out.push(RobotHardware {
-            team,
-            id,
-            imperfections: dynpush::calibration::Calibration::parse(path, &text).map_err(bad)?,
-            calibrated: a.calibrated,
-        });
-    }
-    Ok(out)
+    crate::shell::args::imperfect_robots(&a.imperfect, a.calibrated, &file.resolve(file.seed))
 }
 
 /// Prints a whole run's report (text or JSON) and draws its plot: `dynpush eval` and `dynpush

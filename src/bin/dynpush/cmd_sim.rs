@@ -14,7 +14,11 @@ use crate::shell::ZenohArgs;
 use crate::UsageError;
 
 /// The sim server: the world in real time on the bus.
-fn real_time(a: SimArgs, scn: Scenario) -> anyhow::Result<ExitCode> {
+fn real_time(
+    a: SimArgs,
+    scn: Scenario,
+    hardware: Vec<dynpush::sim::RobotHardware>,
+) -> anyhow::Result<ExitCode> {
     if !(1.0..=1000.0).contains(&a.world_hz) {
         return Err(UsageError(format!(
             "--world-hz {}: must be within 1..=1000",
@@ -38,6 +42,7 @@ fn real_time(a: SimArgs, scn: Scenario) -> anyhow::Result<ExitCode> {
         world_hz: a.world_hz,
         rt_priority: a.rt_priority,
         zenoh: a.zenoh,
+        hardware,
     }))?;
     if a.json {
         println!("{}", serde_json::to_string(&summary)?);
@@ -87,6 +92,15 @@ pub struct SimArgs {
     /// Real time: run the world thread under SCHED_FIFO at this priority (1..=99).
     #[arg(long, value_parser = clap::value_parser!(i32).range(1..=99))]
     rt_priority: Option<i32>,
+    /// Give a robot's hardware the imperfections a calibration file describes (its camera
+    /// turned and off centre, its wheels mis-reading, its kicker off): `A2=cal.toml`,
+    /// repeatable. In real time the robot's daemon applies its calibration
+    /// (`robot --calibration FILE`); headless, `--calibrated` makes the brains apply theirs.
+    #[arg(long, value_name = "ROBOT=FILE")]
+    imperfect: Vec<String>,
+    /// Headless: the imperfect robots' brains apply their calibration files.
+    #[arg(long, requires = "imperfect", requires = "headless")]
+    calibrated: bool,
     #[command(flatten)]
     zenoh: ZenohArgs,
 }
@@ -94,11 +108,13 @@ pub struct SimArgs {
 pub fn run(a: SimArgs) -> anyhow::Result<ExitCode> {
     let file = ScenarioFile::load(&a.scenario)?;
     let scn = file.resolve(a.seed.unwrap_or(file.seed));
+    let hardware = crate::shell::args::imperfect_robots(&a.imperfect, a.calibrated, &scn)?;
     if !a.headless {
-        return real_time(a, scn);
+        return real_time(a, scn, hardware);
     }
     let opts = RunOptions {
         planner: a.planner,
+        hardware,
         ..RunOptions::default()
     };
     let report = match a.trace_ms {

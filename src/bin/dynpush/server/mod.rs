@@ -35,6 +35,8 @@ pub struct ServerOptions {
     pub world_hz: f64,
     pub rt_priority: Option<i32>,
     pub zenoh: ZenohArgs,
+    /// Robots whose hardware has a calibration file's imperfections (`sim --imperfect`).
+    pub hardware: Vec<dynpush::sim::RobotHardware>,
 }
 
 /// One thing for the publisher task to send.
@@ -204,6 +206,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<SimSummary> {
         let (stop, inbox, status) = (stop.clone(), inbox.clone(), status.clone());
         let members = members.clone();
         let scn = scn.clone();
+        let hardware = o.hardware.clone();
         let (duration_s, end_when_decided_s, world_hz, rt_priority) = (
             o.duration_s,
             o.end_when_decided_s,
@@ -229,6 +232,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<SimSummary> {
                     duration_s,
                     end_when_decided_s,
                     world_every: (1000.0 / world_hz.clamp(1.0, 1000.0)).round() as u64,
+                    hardware,
                 })
             })
             .context("starting the world thread")?
@@ -300,6 +304,7 @@ struct WorldLoop {
     duration_s: Option<f64>,
     end_when_decided_s: Option<f64>,
     world_every: u64,
+    hardware: Vec<dynpush::sim::RobotHardware>,
 }
 
 /// The world at 1 kHz. World time runs from the team clock's reading at start, so sensor stamps
@@ -307,6 +312,11 @@ struct WorldLoop {
 fn world_loop(w: WorldLoop) -> WorldEnd {
     let clock = TeamClock;
     let mut side = WorldSide::new(&w.scn).with_view_every(w.world_every);
+    for h in &w.hardware {
+        if let Some((i, _)) = w.scn.robot(h.team, h.id) {
+            side.imperfect(i, h.imperfections.clone());
+        }
+    }
     let mut tally = MatchTally::new(&w.scn);
     let mut ball_tally = dynpush::lab::BallTally::default();
     // Per robot and per key (vision, odometry), as the envelope's contract says: a receiver

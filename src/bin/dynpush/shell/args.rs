@@ -81,6 +81,38 @@ pub fn rate_hz(s: &str) -> Result<f64, String> {
     within(s, 1.0, 1000.0)
 }
 
+/// `--imperfect ROBOT=FILE` items (eval, sim): each calibration file read and checked, each
+/// robot one of the scenario's; `calibrated`: the robots' brains apply their files.
+pub fn imperfect_robots(
+    items: &[String],
+    calibrated: bool,
+    scn: &dynpush::scenario::Scenario,
+) -> anyhow::Result<Vec<dynpush::sim::RobotHardware>> {
+    let mut out = Vec::new();
+    for item in items {
+        let bad = |why: String| crate::UsageError(format!("--imperfect {item}: {why}"));
+        let (robot, path) = item
+            .split_once('=')
+            .ok_or_else(|| bad("expected ROBOT=FILE, e.g. A2=cal.toml".into()))?;
+        let team = robot.get(..1).and_then(dynpush::proto::Team::parse);
+        let id = robot.get(1..).and_then(|s| s.parse::<u8>().ok());
+        let (Some(team), Some(id)) = (team, id) else {
+            return Err(bad(format!("`{robot}` is not a robot (A2, B5)")).into());
+        };
+        if scn.robot(team, id).is_none() {
+            return Err(bad(format!("the scenario has no robot {robot}")).into());
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+        out.push(dynpush::sim::RobotHardware {
+            team,
+            id,
+            imperfections: dynpush::calibration::Calibration::parse(path, &text).map_err(bad)?,
+            calibrated,
+        });
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
