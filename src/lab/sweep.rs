@@ -364,6 +364,8 @@ pub struct PushFigures {
     pub made: u32,
     pub scored: u32,
     pub fates: std::collections::BTreeMap<String, u32>,
+    /// How the other side's keeper answered the pushes made (`push_reaction.rs`).
+    pub keeper: super::ReactionSummary,
 }
 
 /// What the sweep found, cell by cell.
@@ -394,6 +396,7 @@ pub fn sweep_report(sweep: &str, axes: Vec<String>, cells: &[(RunSpec, LabReport
                         made: MADE.iter().filter_map(|k| m.a.push_fates.get(*k)).sum(),
                         scored: m.a.pushes_scored,
                         fates: m.a.push_fates.clone(),
+                        keeper: *m.a.keeper_reaction,
                     }),
                     m.matches,
                 ),

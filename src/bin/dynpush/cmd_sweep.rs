@@ -63,9 +63,13 @@ pub fn print_sweep(r: &SweepReport, json: bool) -> anyhow::Result<()> {
     for c in &r.cells {
         let at: Vec<String> = c.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         let pushes = c.pushes.as_ref().map_or(String::new(), |p| {
+            let k = &p.keeper;
+            let moved = k
+                .target_moved_p50_s
+                .map_or(String::new(), |s| format!(", the keeper moving at p50 {s:.2} s"));
             format!(
-                "; {} pushes tried {}, made {}, scored {}",
-                p.setup, p.tried, p.made, p.scored
+                "; {} pushes tried {}, made {}, scored {}{moved}, in the path in time {} of {}",
+                p.setup, p.tried, p.made, p.scored, k.in_time, k.pushes
             )
         });
         println!(
