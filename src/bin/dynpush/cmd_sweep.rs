@@ -64,9 +64,9 @@ pub fn print_sweep(r: &SweepReport, json: bool) -> anyhow::Result<()> {
         let at: Vec<String> = c.values.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         let pushes = c.pushes.as_ref().map_or(String::new(), |p| {
             let k = &p.keeper;
-            let moved = k
-                .target_moved_p50_s
-                .map_or(String::new(), |s| format!(", the keeper moving at p50 {s:.2} s"));
+            let moved = k.target_moved_p50_s.map_or(String::new(), |s| {
+                format!(", the keeper moving at p50 {s:.2} s")
+            });
             format!(
                 "; {} pushes tried {}, made {}, scored {}{moved}, in the path in time {} of {}",
                 p.setup, p.tried, p.made, p.scored, k.in_time, k.pushes
