@@ -159,20 +159,12 @@ fn the_sim_gives_a_robot_a_calibration_file_s_imperfections() {
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("deploy/robots/calibration-example.toml");
     let run = |extra: &[String]| {
-        let out = bin()
-            .args(["sim", "--headless", "--json", "--scenario"])
-            .arg(scenario("push-two-obstacles.toml"))
-            .args(extra)
-            .output()
-            .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
-        let mut v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-        v.as_object_mut().unwrap().remove("wall_time_s");
-        v
+        common::without_timing(common::stdout_json(
+            bin()
+                .args(["sim", "--headless", "--json", "--scenario"])
+                .arg(scenario("push-two-obstacles.toml"))
+                .args(extra),
+        ))
     };
     let imperfect = ["--imperfect".to_string(), format!("A1={}", file.display())];
     let ideal = run(&[]);

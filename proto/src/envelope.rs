@@ -41,6 +41,11 @@ impl Team {
         }
     }
 
+    /// 0 for A, 1 for B: the team's slot in per-team arrays (scores, figures, hardware).
+    pub fn index(self) -> usize {
+        usize::from(self == Team::B)
+    }
+
     pub fn other(self) -> Team {
         match self {
             Team::A => Team::B,

@@ -28,10 +28,6 @@ pub struct BallTally {
     open_kick: Option<(Team, usize)>,
 }
 
-fn ti(t: Team) -> usize {
-    usize::from(t == Team::B)
-}
-
 impl BallTally {
     /// One step's events; `dt_s` of possession counts when `running` (the referee's play).
     pub fn observe(&mut self, world: &World, events: &[Event], running: bool, dt_s: f64) {
@@ -41,7 +37,7 @@ impl BallTally {
                     let kicker = world.robots.iter().position(|r| Some(r.name()) == e.robot);
                     if let Some(i) = kicker {
                         let team = world.robots[i].team;
-                        self.teams[ti(team)].kicks += 1;
+                        self.teams[team.index()].kicks += 1;
                         self.open_kick = Some((team, i));
                     }
                 }
@@ -56,7 +52,7 @@ impl BallTally {
                 self.last_possessor = Some(team);
                 if let Some((kt, k)) = self.open_kick.take() {
                     if kt == team && k != h {
-                        self.teams[ti(team)].kicks_to_a_mate += 1;
+                        self.teams[team.index()].kicks_to_a_mate += 1;
                     }
                 }
             }
@@ -64,7 +60,7 @@ impl BallTally {
         }
         if running {
             if let Some(t) = self.last_possessor {
-                self.teams[ti(t)].possession_s += dt_s;
+                self.teams[t.index()].possession_s += dt_s;
             }
         }
     }

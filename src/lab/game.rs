@@ -96,11 +96,12 @@ pub fn play_game_watched(
         let events = ls.step().to_vec();
         let t_s = crate::clock::micros_to_s(ls.now_us());
         tally.on_step(&ls.side.world, &ls.brains, &events, t_s);
-        if step % sample_every == 0 && game.phase == Phase::Running {
-            tally.sample(&ls.side.world, &ls.brains, SAMPLE_S);
-        }
         if step % sample_every == 0 {
-            motion.sample(&ls, t_s, game.phase == Phase::Running);
+            let running = game.phase == Phase::Running;
+            if running {
+                tally.sample(&ls.side.world, &ls.brains, SAMPLE_S);
+            }
+            motion.sample(&ls, t_s, running);
         }
         watch(&mut ls, &game);
         if !ls.side.referee_looks() {
@@ -153,7 +154,7 @@ pub fn play_game_watched(
         f.goals = game.score[k];
     }
     for b in &ls.brains {
-        let k = usize::from(b.config().team == Team::B);
+        let k = b.config().team.index();
         tally.teams[k].pushes_declined += b.push_declines;
     }
     GameReport {

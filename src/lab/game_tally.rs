@@ -93,8 +93,9 @@ pub struct GameTally {
     pub running_s: f64,
 }
 
-fn ti(t: Team) -> usize {
-    usize::from(t == Team::B)
+/// Whether the brain's team play has it keep goal now.
+fn plays_keeper(b: &Brain) -> bool {
+    b.team_play().and_then(|tp| tp.role) == Some(TeamRole::Keeper)
 }
 
 impl GameTally {
@@ -122,13 +123,13 @@ impl GameTally {
     /// Counts a push's fate, with its touch when it was made.
     fn push_fate(&mut self, fate: Option<(Team, PushFate)>) {
         if let Some((team, f)) = fate {
-            push_fate::count(&mut self.teams[ti(team)].push_fates, f);
+            push_fate::count(&mut self.teams[team.index()].push_fates, f);
             if let Some(mut t) = self.pending_touch.take() {
                 t.fate = Some(f);
                 if let Some(w) = self.reaction.take() {
                     [t.keeper_reaction, t.defender_reaction] = w.reactions();
                 }
-                self.teams[ti(team)].push_touches.push(t);
+                self.teams[team.index()].push_touches.push(t);
             }
         }
     }
@@ -146,29 +147,22 @@ impl GameTally {
         let ended = call(&mut self.push_follower);
         if before.is_none() {
             if let Some((team, kicked_s)) = self.push_follower.pushed() {
-                let keeper = (0..brains.len())
-                    .find(|&i| {
-                        self.teams_of[i] != team
-                            && brains[i].team_play().and_then(|tp| tp.role)
-                                == Some(TeamRole::Keeper)
-                    })
-                    .map(|i| world.robots[i].pose.pos);
+                let defending = (0..brains.len()).filter(|&i| self.teams_of[i] != team);
+                let keeper = defending.clone().find(|&i| plays_keeper(&brains[i]));
+                let defenders: Vec<usize> = defending.filter(|&i| Some(i) != keeper).collect();
                 let line_y = world
                     .field
                     .goal_centre(TeamFrame::of(team).attacked_goal())
                     .y;
-                let defending: Vec<usize> = (0..brains.len())
-                    .filter(|&i| self.teams_of[i] != team)
-                    .collect();
                 self.reaction =
-                    ReactionWatch::start(world, brains, t_s, world.ball.vel, &defending);
+                    ReactionWatch::start(world, brains, t_s, world.ball.vel, keeper, &defenders);
                 self.pending_touch = Some(PushTouch::at(
                     t_s,
                     t_s - kicked_s,
                     world.ball.pos,
                     world.ball.vel,
                     line_y,
-                    keeper,
+                    keeper.map(|i| world.robots[i].pose.pos),
                 ));
             }
         }
@@ -179,7 +173,7 @@ impl GameTally {
         Touch {
             robot: i,
             team: self.teams_of[i],
-            keeper: brains[i].team_play().and_then(|tp| tp.role) == Some(TeamRole::Keeper),
+            keeper: plays_keeper(&brains[i]),
         }
     }
 
@@ -193,7 +187,7 @@ impl GameTally {
                     let team = self.teams_of[i];
                     let b = &brains[i];
                     if b.push_side() == Some(TeamRole::AttackerMain) {
-                        self.teams[ti(team)].pushes_tried += 1;
+                        self.teams[team.index()].pushes_tried += 1;
                         self.open_pass = None;
                         self.follow(world, brains, t_s, |f| f.kicked(team, i, t_s));
                         continue;
@@ -206,11 +200,11 @@ impl GameTally {
                         .map(|(s, _)| s);
                     match skill {
                         Some(BallSkill::Pass) => {
-                            self.teams[ti(team)].passes_tried += 1;
+                            self.teams[team.index()].passes_tried += 1;
                             self.open_pass = Some((team, i));
                         }
                         _ => {
-                            self.teams[ti(team)].shots += 1;
+                            self.teams[team.index()].shots += 1;
                             self.open_pass = None;
                         }
                     }
@@ -229,9 +223,9 @@ impl GameTally {
                         push_goal = counts;
                         ended
                     });
-                    self.teams[ti(team)].goals += 1;
+                    self.teams[team.index()].goals += 1;
                     if push_goal {
-                        self.teams[ti(team)].pushes_scored += 1;
+                        self.teams[team.index()].pushes_scored += 1;
                     }
                     self.open_pass = None;
                 }
@@ -254,7 +248,7 @@ impl GameTally {
                 self.last_possessor = Some(team);
                 if let Some((pt, kicker)) = self.open_pass.take() {
                     if pt == team && kicker != h {
-                        self.teams[ti(team)].passes_completed += 1;
+                        self.teams[team.index()].passes_completed += 1;
                     }
                 }
             }
@@ -264,14 +258,14 @@ impl GameTally {
 
     /// A set piece given to `team`.
     pub fn set_piece(&mut self, team: Team) {
-        self.teams[ti(team)].set_pieces += 1;
+        self.teams[team.index()].set_pieces += 1;
     }
 
     /// One sample of running play, `dt_s` long: possession, roles, conflicts.
     pub fn sample(&mut self, world: &World, brains: &[Brain], dt_s: f64) {
         self.running_s += dt_s;
         if let Some(t) = self.last_possessor {
-            self.teams[ti(t)].possession_s += dt_s;
+            self.teams[t.index()].possession_s += dt_s;
         }
         let mut ball_players = [0usize; 2];
         for (i, b) in brains.iter().enumerate() {
@@ -281,12 +275,12 @@ impl GameTally {
             };
             self.role_s[i][slot] += dt_s;
             if b.team_play().and_then(|tp| tp.role) == Some(TeamRole::AttackerMain) {
-                ball_players[ti(self.teams_of[i])] += 1;
+                ball_players[self.teams_of[i].index()] += 1;
             }
         }
         let holder_team = world.ball.held_by.map(|h| self.teams_of[h]);
         for t in [Team::A, Team::B] {
-            let k = ti(t);
+            let k = t.index();
             let has_team = brains
                 .iter()
                 .zip(&self.teams_of)

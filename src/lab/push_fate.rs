@@ -85,6 +85,12 @@ pub struct PushTouch {
     pub defender_reaction: Option<Reaction>,
 }
 
+/// Where `p` lies against a pushed ball's straight path from `from` along the unit `dir`: how far
+/// down it, and how far beside it (either side).
+pub(super) fn along_beside(from: Vec2, dir: Vec2, p: Vec2) -> (f64, f64) {
+    ((p - from).dot(dir), (p - from).dot(dir.perp()).abs())
+}
+
 impl PushTouch {
     /// The ball at `ball` moving `vel` just after the touch, the attacked goal line at
     /// `line_y_m`, the other side's keeper at `keeper`.
@@ -100,8 +106,7 @@ impl PushTouch {
         let to_line = dir
             .filter(|d| d.y * (line_y_m - ball.y) > 1e-9)
             .map(|d| (line_y_m - ball.y) / d.y);
-        let rel = |k: Vec2| dir.map(|d| ((k - ball).dot(d), (k - ball).dot(d.perp()).abs()));
-        let k = keeper.and_then(rel);
+        let k = keeper.zip(dir).map(|(k, d)| along_beside(ball, d, k));
         PushTouch {
             t_s,
             after_pass_s,

@@ -7,9 +7,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::push_fate::along_beside;
 use crate::brain::Brain;
 use crate::geom::Vec2;
-use crate::strategy::TeamRole;
+use crate::rt::Percentiles;
 use crate::world::World;
 
 /// A target nearer the path than at the touch by this much has moved toward it (the team play's
@@ -68,39 +69,32 @@ fn target_of(b: &Brain) -> Option<Vec2> {
 }
 
 impl ReactionWatch {
-    /// At the touch: the ball at `from` pushed along `vel`, `defending` the indices of the
-    /// attacked side's robots.
+    /// At the touch: the ball at `from` pushed along `vel`; the attacked side's `keeper` and
+    /// its other robots, `defenders` (indices into the world's robots).
     pub fn start(
         world: &World,
         brains: &[Brain],
         t_s: f64,
         vel: Vec2,
-        defending: &[usize],
+        keeper: Option<usize>,
+        defenders: &[usize],
     ) -> Option<ReactionWatch> {
         let dir = vel.normalized()?;
         let from = world.ball.pos;
         let reach_m = world.params.robot.body_radius_m() + world.params.ball.radius_m;
-        let rel = |p: Vec2| ((p - from).dot(dir), (p - from).dot(dir.perp()).abs());
-        let is_keeper =
-            |i: usize| brains[i].team_play().and_then(|tp| tp.role) == Some(TeamRole::Keeper);
-        let keeper = defending.iter().copied().find(|&i| is_keeper(i));
+        let rel = |i: usize| along_beside(from, dir, world.robots[i].pose.pos);
         // The defender nearest the path, of those down it (a robot behind the ball cannot
         // stop it).
-        let defender = defending
+        let defender = defenders
             .iter()
             .copied()
-            .filter(|&i| !is_keeper(i))
-            .filter(|&i| rel(world.robots[i].pose.pos).0 > 0.0)
-            .min_by(|&a, &b| {
-                rel(world.robots[a].pose.pos)
-                    .1
-                    .total_cmp(&rel(world.robots[b].pose.pos).1)
-            });
+            .filter(|&i| rel(i).0 > 0.0)
+            .min_by(|&a, &b| rel(a).1.total_cmp(&rel(b).1));
         let watch = |i: usize| {
-            let (along_m, beside_m) = rel(world.robots[i].pose.pos);
+            let (along_m, beside_m) = rel(i);
             Watched {
                 robot: i,
-                target_beside_m: target_of(&brains[i]).map(|t| rel(t).1),
+                target_beside_m: target_of(&brains[i]).map(|t| along_beside(from, dir, t).1),
                 r: Reaction {
                     beside_m,
                     along_m,
@@ -125,8 +119,8 @@ impl ReactionWatch {
         if dt > WATCH_S {
             return false;
         }
-        let ball_along = (world.ball.pos - self.from).dot(self.dir);
-        let beside = |p: Vec2| (p - self.from).dot(self.dir.perp()).abs();
+        let ball_along = along_beside(self.from, self.dir, world.ball.pos).0;
+        let beside = |p: Vec2| along_beside(self.from, self.dir, p).1;
         for w in self.watched.iter_mut().flatten() {
             let r = &mut w.r;
             if r.target_moved_s.is_none() {
@@ -170,18 +164,21 @@ pub struct ReactionSummary {
 impl ReactionSummary {
     pub fn of<'a>(reactions: impl Iterator<Item = &'a Reaction>) -> ReactionSummary {
         let all: Vec<&Reaction> = reactions.collect();
-        let rank = |mut v: Vec<f64>, q: f64| {
-            v.sort_by(f64::total_cmp);
-            (!v.is_empty()).then(|| v[((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1])
+        // Nearest-rank percentiles; every sample kept (a reservoir as large as the samples).
+        let spread = |v: Vec<f64>| {
+            let mut p = Percentiles::new(v.len());
+            v.into_iter().for_each(|x| p.add(x));
+            p
         };
-        let moved: Vec<f64> = all.iter().filter_map(|r| r.target_moved_s).collect();
-        let there: Vec<f64> = all.iter().filter_map(|r| r.ball_there_s).collect();
+        let at = |p: &Percentiles, q: f64| (p.count() > 0).then(|| p.quantile(q));
+        let moved = spread(all.iter().filter_map(|r| r.target_moved_s).collect());
+        let there = spread(all.iter().filter_map(|r| r.ball_there_s).collect());
         ReactionSummary {
             pushes: all.len(),
-            moved: moved.len(),
-            target_moved_p50_s: rank(moved.clone(), 0.5),
-            target_moved_p90_s: rank(moved, 0.9),
-            ball_there_p50_s: rank(there, 0.5),
+            moved: moved.count() as usize,
+            target_moved_p50_s: at(&moved, 0.5),
+            target_moved_p90_s: at(&moved, 0.9),
+            ball_there_p50_s: at(&there, 0.5),
             in_time: all.iter().filter(|r| r.in_time()).count(),
         }
     }

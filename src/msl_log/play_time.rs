@@ -48,7 +48,7 @@ impl GameFlow {
             let Some(c) = e.command else {
                 continue;
             };
-            let side = e.team.map(|t| usize::from(t == Team::B));
+            let side = e.team.map(Team::index);
             match c {
                 Command::Start => {
                     started.get_or_insert((e.epoch_ms, e.phase.as_str()));

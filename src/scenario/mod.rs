@@ -129,7 +129,6 @@ pub struct Scenario {
     /// Team A's and team B's hardware: `params` with the team's profile laid over it. Its
     /// robots move, sense and kick by these, and their brains plan with them.
     pub team_params: [WorldParams; 2],
-    pub profiles: [Option<Profile>; 2],
     pub push_target: Option<Vec2>,
 }
 
@@ -153,7 +152,7 @@ impl Scenario {
 
     /// Team `team`'s hardware (its profile over the world's parameters).
     pub fn params_of(&self, team: Team) -> &WorldParams {
-        &self.team_params[usize::from(team == Team::B)]
+        &self.team_params[team.index()]
     }
 
     /// Gives team `team` the robots of `profile` (the lab's `--profile-a`, a sweep's profile
@@ -163,9 +162,7 @@ impl Scenario {
         team: Team,
         profile: Profile,
     ) -> Result<(), crate::params::ParamError> {
-        let k = usize::from(team == Team::B);
-        self.team_params[k] = profile.apply(&self.params)?;
-        self.profiles[k] = Some(profile);
+        self.team_params[team.index()] = profile.apply(&self.params)?;
         Ok(())
     }
 
@@ -280,7 +277,6 @@ impl ScenarioFile {
                 p.and_then(|p| p.apply(&self.params).ok())
                     .unwrap_or_else(|| self.params.clone())
             }),
-            profiles: self.profiles,
             params: self.params.clone(),
             push_target,
         }

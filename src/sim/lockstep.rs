@@ -94,7 +94,7 @@ impl Lockstep {
                         planner: opts.planner,
                         push_skill: true,
                     },
-                    |t| t[usize::from(r.team == dynpush_proto::Team::B)],
+                    |t| t[r.team.index()],
                 );
                 let mut cfg = scn.brain_config(r, setup.planner);
                 cfg.play.team.push_skill = setup.push_skill;

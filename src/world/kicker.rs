@@ -20,7 +20,7 @@ pub(super) fn handle_commands(w: &mut World, events: &mut Vec<Event>) {
     };
     let p = &w.params;
     // The kicker is the robot's team's (its profile); the mouth and the ball are the world's.
-    let kicker = &w.team_hw[super::side(w.robots[i].team)].kicker;
+    let kicker = &w.team_hw[w.robots[i].team.index()].kicker;
     let block_us = (p.handler.release_block_s * 1e6) as u64;
     if effort > 0.0 && ready {
         let speed = (kicker.speed_for_effort(effort)

@@ -78,10 +78,6 @@ impl TeamHardware {
     }
 }
 
-fn side(t: dynpush_proto::Team) -> usize {
-    usize::from(t == dynpush_proto::Team::B)
-}
-
 impl World {
     pub fn new(
         params: WorldParams,
@@ -122,12 +118,12 @@ impl World {
 
     /// Team `team`'s robots drive and kick with `hw` from now on (a scenario's profiles).
     pub fn set_team_hardware(&mut self, team: dynpush_proto::Team, hw: TeamHardware) {
-        self.team_hw[side(team)] = hw;
+        self.team_hw[team.index()] = hw;
     }
 
     /// What robot `i` drives and kicks with.
     pub fn hardware_of(&self, i: usize) -> &TeamHardware {
-        &self.team_hw[self.robots.get(i).map_or(0, |r| side(r.team))]
+        &self.team_hw[self.robots.get(i).map_or(0, |r| r.team.index())]
     }
 
     pub fn footprint(&self) -> &Footprint {
@@ -165,7 +161,7 @@ impl World {
         let mut events = Vec::new();
         let t = self.t_us;
         for r in &mut self.robots {
-            r.actuate(t, &self.team_hw[side(r.team)].robot, DT_S);
+            r.actuate(t, &self.team_hw[r.team.index()].robot, DT_S);
         }
         kicker::handle_commands(self, &mut events);
         for o in &mut self.obstacles {

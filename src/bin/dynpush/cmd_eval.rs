@@ -12,7 +12,7 @@ use dynpush::lab::{summarize, write_svg, LabReport, RunKind, RunSpec, Shard, Tim
 use dynpush::play::Planner;
 use dynpush::profile::Profile;
 use dynpush::scenario::ScenarioFile;
-use dynpush::sim::{RobotHardware, RunOptions};
+use dynpush::sim::RunOptions;
 
 use crate::shell::args::FaultArgs;
 use crate::shell::lab_run::{build_version, run_shard};
@@ -210,7 +210,11 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
         jitter_us: faults.jitter_us,
         version: build_version().to_string(),
         cell: None,
-        hardware: hardware_of(a, &file)?,
+        hardware: crate::shell::args::imperfect_robots(
+            &a.imperfect,
+            a.calibrated,
+            &file.resolve(file.seed),
+        )?,
         profiles: [a.profile.or(a.profile_a), a.profile.or(a.profile_b)],
     };
     for p in spec.profiles.iter().flatten() {
@@ -218,11 +222,6 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
             .map_err(|e| UsageError(format!("--profile {}: {}", p.name(), e.reason)))?;
     }
     Ok((spec, file))
-}
-
-/// `--imperfect ROBOT=FILE`: each file read and checked, each robot one of the scenario's.
-fn hardware_of(a: &EvalArgs, file: &ScenarioFile) -> anyhow::Result<Vec<RobotHardware>> {
-    crate::shell::args::imperfect_robots(&a.imperfect, a.calibrated, &file.resolve(file.seed))
 }
 
 /// Prints a whole run's report (text or JSON) and draws its plot: `dynpush eval` and `dynpush

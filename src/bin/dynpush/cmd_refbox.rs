@@ -358,7 +358,7 @@ async fn serve(
                         "part": r.game.part,
                         "teams": r.conns.iter().map(|c| json!({
                             "side": c.side.as_str(), "team": c.team, "targetTeam": c.target,
-                            "score": r.game.score[usize::from(c.side == Team::B)],
+                            "score": r.game.score[c.side.index()],
                         })).collect::<Vec<_>>(),
                         "score": r.game.score,
                     })

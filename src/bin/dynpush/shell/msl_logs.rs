@@ -79,7 +79,7 @@ impl MslLogs {
     }
 
     pub fn worldstate(&mut self, side: Team, team_name: &str, ws: &serde_json::Value) {
-        let k = usize::from(side == Team::B);
+        let k = side.index();
         if self.teams[k].is_none() {
             let path = self.stem.with_extension(format!("{}.msl", side.as_str()));
             match File::create(&path) {
