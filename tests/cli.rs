@@ -579,3 +579,53 @@ fn every_command_shows_an_example_in_its_help() {
         );
     }
 }
+
+/// `dynpush keygen` makes a secret only its owner can read and never overwrites one; a robot
+/// given a secret too short to be a key refuses to start, with the file's name, and exits 2.
+#[test]
+fn keygen_makes_an_owner_only_secret_and_short_secrets_are_refused() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = std::env::temp_dir().join(format!("dynpush-keygen-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("team.key");
+    let _ = std::fs::remove_file(&file);
+    let out = bin().arg("keygen").arg(&file).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let said = String::from_utf8_lossy(&out.stdout).to_string();
+    let secret = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(secret.trim().len(), 64, "{secret}");
+    assert!(
+        !said.contains(secret.trim()),
+        "the secret is never printed: {said}"
+    );
+    let mode = std::fs::metadata(&file).unwrap().permissions().mode();
+    assert_eq!(mode & 0o777, 0o600);
+    let again = bin().arg("keygen").arg(&file).output().unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        secret,
+        "not overwritten"
+    );
+
+    let short = dir.join("short.key");
+    std::fs::write(&short, "too short\n").unwrap();
+    let out = bin()
+        .args(["robot", "--team", "A", "--id", "1", "--scenario"])
+        .arg(scenario("push-no-obstacles.toml"))
+        .arg("--team-key-file")
+        .arg(&short)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("short.key") && err.contains("at least 16"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

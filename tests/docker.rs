@@ -396,8 +396,20 @@ fn read_shares(cli: &Path) -> String {
 fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
     let project = Project::new(Some("5v5"), root.join("deploy/docker/compose-5v5.yml"));
     // Two halves of 15 s and their stoppages; the bound is for a broken deployment.
+    // Each team's shares and referee frames sealed with its own secret, passed by environment.
+    let secrets = [
+        "5v5 compose team A secret 0001",
+        "5v5 compose team B secret 0002",
+    ];
     let (status, up_text) = project
-        .up("refbox", &[("HALF_S", "15")])
+        .up(
+            "refbox",
+            &[
+                ("HALF_S", "15"),
+                ("DYNPUSH_TEAM_KEY_A", secrets[0]),
+                ("DYNPUSH_TEAM_KEY_B", secrets[1]),
+            ],
+        )
         .wait(Duration::from_secs(240));
     let logs = |service: &str| project.logs(service);
     let last_json = |service: &str| -> serde_json::Value {
@@ -445,12 +457,18 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
     for bs in ["basestation-a", "basestation-b"] {
         assert!(logs(bs).contains("END_GAME"), "{bs} never relayed END_GAME");
     }
-    // Every robot's motion loop ran the game, and each heard its four teammates on its own
-    // team's group, nothing rejected.
-    for team in ["a", "b"] {
+    // Every robot's motion loop ran the game with its team's key, and each heard its four
+    // teammates on its own team's group, nothing rejected.
+    for (team, secret) in ["a", "b"].into_iter().zip(secrets) {
+        let key = dynpush::proto::TeamKey::from_secret(secret.as_bytes()).unwrap();
         for id in 1..=5 {
             let robot = format!("robot-{team}{id}");
             let last = last_json(&robot);
+            assert_eq!(
+                last["team_key"].as_str(),
+                Some(key.id_hex().as_str()),
+                "{robot} did not run with its team's key"
+            );
             let (motion, bus) = (&last["motion"], &last["bus"]);
             assert!(motion["ticks"].as_u64() > Some(20_000), "{robot}: {motion}");
             assert!(bus["received"].as_u64() > Some(100), "{robot}: {bus}");

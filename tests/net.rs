@@ -132,6 +132,13 @@ fn a_refereed_two_robot_match_scores_restarts_and_leaves_no_child_behind() {
         assert!(r["bus"]["received"].as_u64().unwrap() > 10, "{r}");
         assert_eq!(r["bus"]["rejected"].as_u64(), Some(0), "{r}");
     }
+    // The match gave the team a key of its own: the shares and the referee's commands the
+    // robots took (they played) were sealed with it.
+    assert!(
+        robots[0]["team_key"].as_str().is_some_and(|k| k.len() == 8),
+        "{v}"
+    );
+    assert_eq!(robots[0]["team_key"], robots[1]["team_key"], "{v}");
     for c in v["children"].as_array().unwrap() {
         let pid = c["pid"].as_u64().unwrap() as u32;
         assert!(!pid_alive(pid), "child {c} still there");
@@ -841,4 +848,188 @@ fn the_base_station_reconnects_when_the_refbox_comes_back() {
     let _second = refbox(&log2);
     accepted(&log2);
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A key file for a test (mode 600, as `dynpush keygen` makes it) holding `secret`.
+fn key_file(dir: &std::path::Path, name: &str, secret: &str) -> std::path::PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    let p = dir.join(name);
+    std::fs::write(&p, format!("{secret}\n")).unwrap();
+    std::fs::set_permissions(&p, std::fs::Permissions::from_mode(0o600)).unwrap();
+    p
+}
+
+/// A keyed team (issue 32): every forgery a stranger on the group or the zenoh router can make
+/// is refused and counted by its kind, the genuine teammate stays bound to its id, an old
+/// genuine frame sent again once the teammate fell silent is a replay, and the teammate's own
+/// restart is taken with no manual step.
+#[test]
+fn a_keyed_team_refuses_forged_replayed_and_foreign_frames_and_takes_a_restart() {
+    use dynpush::proto::refbox::{Command, RefereeFrame};
+    use dynpush::proto::{seal, TeamKey};
+    if !in_private_netns(
+        "a_keyed_team_refuses_forged_replayed_and_foreign_frames_and_takes_a_restart",
+    ) {
+        return;
+    }
+    let dir = tempfile_dir("keyed-team");
+    let secret = "a test secret for team A, 32+ bytes";
+    let file = key_file(&dir, "a.key", secret);
+    let key = TeamKey::from_secret(secret.as_bytes()).unwrap();
+    let theirs = TeamKey::from_secret(b"another team's secret, as long").unwrap();
+    let port = free_port();
+    let scn = "push-no-obstacles.toml";
+    let _sim = start_sim(port, scn);
+    let keyed = ["--team-key-file", file.to_str().unwrap()];
+    let a1 = start_robot_with(port, scn, 1, &keyed);
+    let mut a2 = start_robot_with(port, scn, 2, &keyed);
+    let probe = Probe::connect(port);
+    let status = "dynpush/team/A/1/status";
+    // The keyed pair hears each other: their own sealed shares are taken.
+    let up = probe.wait_for(status, Duration::from_secs(20), |v| {
+        v["bus"]["present"] == serde_json::json!([2]) && v["bus"]["received"].as_u64() > Some(3)
+    });
+    assert_eq!(up["bus"]["rejected"].as_u64(), Some(0), "{up}");
+    assert_eq!(up["team_key"], Value::String(key.id_hex()), "{up}");
+
+    // A genuine A2 datagram, caught off the group as anyone on the LAN can (sharing the
+    // port with the robots, as they share it with each other).
+    let listen = group_listener();
+    let mut buf = [0u8; 65_536];
+    let caught = loop {
+        let (n, _) = listen.recv_from(&mut buf).unwrap();
+        let env = dynpush::proto::decode::<TeamShare>(
+            &buf[..n],
+            dynpush::proto::Expect::default().with_key(Some(key)),
+        )
+        .unwrap();
+        if env.robot == 2 {
+            break buf[..n].to_vec();
+        }
+    };
+
+    let tx = group_sender();
+    let now = TeamClock.now_us();
+    let mut altered = seal(
+        &key,
+        &share_frame_with(Team::A, 7, PROTOCOL_VERSION, now, |_| {}),
+    );
+    let last = altered.len() - 1;
+    altered[last] ^= 0x40;
+    let datagrams: Vec<Vec<u8>> = vec![
+        // A stranger's share, and one claiming to be A2 with a newer sequence: no tag.
+        share_frame_with(Team::A, 7, PROTOCOL_VERSION, now, |_| {}),
+        share_frame_with(Team::A, 2, PROTOCOL_VERSION, now + 1, |_| {}),
+        // Another team on the same group and port, with its own key.
+        seal(
+            &theirs,
+            &share_frame_with(Team::A, 2, PROTOCOL_VERSION, now + 2, |_| {}),
+        ),
+        // A sealed share altered on the way.
+        altered,
+        // A2's genuine share sent again from another socket while A2 is alive.
+        caught.clone(),
+        // Garbage is no sealed frame either.
+        b"garbage".to_vec(),
+    ];
+    for d in &datagrams {
+        tx.send_to(d, GROUP_A).unwrap();
+    }
+    // The referee key: a frame without the tag, then a genuine one twice.
+    let stop = |t: u64| {
+        let f = RefereeFrame {
+            command: Command::Stop,
+            for_us: true,
+            robot_id: None,
+        };
+        seal(&key, &encode(&Envelope::new(Team::A, 0, 1, t, f)))
+    };
+    let referee = probe.publisher_when_matched("dynpush/team/A/referee");
+    let plain_stop = encode(&Envelope::new(
+        Team::A,
+        0,
+        1,
+        TeamClock.now_us(),
+        RefereeFrame {
+            command: Command::Stop,
+            for_us: true,
+            robot_id: None,
+        },
+    ));
+    probe.publish(&referee, plain_stop);
+    let genuine = stop(TeamClock.now_us());
+    probe.publish(&referee, genuine.clone());
+    probe.publish(&referee, genuine);
+    let v = probe.wait_for(status, Duration::from_secs(5), |v| {
+        v["bus"]["rejected"].as_u64() >= Some(8)
+    });
+    assert_counted(
+        &v,
+        &[
+            "untagged",
+            "other_key",
+            "bad_tag",
+            "source_mismatch",
+            "referee_replayed",
+        ],
+    );
+    // Two shares, the garbage and the plain STOP.
+    assert!(
+        v["bus"]["rejected_by_kind"]["untagged"].as_u64() >= Some(4),
+        "{v}"
+    );
+    // Nothing forged got in: A7 never joined, A2 is still A2, and the one genuine STOP holds.
+    let peers: Vec<&str> = v["bus"]["peers"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|p| p["peer"].as_str())
+        .collect();
+    assert_eq!(peers, ["A2"], "{v}");
+    assert_eq!(v["bus"]["present"], serde_json::json!([2]), "{v}");
+    probe.wait_for(status, Duration::from_secs(3), |v| {
+        v["referee_stopped"] == Value::Bool(true)
+    });
+
+    // A2 dies; once A1 has given it up, its old share sent again is a replay, not a restart.
+    send_signal(a2.pid(), "-KILL");
+    let _ = a2.child.wait();
+    probe.wait_for(status, Duration::from_secs(10), |v| {
+        v["bus"]["present"] == serde_json::json!([])
+    });
+    tx.send_to(&caught, GROUP_A).unwrap();
+    let v = probe.wait_for(status, Duration::from_secs(5), |v| {
+        v["bus"]["rejected_by_kind"]["replayed"].as_u64() >= Some(1)
+    });
+    assert_eq!(v["bus"]["present"], serde_json::json!([]), "{v}");
+    // A2's own restart (a new socket, its sequence from 0) is heard with no manual step.
+    a2 = start_robot_with(port, scn, 2, &keyed);
+    probe.wait_for(status, Duration::from_secs(20), |v| {
+        v["bus"]["present"] == serde_json::json!([2])
+    });
+    assert!(pid_alive(a1.pid()) && pid_alive(a2.pid()));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A socket on team A's group that receives what the robots send to it.
+fn group_listener() -> std::net::UdpSocket {
+    use socket2::{Domain, Protocol, Socket, Type};
+    let group: std::net::Ipv4Addr = "224.16.32.127".parse().unwrap();
+    let s = Socket::new(Domain::IPV4, Type::DGRAM, Some(Protocol::UDP)).unwrap();
+    s.set_reuse_address(true).unwrap();
+    s.set_reuse_port(true).unwrap();
+    s.bind(&std::net::SocketAddrV4::new(group, 7450).into())
+        .unwrap();
+    s.join_multicast_v4(&group, &std::net::Ipv4Addr::LOCALHOST)
+        .unwrap();
+    let s: std::net::UdpSocket = s.into();
+    s.set_read_timeout(Some(Duration::from_secs(5))).unwrap();
+    s
+}
+
+/// A fresh directory under the system's temporary one, for this test's files.
+fn tempfile_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("dynpush-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
 }

@@ -15,6 +15,10 @@
 #
 # The referee ends the game after two halves of HALF_S (below) and exits a second after
 # END_GAME, printing the score and its commands (JSON) last; compose then stops everyone.
+# Team keys: each team's shares and referee frames are sealed with its secret when
+# DYNPUSH_TEAM_KEY_A (and _B) are set in the shell that runs compose, e.g.
+#   export DYNPUSH_TEAM_KEY_A=$(head -c32 /dev/urandom | xxd -p -c64)
+# and unauthenticated (as each process says at start) when they are not.
 version: "2.4"
 
 x-robot: &robot
@@ -40,6 +44,7 @@ services:
 
   basestation-a:
     image: dynpush:local
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     depends_on: [refbox]
     command: [basestation, --team, A, --refbox, "10.79.0.3:28097",
               --team-iface, 10.78.1.11, --team-port, "7450",
@@ -50,6 +55,7 @@ services:
 
   robot-a1:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "1", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.21, --team-port, "7450",
@@ -60,6 +66,7 @@ services:
 
   robot-a2:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "2", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.22, --team-port, "7450",
@@ -70,6 +77,7 @@ services:
 
   robot-a3:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "3", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.23, --team-port, "7450",
@@ -80,6 +88,7 @@ services:
 
   robot-a4:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "4", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.24, --team-port, "7450",
@@ -90,6 +99,7 @@ services:
 
   robot-a5:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "5", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_A:-dynpush}", --wait-for-start,
               --team-iface, 10.78.1.25, --team-port, "7450",
@@ -100,6 +110,7 @@ services:
 
   basestation-b:
     image: dynpush:local
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_B:-}" }
     depends_on: [refbox]
     command: [basestation, --team, B, --refbox, "10.79.0.3:28097",
               --team-iface, 10.78.2.12, --team-port, "7451",
@@ -110,6 +121,7 @@ services:
 
   robot-b1:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_B:-}" }
     command: [robot, --team, B, --id, "1", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.21, --team-port, "7451",
@@ -120,6 +132,7 @@ services:
 
   robot-b2:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_B:-}" }
     command: [robot, --team, B, --id, "2", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.22, --team-port, "7451",
@@ -130,6 +143,7 @@ services:
 
   robot-b3:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_B:-}" }
     command: [robot, --team, B, --id, "3", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.23, --team-port, "7451",
@@ -140,6 +154,7 @@ services:
 
   robot-b4:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_B:-}" }
     command: [robot, --team, B, --id, "4", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.24, --team-port, "7451",
@@ -150,6 +165,7 @@ services:
 
   robot-b5:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_B:-}" }
     command: [robot, --team, B, --id, "5", --scenario, /scenarios/match-5v5.toml,
               --planner, "${PLANNER_B:-dynpush}", --wait-for-start,
               --team-iface, 10.78.2.25, --team-port, "7451",

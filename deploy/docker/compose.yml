@@ -22,6 +22,10 @@
 #   docker-compose -f deploy/docker/compose.yml up --abort-on-container-exit --exit-code-from sim
 #
 # The match ends 2.5 s after the push play is decided; the sim prints its summary (JSON) last.
+# Team keys: each team's shares and referee frames are sealed with its secret when
+# DYNPUSH_TEAM_KEY_A (and _B) are set in the shell that runs compose, e.g.
+#   export DYNPUSH_TEAM_KEY_A=$(head -c32 /dev/urandom | xxd -p -c64)
+# and unauthenticated (as each process says at start) when they are not.
 version: "2.4"
 
 x-robot: &robot
@@ -46,6 +50,7 @@ services:
 
   basestation-a:
     image: dynpush:local
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     depends_on: [refbox]
     command: [basestation, --team, A, --refbox, "10.77.0.3:28097", --team-iface, eth0,
               --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.0.11:7447"]
@@ -53,6 +58,7 @@ services:
 
   robot-a1:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "1", --scenario, /scenarios/push-no-obstacles.toml,
               --wait-for-start, --team-iface, eth0,
               --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.0.21:7447"]
@@ -60,6 +66,7 @@ services:
 
   robot-a2:
     <<: *robot
+    environment: { DYNPUSH_TEAM_KEY: "${DYNPUSH_TEAM_KEY_A:-}" }
     command: [robot, --team, A, --id, "2", --scenario, /scenarios/push-no-obstacles.toml,
               --wait-for-start, --team-iface, eth0,
               --connect, "tcp/10.77.0.2:7447", --listen, "tcp/10.77.0.22:7447"]

@@ -2,6 +2,7 @@ use serde::{de::DeserializeOwned, Serialize};
 
 use crate::envelope::{Envelope, Team, PROTOCOL_VERSION};
 use crate::plausible::{Implausible, Plausible};
+use crate::seal::TeamKey;
 
 /// Largest frame a receiver accepts. A world snapshot of a full match is a few hundred bytes;
 /// anything near this is garbage or an attack and is rejected before decoding.
@@ -33,6 +34,16 @@ pub enum DecodeError {
     Implausible(Implausible),
     #[error("envelope stamp {stamp_us} µs is {skew_us} µs from the receiver's clock")]
     BadStamp { stamp_us: u64, skew_us: u64 },
+    #[error("frame carries no team tag, and this receiver holds the team's key")]
+    Untagged,
+    #[error("frame sealed with another key (id {}), not this team's", hex(id))]
+    OtherKey { id: [u8; 4] },
+    #[error("team tag does not match the frame: forged or altered")]
+    BadTag,
+}
+
+fn hex(id: &[u8]) -> String {
+    id.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 impl DecodeError {
@@ -47,6 +58,9 @@ impl DecodeError {
             DecodeError::Malformed(_) => "malformed",
             DecodeError::Implausible(i) => i.kind,
             DecodeError::BadStamp { .. } => "bad_time",
+            DecodeError::Untagged => "untagged",
+            DecodeError::OtherKey { .. } => "other_key",
+            DecodeError::BadTag => "bad_tag",
         }
     }
 }
@@ -58,6 +72,9 @@ pub struct Expect {
     /// The receiver's clock (team time): the envelope's stamp must lie within
     /// `MAX_STAMP_SKEW_US` of it. `None` for receivers without a shared clock.
     pub now_us: Option<u64>,
+    /// The team's key: the frame must be sealed with it (`seal`). `None`: a seal, if any, is
+    /// taken off unchecked (observers, and teams that run without a key).
+    pub key: Option<TeamKey>,
 }
 
 impl Expect {
@@ -66,7 +83,13 @@ impl Expect {
         Expect {
             team: Some(team),
             now_us: Some(now_us),
+            key: None,
         }
+    }
+
+    /// The same, the frame sealed with `key` (when there is one).
+    pub fn with_key(self, key: Option<TeamKey>) -> Self {
+        Expect { key, ..self }
     }
 }
 
@@ -77,8 +100,8 @@ pub fn encode<T: Serialize>(env: &Envelope<T>) -> Vec<u8> {
         .expect("dynpush message exceeds MAX_FRAME_BYTES: a wire type grew too large")
 }
 
-/// Strict decode: size, version, full consumption, team, stamp and the body's plausibility are
-/// all checked; nothing panics.
+/// Strict decode: seal, size, version, full consumption, team, stamp and the body's
+/// plausibility are all checked; nothing panics.
 pub fn decode<T: DeserializeOwned + Plausible>(
     bytes: &[u8],
     expect: Expect,
@@ -89,6 +112,7 @@ pub fn decode<T: DeserializeOwned + Plausible>(
             max: MAX_FRAME_BYTES,
         });
     }
+    let bytes = crate::seal::unseal(bytes, expect.key.as_ref())?;
     // The version is the first field, a fixed-width little-endian u16.
     let [lo, hi, ..] = *bytes else {
         return Err(DecodeError::Truncated { len: bytes.len() });

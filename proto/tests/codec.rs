@@ -302,3 +302,38 @@ fn a_share_with_too_many_or_wild_tracks_is_rejected() {
         "a NaN σ is the vaguest"
     );
 }
+
+/// A team with a key takes only frames sealed with it; everyone else (the recorder, the tap, a
+/// team without a key) reads a sealed frame as the plain one.
+#[test]
+fn sealed_frames_decode_with_their_key_and_for_observers() {
+    use dynpush_proto::{seal, TeamKey};
+    let ka = TeamKey::from_secret(b"team A: 0123456789abcdef").unwrap();
+    let kb = TeamKey::from_secret(b"team B: 0123456789abcdef").unwrap();
+    let c = command();
+    let plain = encode(&c);
+    let sealed = seal(&ka, &plain);
+    let with = |k: &TeamKey| Expect::default().with_key(Some(*k));
+    assert_eq!(decode::<RobotCommand>(&sealed, with(&ka)).unwrap(), c);
+    assert_eq!(
+        decode::<RobotCommand>(&sealed, Expect::default()).unwrap(),
+        c
+    );
+    let other = decode::<RobotCommand>(&sealed, with(&kb)).unwrap_err();
+    assert_eq!(other.kind(), "other_key");
+    assert!(other.to_string().contains(&ka.id_hex()), "{other}");
+    assert_eq!(
+        decode::<RobotCommand>(&plain, with(&ka))
+            .unwrap_err()
+            .kind(),
+        "untagged"
+    );
+    // Tampering with the body after sealing.
+    let mut bad = sealed.clone();
+    let last = bad.len() - 1;
+    bad[last] ^= 1;
+    assert_eq!(
+        decode::<RobotCommand>(&bad, with(&ka)).unwrap_err(),
+        DecodeError::BadTag
+    );
+}

@@ -1,6 +1,7 @@
 //! Who is on the team's multicast channel (issue 11): presence from the shares themselves (a
-//! teammate silent for N share periods is gone), each robot id bound to the address it sends
-//! from, and replays refused. Pure: the daemon's receive loop feeds it.
+//! teammate silent for longer than its link explains is gone: N share periods on a clean link,
+//! more on a lossy one, `LinkEstimate`), each robot id bound to the address it sends from, and
+//! replays refused. Pure: the daemon's receive loop feeds it.
 //!
 //! MSL team channels (Tech United's comm, the Falcons' RtDB comm) identify a sender by the id in
 //! its datagram; on one host every robot sends from 127.0.0.1, so the id is bound to the source
@@ -13,6 +14,7 @@ use std::net::SocketAddr;
 use dynpush_proto::RobotId;
 use serde::Serialize;
 
+use super::LinkEstimate;
 use crate::clock::Micros;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,6 +26,8 @@ struct Peer {
     /// Heard within the silence limit. A peer that left is remembered (its socket above all),
     /// so its return tells a healed link (same socket) from a restart (a new one).
     present: bool,
+    /// Its shares' loss as measured from sequence gaps (kept across a restart: same link).
+    link: LinkEstimate,
 }
 
 /// Why a datagram was not taken; each is a counter in `status`.
@@ -59,20 +63,35 @@ pub enum Presence {
 #[derive(Debug, Clone)]
 pub struct PeerBook {
     own: RobotId,
-    /// How long a silent teammate counts as present.
-    silence_us: Micros,
+    period_us: Micros,
+    /// The shortest silence that means gone, in share periods (the limit on a clean link).
+    floor_periods: u32,
     peers: BTreeMap<RobotId, Peer>,
 }
 
 impl PeerBook {
     /// `own`: this robot's id; a teammate is gone after `silent_periods` share periods of
-    /// `period_us` without a datagram.
+    /// `period_us` without a datagram on a clean link, after as many as its measured loss makes
+    /// a chance silence unlikely on a lossy one (`LinkEstimate::silence_periods`).
     pub fn new(own: RobotId, period_us: Micros, silent_periods: u32) -> Self {
         PeerBook {
             own,
-            silence_us: period_us * Micros::from(silent_periods.max(1)),
+            period_us,
+            floor_periods: silent_periods.max(1),
             peers: BTreeMap::new(),
         }
+    }
+
+    fn silence_us(&self, p: &Peer) -> Micros {
+        self.period_us * Micros::from(p.link.silence_periods(self.floor_periods))
+    }
+
+    /// Each teammate's silence limit now, in microseconds.
+    pub fn give_up_us(&self) -> BTreeMap<RobotId, Micros> {
+        self.peers
+            .iter()
+            .map(|(id, p)| (*id, self.silence_us(p)))
+            .collect()
     }
 
     /// A well-formed datagram from `id` (sequence `seq`, envelope stamp `stamp_us`) arrived
@@ -88,34 +107,45 @@ impl PeerBook {
         if id == self.own {
             return Err(Refused::Own);
         }
-        let fresh = Peer {
+        let fresh = |link| Peer {
             source,
             last_seq: seq,
             last_stamp_us: stamp_us,
             heard_us: now,
             present: true,
+            link,
         };
-        let Some(p) = self.peers.get_mut(&id) else {
-            self.peers.insert(id, fresh);
+        let Some(old) = self.peers.get(&id) else {
+            self.peers.insert(id, fresh(LinkEstimate::default()));
             return Ok(Some(Presence::Joined(id)));
         };
-        let alive = p.present && now.saturating_sub(p.heard_us) <= self.silence_us;
+        let alive = old.present && now.saturating_sub(old.heard_us) <= self.silence_us(old);
+        let p = self.peers.get_mut(&id).expect("looked up above");
         if p.source != source {
             if alive {
                 return Err(Refused::SourceMismatch);
             }
+            // A new life stamps its shares later than the old one's last (the team clock goes
+            // on); an older stamp is an old frame sent again from elsewhere once the robot fell
+            // silent — with sealed frames, the one thing a stranger can still try.
+            if stamp_us <= p.last_stamp_us {
+                return Err(Refused::Replayed);
+            }
             // A new life (the robot restarted): its sequence starts over.
-            *p = fresh;
+            *p = fresh(p.link);
             return Ok(Some(Presence::Restarted(id)));
         }
         if seq <= p.last_seq && stamp_us <= p.last_stamp_us {
             return Err(Refused::Replayed);
         }
         let back = !alive;
+        if seq > p.last_seq {
+            p.link.observe(seq - p.last_seq - 1);
+        }
         *p = Peer {
             last_seq: seq.max(p.last_seq),
             last_stamp_us: stamp_us.max(p.last_stamp_us),
-            ..fresh
+            ..fresh(p.link)
         };
         Ok(back.then_some(Presence::Joined(id)))
     }
@@ -123,9 +153,10 @@ impl PeerBook {
     /// Teammates that fell silent since the last call: gone now (they rejoin with their next
     /// datagram).
     pub fn expire(&mut self, now: Micros) -> Vec<Presence> {
-        let silence = self.silence_us;
+        let (period, floor) = (self.period_us, self.floor_periods);
         let mut gone = Vec::new();
         for (id, p) in self.peers.iter_mut() {
+            let silence = period * Micros::from(p.link.silence_periods(floor));
             if p.present && now.saturating_sub(p.heard_us) > silence {
                 p.present = false;
                 gone.push(Presence::Left(*id));
@@ -221,5 +252,52 @@ mod tests {
             Ok(Some(Presence::Restarted(3)))
         );
         assert_eq!(b.admit(3, 2, 9_600, at(7000), 400 * MS), Ok(None));
+    }
+
+    #[test]
+    fn an_old_frame_from_a_new_socket_after_the_robot_fell_silent_is_a_replay() {
+        let mut b = PeerBook::new(1, 100 * MS, 3);
+        b.admit(4, 10, 5_000, at(5000), 0).unwrap();
+        b.admit(4, 11, 5_100, at(5000), 100 * MS).unwrap();
+        assert_eq!(b.expire(500 * MS), vec![Presence::Left(4)]);
+        // Someone who kept A4's earlier frames sends one again from their own socket.
+        assert_eq!(
+            b.admit(4, 10, 5_000, at(9000), 600 * MS),
+            Err(Refused::Replayed)
+        );
+        assert!(b.present().is_empty());
+        // The robot's own new life, stamped later, is taken.
+        assert_eq!(
+            b.admit(4, 0, 600_000, at(7000), 600 * MS),
+            Ok(Some(Presence::Restarted(4)))
+        );
+    }
+
+    #[test]
+    fn on_a_lossy_link_a_teammate_is_given_up_later_and_on_a_clean_one_at_the_floor() {
+        let mut b = PeerBook::new(1, 100 * MS, 10);
+        let mut rng = crate::rng::SimRng::new(7, crate::rng::Stream::Team, 0);
+        // A2 gets every share through, A3 half of them (independently): 300 periods.
+        let mut a3_last = 0;
+        for k in 0..300u32 {
+            let t = Micros::from(k) * 100 * MS;
+            b.admit(2, k, t + 1, at(5002), t).unwrap();
+            if rng.uniform() < 0.5 {
+                b.admit(3, k, t + 1, at(5003), t).unwrap();
+                a3_last = t;
+            }
+        }
+        let limits = b.give_up_us();
+        assert_eq!(limits[&2], 1_000 * MS, "clean: the floor");
+        assert!(limits[&3] >= 1_400 * MS, "{limits:?}");
+        // 1.2 s after both were last heard: the clean one is gone, the lossy one is not yet.
+        let last = 299 * 100 * MS;
+        assert_eq!(b.expire(last + 1_200 * MS), vec![Presence::Left(2)]);
+        assert_eq!(b.present(), vec![3]);
+        assert_eq!(
+            b.expire(a3_last + limits[&3] + MS),
+            vec![Presence::Left(3)],
+            "gone for good after its own limit"
+        );
     }
 }

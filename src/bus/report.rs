@@ -34,4 +34,8 @@ pub struct BusReport {
     pub channel: ChannelCounters,
     /// Teammates present on the team channel, by their shares.
     pub present: Vec<RobotId>,
+    /// How long each teammate may be silent before it is given up, from its measured link
+    /// (the floor on a clean one), in milliseconds.
+    #[serde(default)]
+    pub give_up_ms: BTreeMap<RobotId, u64>,
 }

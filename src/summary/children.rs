@@ -70,6 +70,8 @@ pub struct RobotFinal {
     pub bus: BusReport,
     pub referee_mode: Option<RefereeMode>,
     pub last_abort: Option<String>,
+    #[serde(default)]
+    pub team_key: Option<String>,
 }
 
 /// `dynpush refbox`, when it stops.

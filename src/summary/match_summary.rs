@@ -43,6 +43,9 @@ pub struct RobotSummary {
     pub phase: String,
     pub referee_mode: Option<RefereeMode>,
     pub last_abort: Option<String>,
+    /// The public id of the key sealing its team's frames (`None`: it ran without one).
+    #[serde(default)]
+    pub team_key: Option<String>,
 }
 
 impl RobotSummary {
@@ -60,6 +63,7 @@ impl RobotSummary {
             phase: f.brain.phase,
             referee_mode: f.referee_mode,
             last_abort: f.last_abort,
+            team_key: f.team_key,
         }
     }
 }

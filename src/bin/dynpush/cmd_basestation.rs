@@ -13,7 +13,7 @@ use dynpush::clock::Clock;
 use dynpush::clock::TeamClock;
 use dynpush::proto::refbox::{Framer, Message};
 use dynpush::proto::team::TeamShare;
-use dynpush::proto::{decode, encode, keys, Envelope, Expect, Team};
+use dynpush::proto::{decode, encode, keys, seal_with, Envelope, Expect, Team};
 use dynpush::refbox::BaseStation;
 use serde_json::json;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
@@ -77,6 +77,10 @@ async fn station(
     a: &BasestationArgs,
     station: Arc<Mutex<BaseStation>>,
 ) -> anyhow::Result<ExitCode> {
+    let key = crate::shell::team_key::load(
+        a.team_net.team_key_file.as_deref(),
+        &format!("dynpush basestation {}", a.team),
+    )?;
     let session = a.zenoh.open().await?;
     let clock = TeamClock;
     // The team's shares: on the team's multicast group (joined like a robot's), or zenoh.
@@ -90,7 +94,7 @@ async fn station(
                         let id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
                         if let Ok(env) = decode::<TeamShare>(
                             &s.payload().to_bytes(),
-                            Expect::team_at(team, clock.now_us()),
+                            Expect::team_at(team, clock.now_us()).with_key(key),
                         ) {
                             if id == Some(env.robot) {
                                 lock(&station)
@@ -112,7 +116,8 @@ async fn station(
                 let mut buf = vec![0u8; 65_536];
                 while let Ok((n, _)) = sock.recv_from(&mut buf).await {
                     let now = clock.now_us();
-                    if let Ok(env) = decode::<TeamShare>(&buf[..n], Expect::team_at(team, now)) {
+                    let expect = Expect::team_at(team, now).with_key(key);
+                    if let Ok(env) = decode::<TeamShare>(&buf[..n], expect) {
                         lock(&station).team.hear(env.robot, &env.body, now);
                     }
                 }
@@ -163,7 +168,8 @@ async fn station(
                         };
                         seq = seq.wrapping_add(1);
                         let for_us = frame.for_us;
-                        let _ = referee_pub.put(encode(&Envelope::new(a.team, 0, seq, clock.now_us(), frame))).await;
+                        let env = Envelope::new(a.team, 0, seq, clock.now_us(), frame);
+                        let _ = referee_pub.put(seal_with(key.as_ref(), encode(&env))).await;
                         eprintln!("dynpush basestation {}: {} {}", a.team, msg.command.wire(), if for_us { "(ours)" } else { "(theirs)" });
                     }
                 }

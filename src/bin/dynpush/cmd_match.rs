@@ -25,6 +25,7 @@ use dynpush::summary::{
 
 use crate::shell::args::{self, FaultArgs};
 use crate::shell::multicast::TeamBus;
+use crate::shell::team_key::{new_secret, KEY_ENV};
 
 /// What kind of match: a drill of the push play, or a whole refereed game.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -114,6 +115,10 @@ pub struct MatchArgs {
     /// directory (event log and worldstate logs, for `dynpush stats`).
     #[arg(long, value_name = "DIR")]
     msl_log: Option<PathBuf>,
+    /// Run the teams without keys: shares and referee frames unauthenticated (by default each
+    /// team gets a fresh random secret for this match, in its processes' environment).
+    #[arg(long)]
+    no_team_keys: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -147,21 +152,28 @@ struct Proc {
 }
 
 fn spawn(name: &str, args: &[String], ready: Option<mpsc::Sender<()>>) -> anyhow::Result<Proc> {
-    spawn_in(name, args, ready, None)
+    spawn_in(name, args, ready, None, None)
 }
 
 /// `spawn`, the child entering the network namespace at `netns` (a `/run/netns/*` file)
-/// before it runs.
+/// before it runs, and holding its team's secret (`team_secret`) in its environment — not on
+/// its command line, where `ps` shows it. No child inherits a secret from this process's
+/// environment.
 fn spawn_in(
     name: &str,
     args: &[String],
     ready: Option<mpsc::Sender<()>>,
     netns: Option<&std::path::Path>,
+    team_secret: Option<&str>,
 ) -> anyhow::Result<Proc> {
     use std::os::fd::AsRawFd;
     let exe = std::env::current_exe().context("locating the dynpush binary")?;
     let mut cmd = Command::new(exe);
     cmd.args(args).stdin(Stdio::null()).stdout(Stdio::piped());
+    cmd.env_remove(KEY_ENV);
+    if let Some(secret) = team_secret {
+        cmd.env(KEY_ENV, secret);
+    }
     let ns = netns
         .map(|p| {
             std::fs::File::open(p).with_context(|| {
@@ -316,7 +328,13 @@ fn start_referee(p: &Plan) -> anyhow::Result<Vec<Proc>> {
             // The robots' group is on the bridge, where this namespace has `host_addr`.
             args.extend(["--team-iface".into(), p.host_addr.to_string()]);
         }
-        procs.push(spawn(&format!("basestation-{t}"), &args, None)?);
+        procs.push(spawn_in(
+            &format!("basestation-{t}"),
+            &args,
+            None,
+            None,
+            p.team_secret(t),
+        )?);
         // The emulator gives sides in connection order (A first): wait for this one's
         // acceptance in its log before starting the next.
         let accepted = procs.len() - 1;
@@ -385,6 +403,8 @@ struct Plan {
     teams: [dynpush::config::TeamSetup; 2],
     /// Where the official RefBox's logs go (`--msl-log`).
     msl_log: Option<PathBuf>,
+    /// Each team's secret for this match (`None`: `--no-team-keys`).
+    team_secrets: [Option<String>; 2],
 }
 
 impl Plan {
@@ -394,6 +414,10 @@ impl Plan {
             .find(|(t, _)| *t == team)
             .map(|(_, a)| a.clone())
             .unwrap_or_default()
+    }
+
+    fn team_secret(&self, team: dynpush::proto::Team) -> Option<&str> {
+        self.team_secrets[team.index()].as_deref()
     }
 }
 
@@ -484,6 +508,7 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
         host_addr: a.host_addr,
         game_half_s: (a.format == Format::FiveVsFive).then_some(a.half_s),
         msl_log: a.msl_log.clone(),
+        team_secrets: [(); 2].map(|_| (!a.no_team_keys).then(new_secret)),
         teams: match a.format {
             Format::Drill => {
                 [dynpush::config::TeamSetup {
@@ -552,10 +577,7 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
         "--seed".into(),
         p.seed.to_string(),
         "--planner".into(),
-        p.teams[usize::from(r.team == dynpush::proto::Team::B)]
-            .planner
-            .name()
-            .into(),
+        p.teams[r.team.index()].planner.name().into(),
         "--loss".into(),
         p.loss.to_string(),
         "--delay-ms".into(),
@@ -585,7 +607,7 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
     if !a.no_referee {
         args.push("--wait-for-start".into());
     }
-    if !p.teams[usize::from(r.team == dynpush::proto::Team::B)].push_skill {
+    if !p.teams[r.team.index()].push_skill {
         args.push("--no-push".into());
     }
     args
@@ -629,7 +651,13 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
             .netns
             .as_ref()
             .map(|prefix| std::path::PathBuf::from(format!("/run/netns/{prefix}{name}")));
-        match spawn_in(&name, &robot_args(a, p, r), None, ns.as_deref()) {
+        match spawn_in(
+            &name,
+            &robot_args(a, p, r),
+            None,
+            ns.as_deref(),
+            p.team_secret(r.team),
+        ) {
             Ok(proc) => m.robots.push(proc),
             Err(e) => {
                 m.failure = Some(e);

@@ -106,6 +106,10 @@ enum Command {
     /// Print the JSON schema of a document a command prints (generated from its types).
     #[command(after_help = "Example:\n  dynpush schema match-summary > match-summary.schema.json")]
     Schema(cmd_schema::SchemaArgs),
+    /// A new team secret in a file (mode 600), for `--team-key-file`: every robot and the base
+    /// station of a team hold the same one.
+    #[command(after_help = "Example:\n  dynpush keygen team-a.key")]
+    Keygen(shell::team_key::KeygenArgs),
 }
 
 /// An error in what the user gave us (exit 2), as opposed to a failure while running (exit 1).
@@ -151,6 +155,7 @@ fn main() -> ExitCode {
         Command::Sweep(a) => cmd_sweep::run(a),
         Command::Stats(a) => cmd_stats::run(a),
         Command::Schema(a) => cmd_schema::run(a),
+        Command::Keygen(a) => shell::team_key::keygen(a),
     };
     match result {
         Ok(code) => code,

@@ -23,8 +23,12 @@ pub struct BusState {
     pub channel: ChannelCounters,
     /// Teammates present on the team channel, by their shares.
     pub present: Vec<RobotId>,
+    /// Each teammate's silence limit (`PeerBook::give_up_us`), in ms.
+    pub give_up_ms: std::collections::BTreeMap<RobotId, u64>,
     /// This robot's latest share and its sequence number, for the `share` queryable.
     pub latest_share: Option<(u32, TeamShare)>,
+    /// The stamp of the last referee frame taken (a frame not later is a replay).
+    pub last_referee_stamp_us: u64,
 }
 
 impl BusState {
@@ -41,7 +45,9 @@ impl BusState {
             started: std::time::Instant::now(),
             channel: ChannelCounters::default(),
             present: Vec::new(),
+            give_up_ms: Default::default(),
             latest_share: None,
+            last_referee_stamp_us: 0,
         }
     }
 
@@ -76,6 +82,7 @@ impl BusState {
             peers: self.tracker.stats(),
             channel: self.channel.clone(),
             present: self.present.clone(),
+            give_up_ms: self.give_up_ms.clone(),
         }
     }
 }

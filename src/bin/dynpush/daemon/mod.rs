@@ -26,7 +26,7 @@ use dynpush::proto::refbox::RefereeFrame;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::sim_to_robot::{OdometryFrame, VisionFrame};
 use dynpush::proto::team::TeamShare;
-use dynpush::proto::{decode, encode, keys, Envelope, Expect, Plausible, RobotId, Team};
+use dynpush::proto::{decode, encode, keys, Envelope, Expect, Plausible, RobotId, Team, TeamKey};
 use dynpush::record::trace::{BootSpec, TickRecord, TraceBatch, BATCH_BYTES, BATCH_TICKS};
 use dynpush::scenario::ScenarioFile;
 use serde::de::DeserializeOwned;
@@ -118,6 +118,8 @@ struct Daemon {
     team_net: TeamNetArgs,
     share_period_us: u64,
     zenoh: ZenohArgs,
+    /// The team's key: shares and referee frames are sealed with it (`proto::seal`).
+    key: Option<TeamKey>,
     /// What the brain was built from; published when tracing.
     boot: BootSpec,
     trace: bool,
@@ -187,6 +189,10 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
     };
     let (index, brain) = boot.brain()?;
     let share_period_us = s_to_micros(1.0 / share_hz);
+    let key = crate::shell::team_key::load(
+        a.team_net.team_key_file.as_deref(),
+        &format!("dynpush robot {}{}", a.team, a.id),
+    )?;
     let mut zenoh = a.zenoh.clone();
     if zenoh.zenoh.is_none() {
         zenoh.zenoh = file_cfg.zenoh.clone();
@@ -203,6 +209,7 @@ fn resolve(a: RobotArgs) -> anyhow::Result<Daemon> {
         team_net: a.team_net,
         share_period_us,
         zenoh,
+        key,
         boot,
         trace: a.trace,
         hardware: a.hardware.or(file_cfg.hardware).unwrap_or_default(),
@@ -225,39 +232,37 @@ struct Wires {
     id: RobotId,
     tx: SyncSender<BrainInput>,
     bus: Arc<Mutex<BusState>>,
+    key: Option<TeamKey>,
 }
 
 impl Wires {
+    /// A frame of the sim or the hardware (not sealed: they are not the team's).
     fn expect(&self) -> Expect {
         Expect::team_at(self.team, TeamClock.now_us())
     }
 
-    /// A frame decoded and handed to the motion task (a refused one counted by kind); a sim
-    /// frame (`sim_frame`) also counts its bus latency.
-    fn frames<T: DeserializeOwned + Plausible + 'static>(
-        &self,
-        wrap: fn(T) -> BrainInput,
-        sim_frame: bool,
-    ) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
-        let w = self.clone();
-        move |s| match decode::<T>(&s.payload().to_bytes(), w.expect()) {
-            Ok(env) => {
-                if sim_frame {
-                    lock(&w.bus)
-                        .sensor_latency_ms
-                        .add(age_ms(env.stamp_us, TeamClock.now_us()));
-                }
-                hand_over(&w.tx, &w.bus, wrap(env.body));
-            }
-            Err(e) => lock(&w.bus).rejects.count(&e),
-        }
+    /// A frame of the team (a share, a referee command): sealed with the team's key if it
+    /// has one.
+    fn expect_team(&self) -> Expect {
+        self.expect().with_key(self.key)
     }
 
+    /// A sensor frame decoded and handed to the motion task (a refused one counted by kind),
+    /// its bus latency counted.
     fn sensor<T: DeserializeOwned + Plausible + 'static>(
         &self,
         wrap: fn(T) -> BrainInput,
     ) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
-        self.frames(wrap, true)
+        let w = self.clone();
+        move |s| match decode::<T>(&s.payload().to_bytes(), w.expect()) {
+            Ok(env) => {
+                lock(&w.bus)
+                    .sensor_latency_ms
+                    .add(age_ms(env.stamp_us, TeamClock.now_us()));
+                hand_over(&w.tx, &w.bus, wrap(env.body));
+            }
+            Err(e) => lock(&w.bus).rejects.count(&e),
+        }
     }
 
     /// A teammate's share that passed its channel's checks: counted per peer by sequence
@@ -287,7 +292,7 @@ impl Wires {
         move |s| {
             let key_id = keys::parse_robot(s.key_expr().as_str()).map(|(_, id)| id);
             let mut b = lock(&w.bus);
-            match decode::<TeamShare>(&s.payload().to_bytes(), w.expect()) {
+            match decode::<TeamShare>(&s.payload().to_bytes(), w.expect_team()) {
                 Ok(env) if key_id != Some(env.robot) => b.rejects.count_kind("key_mismatch"),
                 Ok(env) if env.robot == w.id => {}
                 Ok(env) => w.take_share(b, env, false),
@@ -324,7 +329,7 @@ impl Wires {
             let mut b = lock(&self.bus);
             b.channel.datagrams_in += 1;
             b.channel.bytes_in += bytes.len() as u64;
-            let env = match decode::<TeamShare>(bytes, self.expect()) {
+            let env = match decode::<TeamShare>(bytes, self.expect_team()) {
                 Ok(env) => env,
                 Err(e) => return b.rejects.count(&e),
             };
@@ -333,6 +338,11 @@ impl Wires {
                 Err(Refused::Own) => return,
                 Err(r) => return b.rejects.count_kind(r.kind()),
             };
+            b.give_up_ms = book
+                .give_up_us()
+                .into_iter()
+                .map(|(id, us)| (id, us / 1_000))
+                .collect();
             self.take_share(b, env, matches!(presence, Some(Presence::Restarted(_))));
             presence
         };
@@ -359,9 +369,26 @@ impl Wires {
         }
     }
 
-    /// The base station's referee commands (not sim frames: no sensor latency).
+    /// The base station's referee commands, sealed with the team's key if it has one. Each
+    /// must be stamped later than the last one taken: a genuine frame sent again (a stranger
+    /// replaying an old STOP or START) is refused. A restarted base station stamps on the
+    /// team clock, which went on, so it is heard at once.
     fn referee(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
-        self.frames::<RefereeFrame>(BrainInput::Referee, false)
+        let w = self.clone();
+        move |s| {
+            let mut b = lock(&w.bus);
+            match decode::<RefereeFrame>(&s.payload().to_bytes(), w.expect_team()) {
+                Ok(env) if env.stamp_us <= b.last_referee_stamp_us => {
+                    b.rejects.count_kind("referee_replayed")
+                }
+                Ok(env) => {
+                    b.last_referee_stamp_us = env.stamp_us;
+                    drop(b);
+                    hand_over(&w.tx, &w.bus, BrainInput::Referee(env.body));
+                }
+                Err(e) => b.rejects.count(&e),
+            }
+        }
     }
 }
 
@@ -380,6 +407,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         id,
         tx: in_tx,
         bus: bus.clone(),
+        key: d.key,
     };
 
     let [vision_key, odom_key, cmd_key] = d.hardware.keys(team, id);
@@ -471,6 +499,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             faults: FaultInjector::new(d.faults, d.seed, d.index),
             bus: bus.clone(),
             seq: 0,
+            key: d.key,
         },
     ));
     // This robot's latest share as JSON, with the team channel's counters, for a person
@@ -493,10 +522,13 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
         let (bus, snapshot, name) = (bus.clone(), snapshot.clone(), name.clone());
         let rt_priority = d.rt_priority;
         let slot = cmd_slot.clone();
+        let key_id = d.key.map(|k| k.id_hex());
         move || {
             let mut s = status_json(&name, team, id, role_name, rt_priority, &bus, &snapshot);
             // Commands the motion thread dropped because the outbox held the slot that instant.
             s["cmd_handoff_busy"] = slot.busy().into();
+            // Which key seals the team's frames (its public id; null: none).
+            s["team_key"] = key_id.clone().into();
             s
         }
     };

@@ -12,7 +12,7 @@ use dynpush::clock::Clock;
 use dynpush::clock::TeamClock;
 use dynpush::proto::robot_to_sim::RobotCommand;
 use dynpush::proto::team::TeamShare;
-use dynpush::proto::{encode, Envelope, RobotId, Team};
+use dynpush::proto::{encode, seal_with, Envelope, RobotId, Team, TeamKey};
 use dynpush::rt::LatestSlot;
 
 use super::bus_state::BusState;
@@ -86,6 +86,8 @@ pub struct Shares {
     pub faults: FaultInjector,
     pub bus: Arc<Mutex<BusState>>,
     pub seq: u32,
+    /// The team's key: each share is sealed with it.
+    pub key: Option<TeamKey>,
 }
 
 impl Shares {
@@ -98,7 +100,7 @@ impl Shares {
             lock(&self.bus).injected_drops += 1;
             return;
         };
-        let bytes = encode(&e);
+        let bytes = seal_with(self.key.as_ref(), encode(&e));
         {
             let mut b = lock(&self.bus);
             b.sent += 1;

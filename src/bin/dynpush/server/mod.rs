@@ -118,6 +118,7 @@ pub async fn serve(o: ServerOptions) -> anyhow::Result<SimSummary> {
                     Expect {
                         team: key_team,
                         now_us: Some(clock.now_us()),
+                        key: None,
                     },
                 ) {
                     Ok(env) if key_id != Some(env.robot) => ib.rejects.count_kind("key_mismatch"),

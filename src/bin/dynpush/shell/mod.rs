@@ -11,6 +11,7 @@ pub mod msl_game;
 pub mod msl_logs;
 pub mod multicast;
 pub mod tap;
+pub mod team_key;
 pub mod web;
 pub mod zenoh_config;
 

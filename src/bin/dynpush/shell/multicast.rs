@@ -38,9 +38,15 @@ pub struct TeamNetArgs {
     /// (`eth0`, `wlan0`: its first IPv4 address, looked up when the robot starts).
     #[arg(long, default_value = "127.0.0.1", value_parser = iface_addr)]
     pub team_iface: Ipv4Addr,
-    /// A teammate silent for this many share periods has left.
+    /// A teammate silent for this many share periods has left, on a clean link; on a lossy one
+    /// the limit grows with its measured loss and burstiness (up to 30 periods).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(2..=1000))]
     pub silent_periods: u32,
+    /// The team's secret (a file, e.g. from `dynpush keygen`; or the secret itself in
+    /// DYNPUSH_TEAM_KEY): shares and referee frames are sealed with it, and only frames sealed
+    /// with it are taken. Without one the team runs unauthenticated.
+    #[arg(long, value_name = "FILE")]
+    pub team_key_file: Option<std::path::PathBuf>,
 }
 
 /// `--team-iface`: an IPv4 address as given, or an interface's first IPv4 address by name.
