@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Fault benchmark (issue 11): N real refereed matches of the no-obstacle push per loss level
-# 0 / 10 / 30 / 50 %, each robot in its own network namespace on a bridge and the team group's
-# datagrams dropped by nftables in every robot's namespace (real packets, deploy/netns-team.sh);
-# the same levels again with the daemons' own injection (--loss) for comparison; then the
-# partner's reaction to a kill, a freeze and a partition (the team_net test, repeated R times).
-# Prints a table and writes an SVG of success and time-to-decision against loss.
+# Fault benchmark (issues 11, 32): N real refereed matches of the no-obstacle push per loss level
+# 0 / 30 / 50 / 70 %, each robot in its own network namespace on a bridge and the team group's
+# datagrams dropped by nftables in every robot's namespace (real packets, deploy/netns-team.sh),
+# independently and in bursts (an on/off pattern: everything dropped for runs of 0.5 s on
+# average, exponentially distributed, the runs between them as long as the level needs); the
+# same levels again with the daemons' own injection (--loss, and --loss-burst 5: Gilbert loss
+# in runs of five shares on average); then the partner's reaction to a kill, a freeze and a
+# partition (the team_net test, repeated R times). Prints a table and writes an SVG of success
+# and time-to-decision against loss.
 #
 #   deploy/fault-bench.sh [N] [R]     (default N = 10 matches per level and mode, R = 3)
 #
@@ -31,16 +34,46 @@ bin=target/release/dynpush
 out=target/fault-bench
 rm -rf "$out" && mkdir -p "$out"
 
-for pct in 0 10 30 50; do
+LEVELS="0 30 50 70"
+# On/off bursts of real drop: every team datagram into both robots dropped for runs of mean
+# 0.5 s, passed for runs of mean 0.5·(1-p)/p s (so the share dropped is p), until the file $2
+# appears (checked after each run: it ends within one run of being asked).
+on_off() {
+  local pct=$1 stop=$2 seed=$3
+  awk -v p="$pct" -v seed="$seed" 'BEGIN { srand(seed); while (1) {
+      printf "%.3f %.3f\n", -log(1 - rand()) * 0.5, -log(1 - rand()) * 0.5 * (100 - p) / p;
+      fflush() } }' 2>/dev/null |
+    while read -r bad good && [ ! -e "$stop" ]; do
+      for r in A1 A2; do deploy/netns-team.sh drop dp- "$r" 100; done
+      sleep "$bad"
+      for r in A1 A2; do deploy/netns-team.sh heal dp- "$r"; done
+      sleep "$good"
+    done
+}
+play() {
+  local name=$1; shift
+  "$bin" match --port 0 --json --netns dp- --host-addr 10.77.0.254 --team-port 7450 "$@" \
+    >"$out/$name.json" 2>/dev/null || echo '{}' >"$out/$name.json"
+}
+for pct in $LEVELS; do
   for s in $(seq 1 "$N"); do
-    echo "loss $pct %: match $s of $N, real drop, then injected" >&2
+    echo "loss $pct %: match $s of $N: real drop, real on/off bursts, injected, injected bursts" >&2
     for r in A1 A2; do deploy/netns-team.sh drop dp- "$r" "$pct"; done
-    "$bin" match --port 0 --json --seed "$s" --netns dp- --host-addr 10.77.0.254 --team-port 7450 \
-      >"$out/real-$pct-$s.json" 2>/dev/null || echo '{}' >"$out/real-$pct-$s.json"
+    play "real-$pct-$s" --seed "$s"
     for r in A1 A2; do deploy/netns-team.sh heal dp- "$r"; done
-    "$bin" match --port 0 --json --seed "$s" --netns dp- --host-addr 10.77.0.254 --team-port 7450 \
-      --loss "0.$(printf '%02d' "$pct")" >"$out/injected-$pct-$s.json" 2>/dev/null \
-      || echo '{}' >"$out/injected-$pct-$s.json"
+    if [ "$pct" -gt 0 ]; then
+      rm -f "$out/stop"
+      on_off "$pct" "$out/stop" "$s" & flapper=$!
+      play "onoff-$pct-$s" --seed "$s"
+      touch "$out/stop"
+      wait "$flapper" || true
+      for r in A1 A2; do deploy/netns-team.sh heal dp- "$r"; done
+    else
+      cp "$out/real-$pct-$s.json" "$out/onoff-$pct-$s.json"
+    fi
+    loss="0.$(printf '%02d' "$pct")"
+    play "injected-$pct-$s" --seed "$s" --loss "$loss"
+    play "burst-$pct-$s" --seed "$s" --loss "$loss" --loss-burst 5
   done
 done
 deploy/netns-team.sh down dp- A1 A2
@@ -58,7 +91,8 @@ echo "results kept in $out/" >&2
 python3 - "$out" "$N" <<'PY'
 import glob, json, os, re, sys
 d, n = sys.argv[1], int(sys.argv[2])
-levels = [0, 10, 30, 50]
+levels = [0, 30, 50, 70]
+modes = [("real", "real drop"), ("onoff", "real on/off bursts"), ("injected", "--loss"), ("burst", "--loss --loss-burst 5")]
 def runs(mode, pct):
     rs = []
     for p in sorted(glob.glob(os.path.join(d, f"{mode}-{pct}-*.json"))):
@@ -89,17 +123,17 @@ machine = next((r["machine"] for p in glob.glob(os.path.join(d, "*.json"))
                 for r in [json.load(open(p))] if r.get("machine")), {})
 print(f"machine: {machine.get('cpu', '?')}, {machine.get('cores', '?')} cores")
 print(f"{n} refereed matches per cell, no-obstacle push, robots in their own namespaces on a bridge")
-print("| loss | real drop: scored | decided | measured loss | time to decision mean / p90 | injected --loss: scored | measured loss | time to decision mean / p90 |")
-print("|---|---|---|---|---|---|---|---|")
+print("| loss | mode | scored | decided | measured loss | time to decision mean / p90 |")
+print("|---|---|---|---|---|---|")
 table = {}
 for pct in levels:
-    a, b = stats(runs("real", pct)), stats(runs("injected", pct))
-    table[pct] = (a, b)
-    print(f"| {pct} % | {a['scored']}/{a['n']} ({100*a['scored']/max(a['n'],1):.0f} %) | {a['decided']}/{a['n']} | "
-          f"{100*a['measured_loss']:.1f} % | {a['ttd_mean']:.2f} / {a['ttd_p90']:.2f} s | "
-          f"{b['scored']}/{b['n']} ({100*b['scored']/max(b['n'],1):.0f} %) | {100*b['measured_loss']:.1f} % | "
-          f"{b['ttd_mean']:.2f} / {b['ttd_p90']:.2f} s |")
-allruns = [r for pct in levels for m in ("real", "injected") for r in runs(m, pct)]
+    for mode, label in modes:
+        a = stats(runs(mode, pct))
+        table[(mode, pct)] = a
+        print(f"| {pct} % | {label} | {a['scored']}/{a['n']} ({100*a['scored']/max(a['n'],1):.0f} %) | "
+              f"{a['decided']}/{a['n']} | {100*a['measured_loss']:.1f} % | "
+              f"{a['ttd_mean']:.2f} / {a['ttd_p90']:.2f} s |")
+allruns = [r for pct in levels for m, _ in modes for r in runs(m, pct)]
 p99 = [x["motion"]["late_p99_us"] for r in allruns for x in r.get("robots", []) if x.get("motion")]
 bare = [r["bare_loop"]["late_p99_us"] for r in allruns if r.get("bare_loop")]
 ratio = [x["motion"]["late_p99_us"] / r["bare_loop"]["late_p99_us"] for r in allruns
@@ -118,9 +152,9 @@ for k, v in reactions.items():
 
 # The curve: success (left axis) and mean time to decision (right axis) against loss.
 W, H, L, B = 520, 300, 60, 40
-def x(p): return L + p / 50 * (W - 2 * L)
+def x(p): return L + p / 70 * (W - 2 * L)
 def y1(f): return H - B - f * (H - 2 * B)
-tmax = max([max(a["ttd_mean"], b["ttd_mean"]) for a, b in table.values() if a["ttd_mean"] == a["ttd_mean"]] + [1.0])
+tmax = max([a["ttd_mean"] for a in table.values() if a["ttd_mean"] == a["ttd_mean"]] + [1.0])
 def y2(t): return H - B - (t / tmax) * (H - 2 * B)
 def line(vals, f, colour, dash=""):
     pts = " ".join(f"{x(p):.1f},{f(v):.1f}" for p, v in vals if v == v)
@@ -136,11 +170,11 @@ for f in (0, 0.5, 1):
     svg.append(f'<text x="{L-5}" y="{y1(f)+4:.0f}" text-anchor="end">{int(100*f)} %</text>')
 svg.append(f'<text x="{W-L+5}" y="{y2(tmax)+4:.0f}">{tmax:.1f} s</text>')
 svg.append(f'<text x="{W-L+5}" y="{y2(0)+4:.0f}">0 s</text>')
-svg.append(line([(p, t[0]["scored"] / max(t[0]["n"], 1)) for p, t in table.items()], y1, "#1565c0"))
-svg.append(line([(p, t[1]["scored"] / max(t[1]["n"], 1)) for p, t in table.items()], y1, "#1565c0", 'stroke-dasharray="5,4"'))
-svg.append(line([(p, t[0]["ttd_mean"]) for p, t in table.items()], y2, "#c62828"))
-svg.append(line([(p, t[1]["ttd_mean"]) for p, t in table.items()], y2, "#c62828", 'stroke-dasharray="5,4"'))
-svg.append(f'<text x="{W/2:.0f}" y="{H-8}" text-anchor="middle">team-group loss (solid: real nftables drop; dashed: in-daemon --loss)</text>')
+dashes = {"real": "", "onoff": 'stroke-dasharray="2,3"', "injected": 'stroke-dasharray="5,4"', "burst": 'stroke-dasharray="9,3,2,3"'}
+for mode, _ in modes:
+    svg.append(line([(p, table[(mode, p)]["scored"] / max(table[(mode, p)]["n"], 1)) for p in levels], y1, "#1565c0", dashes[mode]))
+    svg.append(line([(p, table[(mode, p)]["ttd_mean"]) for p in levels], y2, "#c62828", dashes[mode]))
+svg.append(f'<text x="{W/2:.0f}" y="{H-8}" text-anchor="middle">team-group loss (solid: nftables drop; dotted: its on/off bursts; dashed: --loss; dash-dot: --loss-burst 5)</text>')
 svg.append(f'<text x="{L}" y="{B-10}" fill="#1565c0">pushes scored</text>')
 svg.append(f'<text x="{W-L}" y="{B-10}" fill="#c62828" text-anchor="end">mean time START → verdict</text>')
 svg.append("</svg>")

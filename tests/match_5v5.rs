@@ -24,6 +24,8 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
             "--json",
             "--planner-b",
             "nopush",
+            "--sample-s",
+            "2",
         ])
         .output()
         .expect("run dynpush match --format 5v5");
@@ -90,7 +92,26 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
             assert!(roles.keys().all(|k| k == "keeper" || k == "-"), "{r}");
         }
     }
-    for c in v["children"].as_array().unwrap() {
+    // Every child's memory and open files were sampled while it ran (every 2 s here; the
+    // growth over a long match is deploy/soak.sh's).
+    let children = v["children"].as_array().unwrap();
+    let resources = v["resources"].as_array().expect("resources sampled");
+    for c in children {
+        let name = c["name"].as_str().unwrap();
+        let r = resources
+            .iter()
+            .find(|r| r["name"] == name)
+            .unwrap_or_else(|| panic!("{name} was never sampled: {resources:?}"));
+        let samples = r["samples"].as_array().unwrap();
+        assert!(samples.len() >= 5, "{name}: {r}");
+        assert!(
+            samples
+                .iter()
+                .all(|s| s["rss_kib"].as_u64() > Some(0) && s["fds"].as_u64() > Some(2)),
+            "{name}: {r}"
+        );
+    }
+    for c in children {
         let pid = c["pid"].as_u64().unwrap() as u32;
         assert!(!pid_alive(pid), "child {c} still there");
         assert_eq!(c["exit"].as_i64(), Some(0), "child {c}");

@@ -120,6 +120,7 @@ fn a_pairing_swaps_sides_every_other_game_and_counts_by_setup() {
         loss: 0.0,
         delay_us: 0,
         jitter_us: 0,
+        burst: 0.0,
         version: "test".into(),
         cell: None,
         hardware: Vec::new(),

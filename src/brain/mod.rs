@@ -3,6 +3,7 @@
 
 mod inbox;
 mod kick_hold;
+mod mate_links;
 mod obstacle_cache;
 mod plan_view;
 mod referee_mode;
@@ -117,6 +118,8 @@ pub struct Brain {
     obstacle_cache: ObstacleCache,
     /// When the team play decides next, and its last decision.
     cadence: TeamCadence,
+    /// Each teammate's share loss: how long the push's partner may be silent.
+    links: mate_links::MateLinks,
 }
 
 impl Brain {
@@ -148,6 +151,7 @@ impl Brain {
             push_declines: 0,
             obstacle_cache: ObstacleCache::default(),
             cadence: TeamCadence::default(),
+            links: mate_links::MateLinks::default(),
             role,
             cfg,
         }
@@ -316,15 +320,21 @@ impl Brain {
         if !self.team.hear(id, share, now) {
             return;
         }
+        let period = self.cfg.play.share_period_us;
+        self.links.heard(id, share.t_us, period);
         self.obstacle_cache.invalidate();
         let Some(partner_tag) = self.partner_tag() else {
             return;
         };
         if share.role == partner_tag {
+            let floor = self.cfg.play.handshake.partner_lost_us;
+            let lost_us = self.links.silence_us(id, floor, period);
             if let Some(p) = &mut self.passer {
+                p.hs.follow_link(lost_us);
                 p.hear(now, share);
             }
             if let Some(p) = &mut self.pusher {
+                p.hs.follow_link(lost_us);
                 p.hear(now, share);
             }
         }

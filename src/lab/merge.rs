@@ -45,8 +45,12 @@ pub struct WholeRun {
 /// What parts make up: one run, or the cells of one sweep (in cell order).
 #[derive(Debug, Clone)]
 pub enum Gathered {
-    Run(WholeRun),
-    Sweep { sweep: String, cells: Vec<WholeRun> },
+    /// Boxed: a run's spec is large beside a sweep's list.
+    Run(Box<WholeRun>),
+    Sweep {
+        sweep: String,
+        cells: Vec<WholeRun>,
+    },
 }
 
 fn run_name(spec: &RunSpec) -> String {
@@ -146,7 +150,7 @@ pub fn gather(parts: Vec<Part>, version: Option<&str>) -> Result<Gathered, Merge
         .map(|(spec, parts)| whole(spec, parts))
         .collect::<Result<Vec<_>, _>>()?;
     match sweep {
-        None => Ok(Gathered::Run(wholes.remove(0))),
+        None => Ok(Gathered::Run(Box::new(wholes.remove(0)))),
         Some(sweep) => {
             wholes.sort_by_key(|w| w.spec.cell.as_ref().map_or(0, |c| c.index));
             let cells = first_spec.cell.as_ref().map_or(0, |c| c.cells);

@@ -48,6 +48,9 @@ pub struct RunSpec {
     pub loss: f64,
     pub delay_us: u64,
     pub jitter_us: u64,
+    /// Mean length of a run of lost shares (`bus::Faults::burst`; 0: independent loss).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub burst: f64,
     /// The binary that ran it; parts of other builds are not merged.
     pub version: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -63,6 +66,10 @@ pub struct RunSpec {
     pub profiles: [Option<Profile>; 2],
 }
 
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
 fn no_profiles(p: &[Option<Profile>; 2]) -> bool {
     p.iter().all(Option::is_none)
 }
@@ -73,6 +80,7 @@ impl RunSpec {
             loss: self.loss,
             delay_us: self.delay_us,
             jitter_us: self.jitter_us,
+            burst: self.burst,
         }
     }
 

@@ -328,6 +328,7 @@ impl Sweep {
             loss,
             delay_us: (delay_ms * 1000.0).round() as u64,
             jitter_us: 0,
+            burst: 0.0,
             version: version.to_string(),
             cell: Some(CellSpec {
                 sweep: format!("{} {}", self.name, self.hash),

@@ -73,6 +73,9 @@ pub struct PartnerView {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Handshake {
     pub params: HandshakeParams,
+    /// How long the partner may be silent before the play is aborted: `params.partner_lost_us`
+    /// on a clean link, longer on a lossy one (`follow_link`).
+    pub partner_lost_us: Micros,
     pub state: PushState,
     pub attempt: u16,
     pub entered_us: Micros,
@@ -88,6 +91,7 @@ impl Handshake {
     pub fn new(params: HandshakeParams) -> Self {
         Handshake {
             params,
+            partner_lost_us: params.partner_lost_us,
             state: PushState::GoToStart,
             attempt: 0,
             entered_us: 0,
@@ -148,9 +152,15 @@ impl Handshake {
         }
     }
 
+    /// The partner's link explains silences up to `silence_us` (the brain's estimate of its
+    /// share loss): wait that long, never less than the configured `partner_lost_us`.
+    pub fn follow_link(&mut self, silence_us: Micros) {
+        self.partner_lost_us = silence_us.max(self.params.partner_lost_us);
+    }
+
     fn partner_alive(&self, now: Micros) -> bool {
         self.partner
-            .is_some_and(|p| now.saturating_sub(p.heard_us) <= self.params.partner_lost_us)
+            .is_some_and(|p| now.saturating_sub(p.heard_us) <= self.partner_lost_us)
     }
 
     /// Timeouts, the both-ready rule, and the retry after an abort. Call every tick.
@@ -254,6 +264,25 @@ mod tests {
         assert_eq!(a.state, PushState::Ready);
     }
 
+    #[test]
+    fn on_a_lossy_link_the_partner_is_waited_for_longer_and_still_given_up() {
+        let p = HandshakeParams::default();
+        let mut a = Handshake::new(p);
+        a.follow_link(1_700_000);
+        a.set(0, PushState::Ready);
+        a.hear(0, PushState::Ready as u8, 0);
+        a.step(0);
+        assert_eq!(a.state, PushState::DriveToPosition);
+        // A silence the clean link's 600 ms would have ended the play on.
+        a.step(p.partner_lost_us + 1);
+        assert_eq!(a.state, PushState::DriveToPosition);
+        a.step(1_700_001);
+        assert_eq!(a.last_abort, Some("partner lost"));
+        // The link healed: the limit is back at the configured one, never below it.
+        a.follow_link(100_000);
+        assert_eq!(a.partner_lost_us, p.partner_lost_us);
+    }
+
     /// The longest any state may last before it changes: the largest budget plus a tick.
     fn max_stay(p: &HandshakeParams) -> Micros {
         p.engaged_timeout_us
@@ -280,9 +309,10 @@ mod tests {
             // The lab's channel: the bus's one fault model and delay line.
             let faults = crate::bus::Faults {
                 loss,
-                delay_us: 0,
                 jitter_us: max_latency_ms * 1000,
+                ..Default::default()
             };
+            let mut in_loss = [false; 2];
             let mut in_flight: crate::delay_line::DelayLine<(usize, u8, u16)> = Default::default();
             let mut completed = false;
             let mut last_change = [0u64; 2];
@@ -313,7 +343,7 @@ mod tests {
                 }
                 if t % 100_000 == 0 {
                     for (i, h) in hs.iter().enumerate() {
-                        if let Some(at) = faults.draw(&mut rng, t) {
+                        if let Some(at) = faults.draw(&mut rng, t, &mut in_loss[i]) {
                             in_flight.push(at, (1 - i, h.state as u8, h.attempt));
                         }
                     }

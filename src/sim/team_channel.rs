@@ -17,6 +17,8 @@ pub struct TeamChannel {
     members: Vec<(Team, RobotId)>,
     /// (receiver index, sender id, share).
     in_flight: DelayLine<(usize, RobotId, TeamShare)>,
+    /// Per (sender, receiver) link: its last copy was lost (the burst state of `Faults`).
+    in_loss: std::collections::BTreeMap<(usize, usize), bool>,
     pub sent: u64,
     pub dropped: u64,
 }
@@ -28,6 +30,7 @@ impl TeamChannel {
             rng: SimRng::new(seed, Stream::Team, 0),
             members,
             in_flight: DelayLine::default(),
+            in_loss: Default::default(),
             sent: 0,
             dropped: 0,
         }
@@ -40,7 +43,8 @@ impl TeamChannel {
                 continue;
             }
             self.sent += 1;
-            match self.faults.draw(&mut self.rng, now) {
+            let in_loss = self.in_loss.entry((from, to)).or_default();
+            match self.faults.draw(&mut self.rng, now, in_loss) {
                 Some(at) => self.in_flight.push(at, (to, id, share.clone())),
                 None => self.dropped += 1,
             }

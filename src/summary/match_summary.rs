@@ -132,6 +132,9 @@ pub struct MatchSummary {
     /// The drill's push planner.
     pub planner: Planner,
     pub loss: f64,
+    /// Mean length of a run of lost shares (`--loss-burst`; 0: independent loss).
+    #[serde(default)]
+    pub loss_burst: f64,
     pub delay_ms: f64,
     pub team_bus: String,
     /// The robots' network namespaces' prefix (`--netns`).
@@ -160,6 +163,9 @@ pub struct MatchSummary {
     pub role_agreement: BTreeMap<String, RoleAgreement>,
     pub referee: RefereeSummary,
     pub children: Vec<ChildExit>,
+    /// Each child's memory and open files, sampled every `--sample-s` while it ran.
+    #[serde(default)]
+    pub resources: Vec<super::ChildResources>,
     /// The bare 1 kHz sleep loop measured in this process meanwhile: the machine's own
     /// reference for the motion loops' lateness.
     pub bare_loop: LoopStats,

@@ -4,6 +4,7 @@
 
 mod children;
 mod match_summary;
+mod resources;
 
 pub use children::{
     BaseStationSummary, RecordingSummary, RefboxSummary, RobotFinal, RobotFinalBrain, SimRobotView,
@@ -13,6 +14,7 @@ pub use match_summary::{
     ChildExit, MachineInfo, MatchFormat, MatchSummary, PerTeam, RefereeSummary, RobotSummary,
     SimLoopSummary,
 };
+pub use resources::{ChildResources, ResourceSample};
 
 /// The JSON schema of `T`, pretty-printed.
 pub fn schema_of<T: schemars::JsonSchema>() -> String {

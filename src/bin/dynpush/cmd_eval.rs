@@ -208,6 +208,7 @@ fn spec_of(a: &EvalArgs) -> anyhow::Result<(RunSpec, ScenarioFile)> {
         loss: faults.loss,
         delay_us: faults.delay_us,
         jitter_us: faults.jitter_us,
+        burst: faults.burst,
         version: build_version().to_string(),
         cell: None,
         hardware: crate::shell::args::imperfect_robots(

@@ -119,10 +119,22 @@ pub struct MatchArgs {
     /// team gets a fresh random secret for this match, in its processes' environment).
     #[arg(long)]
     no_team_keys: bool,
+    /// Sample every child's memory and open files this often, in seconds (the summary's
+    /// `resources`; growth counted after the first 2 minutes).
+    #[arg(long, default_value_t = 60.0, value_parser = sample_s)]
+    sample_s: f64,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
 }
+
+fn sample_s(s: &str) -> Result<f64, String> {
+    args::within(s, 0.1, 3600.0)
+}
+
+/// A process's memory and files settle in its first minutes (zenoh's buffers, the view's
+/// clients): growth is counted after this.
+const RESOURCE_WARMUP_S: f64 = 120.0;
 
 /// Simulated time before the automatic referee's first START (FIRST_HALF 1 s after the first base
 /// station connects, START 2 s later, plus the processes' start-up).
@@ -378,6 +390,26 @@ struct Match {
     watchers: Vec<Proc>,
     /// The first thing that went wrong, if any: the match still stops every child and reports.
     failure: Option<anyhow::Error>,
+    /// Every child's memory and open files over the match.
+    sampler: crate::shell::proc_sample::Sampler,
+}
+
+impl Match {
+    /// Every child's name and pid.
+    fn pids(&self) -> impl Iterator<Item = (&str, u32)> {
+        std::iter::once(&self.sim)
+            .chain(&self.referee)
+            .chain(&self.robots)
+            .chain(&self.watchers)
+            .map(|p| (p.name.as_str(), p.child.id()))
+    }
+
+    /// A round of samples when one is due, or now (`force`).
+    fn sample(&mut self, force: bool) {
+        let pids: Vec<(String, u32)> = self.pids().map(|(n, p)| (n.to_string(), p)).collect();
+        self.sampler
+            .maybe(pids.iter().map(|(n, p)| (n.as_str(), *p)), force);
+    }
 }
 
 /// What `run` works from, resolved once from the flags and the scenario.
@@ -389,6 +421,7 @@ struct Plan {
     endpoint: String,
     rt_args: Vec<String>,
     loss: f64,
+    loss_burst: f64,
     delay_ms: f64,
     /// The team channel's flags for each process of a team (one group port per team and per
     /// match, so two matches on one host do not hear each other).
@@ -439,6 +472,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
         })
     };
     watch(&mut m, &plan);
+    m.sample(true);
     bare_stop.store(true, Ordering::Relaxed);
     let interrupted = INTERRUPTED.load(Ordering::SeqCst);
     stop_all(&mut m);
@@ -503,6 +537,7 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
             .map(|p| vec!["--rt-priority".to_string(), p.to_string()])
             .unwrap_or_default(),
         loss: faults.loss,
+        loss_burst: faults.burst,
         delay_ms: faults.delay_us as f64 / 1000.0,
         netns: a.netns.clone(),
         host_addr: a.host_addr,
@@ -604,6 +639,9 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
     if p.netns.is_some() {
         args.extend(["--team-iface".into(), "eth0".into()]);
     }
+    if p.loss_burst >= 1.0 {
+        args.extend(["--loss-burst".into(), p.loss_burst.to_string()]);
+    }
     if !a.no_referee {
         args.push("--wait-for-start".into());
     }
@@ -624,6 +662,10 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
         robots: Vec::new(),
         watchers: Vec::new(),
         failure: None,
+        sampler: crate::shell::proc_sample::Sampler::new(
+            Duration::from_secs_f64(a.sample_s),
+            Instant::now(),
+        ),
     };
     if ready_rx.recv_timeout(Duration::from_secs(30)).is_err() {
         m.failure = Some(anyhow::anyhow!(
@@ -754,6 +796,7 @@ fn watch(m: &mut Match, p: &Plan) {
             ));
             break;
         }
+        m.sample(false);
         std::thread::sleep(Duration::from_millis(20));
     }
 }
@@ -796,6 +839,11 @@ fn summarize(
         .filter_map(last_of::<BaseStationSummary>)
         .map(|b| (b.basestation, b.roles))
         .collect();
+    let resources = std::mem::replace(
+        &mut m.sampler,
+        crate::shell::proc_sample::Sampler::new(Duration::ZERO, started),
+    )
+    .finish(RESOURCE_WARMUP_S);
     let children = std::iter::once(&mut m.sim)
         .chain(m.referee.iter_mut())
         .chain(m.robots.iter_mut())
@@ -820,6 +868,7 @@ fn summarize(
         seed: p.seed,
         planner: a.planner,
         loss: p.loss,
+        loss_burst: p.loss_burst,
         delay_ms: p.delay_ms,
         team_bus: format!("{:?}", a.team_bus).to_lowercase(),
         netns: p.netns.clone(),
@@ -846,6 +895,7 @@ fn summarize(
             rejected: r.rejected,
         }),
         children,
+        resources,
         bare_loop: bare,
         sim: SimLoopSummary {
             world_loop: sim.world_loop,
@@ -902,6 +952,19 @@ fn print_text(s: &MatchSummary) {
             bus.lost,
             bus.rejected,
             bus.bytes_per_s
+        );
+    }
+    // Memory and files: the process that grew most after the warm-up (long matches only).
+    let worst = s
+        .resources
+        .iter()
+        .filter_map(|c| Some((c.rss_growth?, c.fd_growth?, &c.name)))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    if let Some((rss, fds, name)) = worst {
+        println!(
+            "  after the first {:.0} s: largest memory growth {:+.1} % ({name}, {fds:+} files)",
+            RESOURCE_WARMUP_S,
+            100.0 * rss
         );
     }
 }

@@ -92,7 +92,7 @@ pub fn run(a: MergeArgs) -> anyhow::Result<ExitCode> {
     let gathered = gather(parts, Some(build_version())).map_err(|e| UsageError(e.to_string()))?;
     match gathered {
         Gathered::Run(run) => {
-            let (spec, file, report) = report_of(run)?;
+            let (spec, file, report) = report_of(*run)?;
             print_report(&spec, &file, &report, a.json, a.plot.as_deref(), None)?;
         }
         Gathered::Sweep { sweep, cells } => {

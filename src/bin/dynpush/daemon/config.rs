@@ -104,7 +104,7 @@ impl RobotConfigFile {
         Faults {
             loss: self.loss.unwrap_or(0.0),
             delay_us: self.delay_ms.map_or(0, |ms| (ms * 1000.0).round() as u64),
-            jitter_us: 0,
+            ..Faults::default()
         }
     }
 }

@@ -10,6 +10,10 @@ pub struct FaultArgs {
     /// Drop this fraction of team messages, 0 to 1 (seeded).
     #[arg(long, value_parser = fraction)]
     pub loss: Option<f64>,
+    /// Lose them in bursts: the mean length of a run of lost messages (1 to 1000; a run no
+    /// longer than independent loss's own, 1/(1 - loss), is independent loss).
+    #[arg(long, value_parser = burst_len)]
+    pub loss_burst: Option<f64>,
     /// Delay every team message by this many milliseconds (0 to 10000).
     #[arg(long, alias = "latency-ms", value_parser = delay_ms)]
     pub delay_ms: Option<f64>,
@@ -20,6 +24,7 @@ impl FaultArgs {
     pub fn faults(&self, base: Faults) -> Faults {
         Faults {
             loss: self.loss.unwrap_or(base.loss),
+            burst: self.loss_burst.unwrap_or(base.burst),
             delay_us: self
                 .delay_ms
                 .map_or(base.delay_us, |ms| (ms * 1000.0).round() as u64),
@@ -39,7 +44,7 @@ fn number(s: &str) -> Result<f64, String> {
     Ok(v)
 }
 
-fn within(s: &str, lo: f64, hi: f64) -> Result<f64, String> {
+pub fn within(s: &str, lo: f64, hi: f64) -> Result<f64, String> {
     let v = number(s)?;
     if !(lo..=hi).contains(&v) {
         return Err(format!("{v} is outside [{lo}, {hi}]"));
@@ -50,6 +55,11 @@ fn within(s: &str, lo: f64, hi: f64) -> Result<f64, String> {
 /// A fraction, 0 to 1.
 pub fn fraction(s: &str) -> Result<f64, String> {
     within(s, 0.0, 1.0)
+}
+
+/// A mean burst length in messages, 1 to 1000.
+pub fn burst_len(s: &str) -> Result<f64, String> {
+    within(s, 1.0, 1000.0)
 }
 
 /// A delay in milliseconds, 0 to 10 s.
@@ -139,9 +149,11 @@ mod tests {
             loss: 0.1,
             delay_us: 5_000,
             jitter_us: 7,
+            burst: 0.0,
         };
         let f = FaultArgs {
             loss: None,
+            loss_burst: Some(4.0),
             delay_ms: Some(2.5),
         }
         .faults(base);
@@ -150,7 +162,8 @@ mod tests {
             Faults {
                 loss: 0.1,
                 delay_us: 2_500,
-                jitter_us: 7
+                jitter_us: 7,
+                burst: 4.0,
             }
         );
     }

@@ -10,6 +10,7 @@ pub mod lab_run;
 pub mod msl_game;
 pub mod msl_logs;
 pub mod multicast;
+pub mod proc_sample;
 pub mod tap;
 pub mod team_key;
 pub mod web;
