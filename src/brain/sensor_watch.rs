@@ -3,7 +3,7 @@
 //! no kick) until both streams are back. Silence is measured on the brain's own clock, from the
 //! tick a stream's last frame arrived, so a driver's clock does not matter.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::clock::Micros;
 
@@ -23,7 +23,9 @@ pub struct SensorWatch {
     stats: SensorWatchStats,
 }
 
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize)]
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
 pub struct SensorWatchStats {
     /// Times the robot stopped because odometry went silent.
     pub odometry_silences: u32,

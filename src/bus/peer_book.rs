@@ -6,7 +6,10 @@
 //! MSL team channels (Tech United's comm, the Falcons' RtDB comm) identify a sender by the id in
 //! its datagram; on one host every robot sends from 127.0.0.1, so the id is bound to the source
 //! *port* too: a datagram claiming a live teammate's id from another socket is refused. A robot
-//! that restarts gets a new socket: once its old binding fell silent, the new one takes over.
+//! that restarts gets a new socket: once its old binding fell silent, the new one takes over —
+//! or at once on a keyed team, where only a teammate can seal a share: a new socket whose first
+//! share counts from the start again and is stamped after the old life's last is the robot
+//! restarted (a genuine frame captured and sent again is older, and still refused).
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
@@ -66,6 +69,8 @@ pub struct PeerBook {
     period_us: Micros,
     /// The shortest silence that means gone, in share periods (the limit on a clean link).
     floor_periods: u32,
+    /// The team's frames are sealed with its key (`proto::seal`): nobody else can make one.
+    sealed: bool,
     peers: BTreeMap<RobotId, Peer>,
 }
 
@@ -78,8 +83,15 @@ impl PeerBook {
             own,
             period_us,
             floor_periods: silent_periods.max(1),
+            sealed: false,
             peers: BTreeMap::new(),
         }
+    }
+
+    /// Every datagram that reaches the book was sealed with the team's key and checked.
+    pub fn sealed(mut self, sealed: bool) -> Self {
+        self.sealed = sealed;
+        self
     }
 
     fn silence_us(&self, p: &Peer) -> Micros {
@@ -122,7 +134,10 @@ impl PeerBook {
         let alive = old.present && now.saturating_sub(old.heard_us) <= self.silence_us(old);
         let p = self.peers.get_mut(&id).expect("looked up above");
         if p.source != source {
-            if alive {
+            // Only a teammate seals: a new socket counting from the start again with a newer
+            // stamp is the robot's new life, taken without waiting for the old one's silence.
+            let restarted = self.sealed && seq < p.last_seq && stamp_us > p.last_stamp_us;
+            if alive && !restarted {
                 return Err(Refused::SourceMismatch);
             }
             // A new life stamps its shares later than the old one's last (the team clock goes
@@ -252,6 +267,33 @@ mod tests {
             Ok(Some(Presence::Restarted(3)))
         );
         assert_eq!(b.admit(3, 2, 9_600, at(7000), 400 * MS), Ok(None));
+    }
+
+    #[test]
+    fn on_a_keyed_team_a_restart_is_taken_at_once_and_a_captured_frame_is_not() {
+        let mut b = PeerBook::new(1, 100 * MS, 3).sealed(true);
+        b.admit(3, 899, 8_900, at(5000), 0).unwrap();
+        b.admit(3, 900, 9_000, at(5000), 10 * MS).unwrap();
+        // A genuine frame caught earlier, sent from elsewhere while A3 lives: older stamp.
+        assert_eq!(
+            b.admit(3, 899, 8_900, at(9000), 50 * MS),
+            Err(Refused::SourceMismatch)
+        );
+        // The same frame racing ahead of the original does not count from the start again.
+        assert_eq!(
+            b.admit(3, 901, 9_100, at(9000), 60 * MS),
+            Err(Refused::SourceMismatch)
+        );
+        // The restarted process: new socket, sequence from 0, stamped later. Taken at once.
+        assert_eq!(
+            b.admit(3, 0, 9_150, at(7000), 70 * MS),
+            Ok(Some(Presence::Restarted(3)))
+        );
+        // And the old socket is the stranger now.
+        assert_eq!(
+            b.admit(3, 902, 9_200, at(5000), 80 * MS),
+            Err(Refused::SourceMismatch)
+        );
     }
 
     #[test]

@@ -9,7 +9,7 @@ use dynpush_proto::team::{RoleTag, TeamShare};
 use dynpush_proto::RobotId;
 
 use crate::clock::Micros;
-use crate::strategy::RoleAgreement;
+use crate::strategy::{RejoinWatch, RoleAgreement};
 use crate::team::{OwnPicture, TeamWorld, TeamWorldView};
 
 #[derive(Debug, Clone, Default)]
@@ -20,6 +20,8 @@ pub struct BaseStation {
     pub team: TeamWorld,
     /// Whether the team agrees on its ball player, as heard on the team channel.
     pub agreement: RoleAgreement,
+    /// Robots that came back (a restarted daemon) and how soon the team agreed again.
+    pub rejoins: RejoinWatch,
     /// The referee lets play go on (its last command was START).
     play_on: bool,
 }
@@ -63,11 +65,23 @@ impl BaseStation {
         })
     }
 
+    /// A teammate's share (sequence number `seq`) arrived at `now`.
+    pub fn hear(&mut self, robot: RobotId, seq: u32, share: &TeamShare, now: Micros) {
+        self.team.hear(robot, share, now);
+        self.rejoins.heard(robot, seq, now);
+    }
+
     /// One look at the team's claims, `dt_s` after the last (only team players count: robots
     /// whose shares carry one of the five roles). Sampled at the worldstate rate; a share is up
     /// to a period old, so a handover shows as a sample or two.
     pub fn sample_roles(&mut self, now: Micros, dt_s: f64) {
-        let roles: Vec<RoleTag> = self.team.fresh_mates(now).map(|(_, s, _)| s.role).collect();
+        let claims: Vec<(RobotId, RoleTag)> = self
+            .team
+            .fresh_mates(now)
+            .map(|(id, s, _)| (id, s.role))
+            .collect();
+        self.rejoins.look(now, &claims);
+        let roles: Vec<RoleTag> = claims.iter().map(|(_, r)| *r).collect();
         if !self.play_on || roles.iter().all(|r| *r == RoleTag::Other) {
             self.agreement.pause();
             return;

@@ -11,7 +11,7 @@ use crate::lab::{Decision, TeamBallFigures};
 use crate::record::McapStats;
 use crate::refbox::Phase;
 use crate::rt::LoopStats;
-use crate::strategy::RoleAgreement;
+use crate::strategy::{Rejoin, RoleAgreement};
 
 use super::PerTeam;
 
@@ -57,6 +57,9 @@ pub struct RobotFinalBrain {
     pub push_declines: u32,
     pub aborts: u32,
     pub phase: String,
+    /// Its hardware's silences (the sim gone, a driver stopped) and its safe state at the end.
+    #[serde(default)]
+    pub sensors: crate::brain::SensorWatchStats,
 }
 
 /// The part of a robot daemon's final status (`dynpush robot`, its last line) a match keeps.
@@ -92,6 +95,9 @@ pub struct RefboxSummary {
 pub struct BaseStationSummary {
     pub basestation: String,
     pub roles: RoleAgreement,
+    /// Robots heard again after a restart or a silence, and how soon the team agreed.
+    #[serde(default)]
+    pub rejoins: Vec<Rejoin>,
 }
 
 /// The live view's stream, all pages together.

@@ -11,7 +11,7 @@ use crate::config::Planner;
 use crate::lab::{Decision, TeamBallFigures};
 use crate::refbox::Phase;
 use crate::rt::LoopStats;
-use crate::strategy::RoleAgreement;
+use crate::strategy::{Rejoin, RoleAgreement};
 
 /// A value for each team.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
@@ -46,6 +46,10 @@ pub struct RobotSummary {
     /// The public id of the key sealing its team's frames (`None`: it ran without one).
     #[serde(default)]
     pub team_key: Option<String>,
+    /// Times its sensor streams fell silent (it stood in its safe state), and whether it
+    /// still did at the end.
+    #[serde(default)]
+    pub sensors: crate::brain::SensorWatchStats,
 }
 
 impl RobotSummary {
@@ -64,6 +68,7 @@ impl RobotSummary {
             referee_mode: f.referee_mode,
             last_abort: f.last_abort,
             team_key: f.team_key,
+            sensors: f.brain.sensors,
         }
     }
 }
@@ -91,6 +96,16 @@ pub struct ChildExit {
     pub name: String,
     pub pid: u32,
     pub exit: Option<i32>,
+}
+
+/// A child killed (SIGKILL) and started again with its own command line.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct ChildRestart {
+    pub name: String,
+    /// Seconds after the sim came up.
+    pub at_s: f64,
+    pub old_pid: u32,
+    pub new_pid: u32,
 }
 
 /// The machine the match ran on (figures are quoted with it).
@@ -166,6 +181,12 @@ pub struct MatchSummary {
     /// Each child's memory and open files, sampled every `--sample-s` while it ran.
     #[serde(default)]
     pub resources: Vec<super::ChildResources>,
+    /// Children killed and started again mid-match (`--restart`).
+    #[serde(default)]
+    pub restarts: Vec<ChildRestart>,
+    /// Per team, robots its base station heard come back and how soon the team agreed.
+    #[serde(default)]
+    pub rejoins: BTreeMap<String, Vec<Rejoin>>,
     /// The bare 1 kHz sleep loop measured in this process meanwhile: the machine's own
     /// reference for the motion loops' lateness.
     pub bare_loop: LoopStats,

@@ -11,8 +11,8 @@ pub use children::{
     SimSummary, StreamFigures, ViewSummary,
 };
 pub use match_summary::{
-    ChildExit, MachineInfo, MatchFormat, MatchSummary, PerTeam, RefereeSummary, RobotSummary,
-    SimLoopSummary,
+    ChildExit, ChildRestart, MachineInfo, MatchFormat, MatchSummary, PerTeam, RefereeSummary,
+    RobotSummary, SimLoopSummary,
 };
 pub use resources::{ChildResources, ResourceSample};
 

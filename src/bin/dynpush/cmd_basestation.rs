@@ -63,10 +63,14 @@ pub fn run(a: BasestationArgs) -> anyhow::Result<ExitCode> {
             _ = shutdown_signal() => Ok(ExitCode::SUCCESS),
             _ = duration => Ok(ExitCode::SUCCESS),
         };
-        // Last line: what the team channel said about the team's roles.
-        let summary = dynpush::summary::BaseStationSummary {
-            basestation: a.team.as_str().to_string(),
-            roles: lock(&state).agreement,
+        // Last line: what the team channel said about the team's roles and returns.
+        let summary = {
+            let st = lock(&state);
+            dynpush::summary::BaseStationSummary {
+                basestation: a.team.as_str().to_string(),
+                roles: st.agreement,
+                rejoins: st.rejoins.rejoins.clone(),
+            }
         };
         println!("{}", serde_json::to_string(&summary).unwrap_or_default());
         r
@@ -97,9 +101,7 @@ async fn station(
                             Expect::team_at(team, clock.now_us()).with_key(key),
                         ) {
                             if id == Some(env.robot) {
-                                lock(&station)
-                                    .team
-                                    .hear(env.robot, &env.body, clock.now_us());
+                                lock(&station).hear(env.robot, env.seq, &env.body, clock.now_us());
                             }
                         }
                     })
@@ -118,7 +120,7 @@ async fn station(
                     let now = clock.now_us();
                     let expect = Expect::team_at(team, now).with_key(key);
                     if let Ok(env) = decode::<TeamShare>(&buf[..n], expect) {
-                        lock(&station).team.hear(env.robot, &env.body, now);
+                        lock(&station).hear(env.robot, env.seq, &env.body, now);
                     }
                 }
             });

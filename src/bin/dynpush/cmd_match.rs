@@ -19,12 +19,13 @@ use dynpush::play::Planner;
 use dynpush::rt::bare_sleep_loop;
 use dynpush::scenario::ScenarioFile;
 use dynpush::summary::{
-    self, BaseStationSummary, ChildExit, MachineInfo, MatchFormat, MatchSummary, PerTeam,
-    RefboxSummary, RefereeSummary, RobotSummary, SimLoopSummary, SimSummary,
+    self, BaseStationSummary, ChildExit, ChildRestart, MachineInfo, MatchFormat, MatchSummary,
+    PerTeam, RefboxSummary, RefereeSummary, RobotSummary, SimLoopSummary, SimSummary,
 };
 
 use crate::shell::args::{self, FaultArgs};
 use crate::shell::multicast::TeamBus;
+use crate::shell::restart_at::{self, RestartAt};
 use crate::shell::team_key::{new_secret, KEY_ENV};
 
 /// What kind of match: a drill of the push play, or a whole refereed game.
@@ -123,6 +124,11 @@ pub struct MatchArgs {
     /// `resources`; growth counted after the first 2 minutes).
     #[arg(long, default_value_t = 60.0, value_parser = sample_s)]
     sample_s: f64,
+    /// Kill this child (SIGKILL) S seconds into the match and start it again with the same
+    /// command line (repeatable): a robot (`A3@20`), a base station (`basestation-B@30`) or
+    /// the sim server (`sim@25`: a new world, the robots safe while it is gone).
+    #[arg(long, value_name = "NAME@S", value_parser = restart_at::parse)]
+    restart: Vec<RestartAt>,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -161,6 +167,15 @@ struct Proc {
     name: String,
     child: Child,
     lines: Arc<Mutex<Vec<String>>>,
+    /// How it was started, to start it again (`--restart`).
+    respawn: Respawn,
+}
+
+#[derive(Debug, Clone)]
+struct Respawn {
+    args: Vec<String>,
+    netns: Option<PathBuf>,
+    secret: Option<String>,
 }
 
 fn spawn(name: &str, args: &[String], ready: Option<mpsc::Sender<()>>) -> anyhow::Result<Proc> {
@@ -236,6 +251,11 @@ fn spawn_in(
         name: name.to_string(),
         child,
         lines,
+        respawn: Respawn {
+            args: args.to_vec(),
+            netns: netns.map(std::path::Path::to_path_buf),
+            secret: team_secret.map(str::to_string),
+        },
     })
 }
 
@@ -392,6 +412,11 @@ struct Match {
     failure: Option<anyhow::Error>,
     /// Every child's memory and open files over the match.
     sampler: crate::shell::proc_sample::Sampler,
+    /// When the sim came up: `--restart` moments count from here.
+    started: Instant,
+    /// Restarts still to come, and those done.
+    restarts: Vec<RestartAt>,
+    restarted: Vec<ChildRestart>,
 }
 
 impl Match {
@@ -402,6 +427,43 @@ impl Match {
             .chain(&self.robots)
             .chain(&self.watchers)
             .map(|p| (p.name.as_str(), p.child.id()))
+    }
+
+    /// Every restart whose moment has come: the child killed, reaped and started again with
+    /// its own command line, namespace and secret.
+    fn restart_due(&mut self) -> anyhow::Result<()> {
+        let now_s = self.started.elapsed().as_secs_f64();
+        while let Some(i) = self.restarts.iter().position(|r| r.at_s <= now_s) {
+            let r = self.restarts.remove(i);
+            let proc = std::iter::once(&mut self.sim)
+                .chain(self.robots.iter_mut())
+                .chain(self.referee.iter_mut())
+                .find(|p| p.name == r.name)
+                .with_context(|| format!("--restart: no child {} in this match", r.name))?;
+            let old_pid = proc.child.id();
+            let _ = proc.child.kill();
+            let _ = proc.child.wait();
+            let spec = proc.respawn.clone();
+            *proc = spawn_in(
+                &r.name,
+                &spec.args,
+                None,
+                spec.netns.as_deref(),
+                spec.secret.as_deref(),
+            )?;
+            eprintln!(
+                "dynpush match: {} killed at {now_s:.1} s (pid {old_pid}) and started again (pid {})",
+                r.name,
+                proc.child.id()
+            );
+            self.restarted.push(ChildRestart {
+                name: r.name,
+                at_s: now_s,
+                old_pid,
+                new_pid: proc.child.id(),
+            });
+        }
+        Ok(())
     }
 
     /// A round of samples when one is due, or now (`force`).
@@ -475,7 +537,7 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
     m.sample(true);
     bare_stop.store(true, Ordering::Relaxed);
     let interrupted = INTERRUPTED.load(Ordering::SeqCst);
-    stop_all(&mut m);
+    stop_all(&mut m, a.record.as_deref());
     let bare = bare.join().unwrap_or_default();
     let summary = summarize(&a, &plan, &mut m, started, interrupted, bare);
     if a.json {
@@ -520,6 +582,22 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
     }
     let seed = a.seed.unwrap_or(file.seed);
     let scn = file.resolve(seed);
+    let robot_names: Vec<String> = scn
+        .robots
+        .iter()
+        .map(|r| format!("{}{}", r.team, r.id))
+        .collect();
+    for r in &a.restart {
+        let referee_needed = r.name.starts_with("basestation-") && a.no_referee;
+        if !restart_at::restartable(&r.name, &robot_names) || referee_needed {
+            return Err(crate::UsageError(format!(
+                "--restart {}: only this match's robots ({}), base stations and sim restart",
+                r.name,
+                robot_names.join(", ")
+            ))
+            .into());
+        }
+    }
     let duration_s = match a.format {
         Format::Drill => a.duration.unwrap_or(scn.duration_s),
         Format::FiveVsFive => a.duration.unwrap_or(2.0 * a.half_s + GAME_STOPPAGES_S),
@@ -666,6 +744,9 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
             Duration::from_secs_f64(a.sample_s),
             Instant::now(),
         ),
+        started: Instant::now(),
+        restarts: a.restart.clone(),
+        restarted: Vec::new(),
     };
     if ready_rx.recv_timeout(Duration::from_secs(30)).is_err() {
         m.failure = Some(anyhow::anyhow!(
@@ -782,6 +863,10 @@ fn watch(m: &mut Match, p: &Plan) {
                 break;
             }
         }
+        if let Err(e) = m.restart_due() {
+            m.failure = Some(e);
+            break;
+        }
         if let Some(r) = m
             .robots
             .iter_mut()
@@ -801,7 +886,7 @@ fn watch(m: &mut Match, p: &Plan) {
     }
 }
 
-fn stop_all(m: &mut Match) {
+fn stop_all(m: &mut Match, record: Option<&std::path::Path>) {
     // Robots first (each halts itself on the way out), then the sim.
     for r in &mut m.robots {
         stop(r, Duration::from_secs(5));
@@ -811,10 +896,36 @@ fn stop_all(m: &mut Match) {
         stop(p, Duration::from_secs(5));
     }
     stop(&mut m.sim, Duration::from_secs(5));
-    // The recorder last, so it has everything the others said on their way out.
+    // The recorder last, so it has everything the others said on their way out. It writes
+    // the MCAP file from its spool only now (a 30-minute match spools ~4 GB, minutes of
+    // work): it is given time for as long as the file grows.
     for p in m.watchers.iter_mut() {
-        stop(p, Duration::from_secs(10));
+        match record {
+            Some(file) if p.name == "record" => stop_while_growing(p, file),
+            _ => stop(p, Duration::from_secs(10)),
+        }
     }
+}
+
+/// SIGTERM, then SIGKILL once `file` has not grown for 10 s (or after 15 minutes in all).
+fn stop_while_growing(p: &mut Proc, file: &std::path::Path) {
+    let size = || std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
+    signal(p, libc::SIGTERM);
+    let give_up = Instant::now() + Duration::from_secs(15 * 60);
+    let (mut last, mut grew_at) = (size(), Instant::now());
+    while Instant::now() < give_up && grew_at.elapsed() < Duration::from_secs(10) {
+        if matches!(p.child.try_wait(), Ok(Some(_))) {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(50));
+        let now = size();
+        if now != last {
+            (last, grew_at) = (now, Instant::now());
+        }
+    }
+    tracing::warn!(child = %p.name, "stopped writing {}; killing", file.display());
+    let _ = p.child.kill();
+    let _ = p.child.wait();
 }
 
 fn summarize(
@@ -832,12 +943,19 @@ fn summarize(
         .iter()
         .map(|r| RobotSummary::of(&r.name, last_of(r)))
         .collect();
-    let role_agreement = m
+    let stations: Vec<BaseStationSummary> = m
         .referee
         .iter()
         .filter(|p| p.name.starts_with("basestation-"))
         .filter_map(last_of::<BaseStationSummary>)
-        .map(|b| (b.basestation, b.roles))
+        .collect();
+    let role_agreement = stations
+        .iter()
+        .map(|b| (b.basestation.clone(), b.roles))
+        .collect();
+    let rejoins = stations
+        .into_iter()
+        .map(|b| (b.basestation, b.rejoins))
         .collect();
     let resources = std::mem::replace(
         &mut m.sampler,
@@ -896,6 +1014,8 @@ fn summarize(
         }),
         children,
         resources,
+        restarts: m.restarted.clone(),
+        rejoins,
         bare_loop: bare,
         sim: SimLoopSummary {
             world_loop: sim.world_loop,

@@ -693,7 +693,8 @@ async fn open_team_channel(
         }
         TeamBus::Multicast => {
             let group = d.team_net.group(team);
-            let book = PeerBook::new(id, d.share_period_us, d.team_net.silent_periods);
+            let book = PeerBook::new(id, d.share_period_us, d.team_net.silent_periods)
+                .sealed(w.key.is_some());
             let rx = tokio::spawn(receive_multicast(
                 w.clone(),
                 group.receiver()?,

@@ -11,6 +11,7 @@ pub mod msl_game;
 pub mod msl_logs;
 pub mod multicast;
 pub mod proc_sample;
+pub mod restart_at;
 pub mod tap;
 pub mod team_key;
 pub mod web;
