@@ -24,6 +24,19 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 HALF=${1:-60}
 RATE=${2:-10000}
+# Python's zenoh from PyPI, before the namespace (where no registry can be reached).
+if [ -z "${DYNPUSH_PYTHON:-}" ]; then
+  venv=/tmp/dynpush-zenoh-cli
+  if ! "$venv/bin/python" -c 'import zenoh' 2>/dev/null; then
+    { python3 -m venv "$venv" && "$venv/bin/pip" install --quiet --disable-pip-version-check eclipse-zenoh; } >&2 || true
+  fi
+  if "$venv/bin/python" -c 'import zenoh' 2>/dev/null; then
+    export DYNPUSH_PYTHON="$venv/bin/python"
+  else
+    export DYNPUSH_PYTHON=python3
+  fi
+fi
+py=$DYNPUSH_PYTHON
 if [ "$(id -u)" = 0 ] && [ -z "${DYNPUSH_BENCH_NETNS:-}" ]; then
   exec env DYNPUSH_BENCH_NETNS=1 unshare -n -- bash -c 'ip link set lo up && exec "$0" "$@"' "$0" "$@"
 fi
@@ -31,15 +44,6 @@ cargo build --release --quiet
 bin=target/release/dynpush
 out=target/hostile-bench
 rm -rf "$out" && mkdir -p "$out"
-py=${DYNPUSH_PYTHON:-}
-if [ -z "$py" ]; then
-  venv=/tmp/dynpush-zenoh-cli
-  if [ ! -x "$venv/bin/python" ]; then
-    python3 -m venv "$venv" && "$venv/bin/pip" install --quiet --disable-pip-version-check eclipse-zenoh || true
-  fi
-  py="$venv/bin/python"
-fi
-[ -x "$py" ] || py=python3
 ZPORT=7480
 TPORT=7470
 limit=$((2 * HALF + 150))
@@ -127,7 +131,7 @@ try:
     import zenoh
     conf = zenoh.Config.from_json5(json.dumps({
         "mode": "peer", "connect": {"endpoints": [f"tcp/127.0.0.1:{zport}"]},
-        "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": False}}}))
+        "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": True, "multihop": False}}}))
     for _ in range(100):
         try:
             z = zenoh.open(conf)
@@ -141,8 +145,10 @@ pubs = {}
 if z is not None:
     def on_referee(s):
         team = str(s.key_expr).split("/")[2]
-        if team in referee_caught:
-            referee_caught[team].append(bytes(s.payload.to_bytes()))
+        b = bytes(s.payload.to_bytes())
+        # Only the base stations' sealed frames (our own puts come back to us too).
+        if team in referee_caught and len(b) > SEAL and b[:2] == b"\xa7\x5e":
+            referee_caught[team].append(b)
             del referee_caught[team][:-50]
     sub = z.declare_subscriber("dynpush/team/*/referee", on_referee)
     pubs = {t: z.declare_publisher(f"dynpush/team/{t}/referee") for t in "AB"}
@@ -164,30 +170,40 @@ def impersonate():
 t0 = time.time()
 n = 0
 next_referee = t0
-while not stop.is_set() and time.time() - t0 < limit:
-    for _ in range(50):
-        port = tport + (n & 1)
-        kind, b = one(port)
-        try:
-            tx.sendto(b, (GROUP, port))
-            count(kind)
-        except OSError:
-            count("send_error")
-        n += 1
-    if pubs and time.time() >= next_referee:
-        next_referee += 0.25
-        impersonate()
-    ahead = n / rate - (time.time() - t0)
-    if ahead > 0:
-        time.sleep(ahead)
+error = None
+try:
+  while not stop.is_set() and time.time() - t0 < limit:
+      for _ in range(50):
+          port = tport + (n & 1)
+          kind, b = one(port)
+          try:
+              tx.sendto(b, (GROUP, port))
+              count(kind)
+          except OSError:
+              count("send_error")
+          n += 1
+      if pubs and time.time() >= next_referee:
+          next_referee += 0.25
+          impersonate()
+      ahead = n / rate - (time.time() - t0)
+      if ahead > 0:
+          time.sleep(ahead)
+except Exception as e:  # what went wrong is kept with the counts, and the process still ends
+    error = repr(e)
 elapsed = time.time() - t0
 json.dump({"seconds": elapsed, "datagrams": n, "rate": n / max(elapsed, 1e-9), "sent": sent,
-           "referee_impersonator": z is not None}, open(out, "w"))
-print(f"attacker: {n} datagrams in {elapsed:.1f} s", file=sys.stderr)
+           "referee_impersonator": z is not None, "error": error}, open(out, "w"))
+print(f"attacker: {n} datagrams in {elapsed:.1f} s" + (f", stopped by {error}" if error else ""),
+      file=sys.stderr)
+sys.stderr.flush()
+# Zenoh's threads would keep the interpreter alive.
+os._exit(0)
 PY
 attacker=$!
 wait "$game" || echo "the match exited with an error (see $out/match.log)" >&2
 kill -TERM "$attacker" 2>/dev/null || true
+for _ in $(seq 50); do kill -0 "$attacker" 2>/dev/null || break; sleep 0.1; done
+kill -KILL "$attacker" 2>/dev/null || true
 wait "$attacker" 2>/dev/null || true
 echo "commit $(git rev-parse --short HEAD 2>/dev/null || echo '?')"
 python3 - "$out/summary.json" "$out/attacker.json" "$out/attacker.log" <<'PY'

@@ -9,7 +9,8 @@
 //! that restarts gets a new socket: once its old binding fell silent, the new one takes over —
 //! or at once on a keyed team, where only a teammate can seal a share: a new socket whose first
 //! share counts from the start again and is stamped after the old life's last is the robot
-//! restarted (a genuine frame captured and sent again is older, and still refused).
+//! restarted (a genuine frame captured and sent again is older, and still refused), and the
+//! binding follows the newest frames, so a relay heard before the robot itself cannot hold it.
 
 use std::collections::BTreeMap;
 use std::net::SocketAddr;
@@ -133,9 +134,13 @@ impl PeerBook {
         };
         let alive = old.present && now.saturating_sub(old.heard_us) <= self.silence_us(old);
         let p = self.peers.get_mut(&id).expect("looked up above");
-        if p.source != source {
-            // Only a teammate seals: a new socket counting from the start again with a newer
-            // stamp is the robot's new life, taken without waiting for the old one's silence.
+        // Only a teammate seals. On a keyed team a frame newer than any taken (sequence and
+        // stamp) is the robot's own wherever it comes from, so the binding follows the robot's
+        // newest frames: a copy relayed by someone who heard the robot before we did cannot
+        // keep it. A new socket counting from the start again with a newer stamp is the
+        // robot's new life, taken without waiting for the old one's silence.
+        let newest = seq > p.last_seq && stamp_us > p.last_stamp_us;
+        if p.source != source && !(self.sealed && newest && alive) {
             let restarted = self.sealed && seq < p.last_seq && stamp_us > p.last_stamp_us;
             if alive && !restarted {
                 return Err(Refused::SourceMismatch);
@@ -279,9 +284,19 @@ mod tests {
             b.admit(3, 899, 8_900, at(9000), 50 * MS),
             Err(Refused::SourceMismatch)
         );
-        // The same frame racing ahead of the original does not count from the start again.
+        // A copy of A3's next frame that reached us before the original (someone heard A3
+        // first and relayed it): its content is A3's own, and it is taken; the original, when
+        // it comes, is the duplicate.
+        assert_eq!(b.admit(3, 901, 9_100, at(9000), 60 * MS), Ok(None));
         assert_eq!(
-            b.admit(3, 901, 9_100, at(9000), 60 * MS),
+            b.admit(3, 901, 9_100, at(5000), 61 * MS),
+            Err(Refused::SourceMismatch)
+        );
+        // A3's next frame from its own socket takes the binding back; the relay's copy of it
+        // is refused.
+        assert_eq!(b.admit(3, 902, 9_120, at(5000), 62 * MS), Ok(None));
+        assert_eq!(
+            b.admit(3, 902, 9_120, at(9000), 63 * MS),
             Err(Refused::SourceMismatch)
         );
         // The restarted process: new socket, sequence from 0, stamped later. Taken at once.
@@ -289,9 +304,9 @@ mod tests {
             b.admit(3, 0, 9_150, at(7000), 70 * MS),
             Ok(Some(Presence::Restarted(3)))
         );
-        // And the old socket is the stranger now.
+        // And the old life's frames are the stranger's now.
         assert_eq!(
-            b.admit(3, 902, 9_200, at(5000), 80 * MS),
+            b.admit(3, 902, 9_120, at(5000), 80 * MS),
             Err(Refused::SourceMismatch)
         );
     }
