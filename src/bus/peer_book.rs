@@ -312,6 +312,27 @@ mod tests {
     }
 
     #[test]
+    fn on_a_keyed_team_a_teammate_first_heard_through_a_relay_is_bound_to_its_own_socket() {
+        // A4 starts after A2 and first hears A2 by a stranger's copy of A2's sealed share.
+        let mut b = PeerBook::new(4, 100 * MS, 10).sealed(true);
+        let (relay, a2) = (at(9000), at(5002));
+        assert_eq!(
+            b.admit(2, 40, 4_000, relay, 0),
+            Ok(Some(Presence::Joined(2)))
+        );
+        // A2's next share from its own socket is newer than anything taken: A2's, taken.
+        for k in 41..60u32 {
+            let t = Micros::from(k - 40) * 100 * MS;
+            assert_eq!(b.admit(2, k, 4_000 + u64::from(k), a2, t), Ok(None), "{k}");
+            // The relay's copy of each, a moment later, is refused.
+            assert_eq!(
+                b.admit(2, k, 4_000 + u64::from(k), relay, t + MS),
+                Err(Refused::SourceMismatch)
+            );
+        }
+    }
+
+    #[test]
     fn an_old_frame_from_a_new_socket_after_the_robot_fell_silent_is_a_replay() {
         let mut b = PeerBook::new(1, 100 * MS, 3);
         b.admit(4, 10, 5_000, at(5000), 0).unwrap();
