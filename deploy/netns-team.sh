@@ -59,7 +59,10 @@ container_ns() {
 drop_in() {
     local ns=$1 pct=$2
     fresh_table "$ns"
-    if [ "$pct" -gt 0 ]; then
+    if [ "$pct" -ge 100 ]; then
+        # numgen's `mod 100` gives 0..99: "< 100" is no valid rule; everything is.
+        ns_nft "$ns" add rule inet "$TABLE" in ip daddr "$GROUPS_NET" counter drop
+    elif [ "$pct" -gt 0 ]; then
         ns_nft "$ns" add rule inet "$TABLE" in ip daddr "$GROUPS_NET" numgen random mod 100 "<" "$pct" counter drop
     fi
 }

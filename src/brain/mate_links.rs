@@ -19,6 +19,10 @@ pub struct MateLinks {
     mates: BTreeMap<RobotId, (Micros, LinkEstimate)>,
 }
 
+/// The team channel's own limit on a clean link (`--silent-periods`' default): a silence
+/// longer than a link's presence limit is a teammate gone and back, and teaches nothing.
+const PRESENCE_FLOOR_PERIODS: u32 = 10;
+
 impl MateLinks {
     /// A share of `id` stamped `t_us` was taken; teammates share every `period_us`.
     pub fn heard(&mut self, id: RobotId, t_us: Micros, period_us: Micros) {
@@ -30,7 +34,11 @@ impl MateLinks {
             Some((last, link)) if t_us > *last => {
                 // Rounded to whole periods: a share's stamp jitters by a tick or two.
                 let periods = (t_us - *last + period / 2) / period;
-                link.observe(u32::try_from(periods.saturating_sub(1)).unwrap_or(u32::MAX));
+                let lost = u32::try_from(periods.saturating_sub(1)).unwrap_or(u32::MAX);
+                // Longer than presence waits, the teammate was gone, not lost in the air.
+                if lost < link.silence_periods(PRESENCE_FLOOR_PERIODS) {
+                    link.observe(lost);
+                }
                 *last = t_us;
             }
             Some(_) => {}

@@ -159,7 +159,9 @@ impl PeerBook {
             return Err(Refused::Replayed);
         }
         let back = !alive;
-        if seq > p.last_seq {
+        // A silence that outlasted the limit was the teammate gone (a partition, a freeze),
+        // not loss: learnt, it would make every later give-up as slow as the cap.
+        if seq > p.last_seq && alive {
             p.link.observe(seq - p.last_seq - 1);
         }
         *p = Peer {
@@ -330,6 +332,22 @@ mod tests {
                 Err(Refused::SourceMismatch)
             );
         }
+    }
+
+    #[test]
+    fn a_partition_teaches_the_link_nothing_and_the_next_give_up_is_as_quick() {
+        let mut b = PeerBook::new(1, 100 * MS, 10);
+        for k in 0..50u32 {
+            b.admit(2, k, u64::from(k), at(5002), Micros::from(k) * 100 * MS)
+                .unwrap();
+        }
+        // Cut off for 3 s: given up after 1 s, back when the link heals.
+        assert_eq!(b.expire(6_000 * MS), vec![Presence::Left(2)]);
+        assert_eq!(
+            b.admit(2, 80, 80, at(5002), 8_000 * MS),
+            Ok(Some(Presence::Joined(2)))
+        );
+        assert_eq!(b.give_up_us()[&2], 1_000 * MS);
     }
 
     #[test]
