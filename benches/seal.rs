@@ -3,44 +3,12 @@
 //! `cargo bench --bench seal`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use dynpush::proto::team::{BallShare, KickShare, ObstacleShare, PushShare, RoleTag, TeamShare};
+use dynpush::proto::team::TeamShare;
 use dynpush::proto::{decode, encode, seal, Envelope, Expect, Team, TeamKey};
 
 fn share() -> Envelope<TeamShare> {
     let t = 5_000_000;
-    Envelope::new(
-        Team::A,
-        3,
-        11,
-        t,
-        TeamShare {
-            t_us: t,
-            pose: [1.0, -2.0, 0.5],
-            vel: [0.3, 0.1],
-            ball: Some(BallShare {
-                pos: [0.5, 1.5],
-                vel: [0.0, 2.0],
-                pos_sigma_m: 0.05,
-                vel_sigma_mps: 0.1,
-                decel_mps2: 0.6,
-                held: false,
-            }),
-            role: RoleTag::AttackerMain,
-            push: PushShare {
-                intercept: Some([2.0, 6.0]),
-                arrival_speed_mps: 2.5,
-                kick: Some(KickShare {
-                    t_us: t,
-                    from: [0.0, 0.0],
-                    vel: [1.0, 4.0],
-                }),
-                ..PushShare::new(5, 1, [0.0, 9.0])
-            },
-            obstacles: (0..5)
-                .map(|k| ObstacleShare::new([k as f64 - 2.0, 3.0], [0.4, -0.2], 0.06, 0.25, 0.012))
-                .collect(),
-        },
-    )
+    Envelope::new(Team::A, 3, 11, t, TeamShare::fullest(t, 5))
 }
 
 fn bench(c: &mut Criterion) {

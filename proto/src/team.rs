@@ -146,6 +146,41 @@ pub struct KickShare {
     pub vel: [f64; 2],
 }
 
+impl TeamShare {
+    /// The fullest share a robot sends in a 5-a-side match at `t_us`: its ball, a push plan
+    /// with the kick, and `tracks` obstacle tracks (five in a game). The datagram budget
+    /// (300 bytes) and the seal's cost are measured on it.
+    pub fn fullest(t_us: u64, tracks: usize) -> Self {
+        TeamShare {
+            t_us,
+            pose: [1.0, -2.0, 0.5],
+            vel: [0.3, 0.1],
+            ball: Some(BallShare {
+                pos: [0.5, 1.5],
+                vel: [0.0, 2.0],
+                pos_sigma_m: 0.05,
+                vel_sigma_mps: 0.1,
+                decel_mps2: 0.6,
+                held: false,
+            }),
+            role: RoleTag::AttackerMain,
+            push: PushShare {
+                intercept: Some([2.0, 6.0]),
+                arrival_speed_mps: 2.5,
+                kick: Some(KickShare {
+                    t_us,
+                    from: [0.0, 0.0],
+                    vel: [1.0, 4.0],
+                }),
+                ..PushShare::new(5, 1, [0.0, 9.0])
+            },
+            obstacles: (0..tracks)
+                .map(|k| ObstacleShare::new([k as f64 - 2.0, 3.0], [0.4, -0.2], 0.06, 0.25, 0.012))
+                .collect(),
+        }
+    }
+}
+
 impl crate::plausible::Plausible for TeamShare {
     fn check(&self, stamp_us: u64) -> Result<(), crate::plausible::Implausible> {
         use crate::plausible::{finite, position, speed, time, within, MAX_SIGMA, MAX_SPEED_MPS};

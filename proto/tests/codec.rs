@@ -222,43 +222,16 @@ proptest! {
     }
 }
 
-/// The fullest share a robot sends in a 5-a-side match: its ball, a push plan with the kick,
-/// and five obstacle tracks. One datagram of at most 300 bytes (issue 11's budget).
+/// The fullest share a robot sends in a 5-a-side match, as robot A3 sends it. One datagram
+/// of at most 300 bytes with five tracks (issue 11's budget).
 fn full_share(tracks: usize) -> Envelope<dynpush_proto::team::TeamShare> {
-    use dynpush_proto::team::{BallShare, KickShare, ObstacleShare, PushShare, RoleTag, TeamShare};
     let t = 5_000_000;
     Envelope::new(
         Team::A,
         3,
         11,
         t,
-        TeamShare {
-            t_us: t,
-            pose: [1.0, -2.0, 0.5],
-            vel: [0.3, 0.1],
-            ball: Some(BallShare {
-                pos: [0.5, 1.5],
-                vel: [0.0, 2.0],
-                pos_sigma_m: 0.05,
-                vel_sigma_mps: 0.1,
-                decel_mps2: 0.6,
-                held: false,
-            }),
-            role: RoleTag::AttackerMain,
-            push: PushShare {
-                intercept: Some([2.0, 6.0]),
-                arrival_speed_mps: 2.5,
-                kick: Some(KickShare {
-                    t_us: t,
-                    from: [0.0, 0.0],
-                    vel: [1.0, 4.0],
-                }),
-                ..PushShare::new(5, 1, [0.0, 9.0])
-            },
-            obstacles: (0..tracks)
-                .map(|k| ObstacleShare::new([k as f64 - 2.0, 3.0], [0.4, -0.2], 0.06, 0.25, 0.012))
-                .collect(),
-        },
+        dynpush_proto::team::TeamShare::fullest(t, tracks),
     )
 }
 

@@ -268,12 +268,18 @@ fn signal(p: &Proc, sig: libc::c_int) {
 
 /// SIGTERM, then SIGKILL after `grace`; always reaps.
 fn stop(p: &mut Proc, grace: Duration) {
+    let until = Instant::now() + grace;
+    stop_unless(p, || Instant::now() < until);
+}
+
+/// SIGTERM, then SIGKILL as soon as `still_working` says the child has had its time; always
+/// reaps.
+fn stop_unless(p: &mut Proc, mut still_working: impl FnMut() -> bool) {
     if matches!(p.child.try_wait(), Ok(Some(_))) {
         return;
     }
     signal(p, libc::SIGTERM);
-    let until = Instant::now() + grace;
-    while Instant::now() < until {
+    while still_working() {
         if matches!(p.child.try_wait(), Ok(Some(_))) {
             return;
         }
@@ -910,22 +916,15 @@ fn stop_all(m: &mut Match, record: Option<&std::path::Path>) {
 /// SIGTERM, then SIGKILL once `file` has not grown for 10 s (or after 15 minutes in all).
 fn stop_while_growing(p: &mut Proc, file: &std::path::Path) {
     let size = || std::fs::metadata(file).map(|m| m.len()).unwrap_or(0);
-    signal(p, libc::SIGTERM);
     let give_up = Instant::now() + Duration::from_secs(15 * 60);
     let (mut last, mut grew_at) = (size(), Instant::now());
-    while Instant::now() < give_up && grew_at.elapsed() < Duration::from_secs(10) {
-        if matches!(p.child.try_wait(), Ok(Some(_))) {
-            return;
-        }
-        std::thread::sleep(Duration::from_millis(50));
+    stop_unless(p, || {
         let now = size();
         if now != last {
             (last, grew_at) = (now, Instant::now());
         }
-    }
-    tracing::warn!(child = %p.name, "stopped writing {}; killing", file.display());
-    let _ = p.child.kill();
-    let _ = p.child.wait();
+        Instant::now() < give_up && grew_at.elapsed() < Duration::from_secs(10)
+    });
 }
 
 fn summarize(
