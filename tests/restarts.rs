@@ -1,8 +1,8 @@
 //! Restarts mid-game (issue 32): a process of a whole 5v5 game killed with SIGKILL at a moment
 //! of play and started again with its own command line, namespace and key (`dynpush match
-//! --restart NAME@S`), one kind per test: a robot daemon, a base station, the sim server. Each
-//! game runs in a private network namespace, one game at a time (fourteen processes on two
-//! cores are enough at once).
+//! --restart NAME@S`), one kind per test: a robot daemon, a base station, the sim server, the
+//! RefBox emulator. Each game runs in a private network namespace, one game at a time (fourteen
+//! processes on two cores are enough at once).
 
 mod common;
 
@@ -171,4 +171,34 @@ fn the_sim_killed_mid_game_comes_back_and_the_robots_stand_safe_while_it_is_gone
         "{}",
         v["sim"]
     );
+}
+
+#[test]
+fn the_refbox_killed_mid_game_goes_on_with_its_game_from_a_stop() {
+    let _one = one_game_at_a_time();
+    if !in_private_netns("the_refbox_killed_mid_game_goes_on_with_its_game_from_a_stop") {
+        return;
+    }
+    let v = game_with_restart("refbox@10");
+    // One game across both lives (the flow checked above has one FIRST_HALF): the new
+    // emulator took the score, the part and the clock from its state file, and play went on
+    // from a STOP and a dropped ball once the base stations were back.
+    let cmds: Vec<String> = serde_json::from_value(v["referee"]["commands"].clone()).unwrap();
+    let resumed = cmds
+        .windows(2)
+        .position(|w| w[0] == "STOP" && w[1] == "DROP_BALL");
+    assert!(resumed.is_some(), "{cmds:?}");
+    let goals = cmds.iter().filter(|c| c.starts_with("GOAL ")).count() as u64;
+    let score = v["score"].as_array().expect("score");
+    assert_eq!(
+        score.iter().map(|s| s.as_u64().unwrap()).sum::<u64>(),
+        goals,
+        "{cmds:?}"
+    );
+    let end = robot(&v, "A1")["referee_mode"].clone();
+    assert!(!end.is_null(), "{v}");
+    for r in v["robots"].as_array().unwrap() {
+        assert_eq!(r["referee_mode"], end, "{r}");
+        assert_eq!(r["bus"]["rejected"].as_u64(), Some(0), "{r}");
+    }
 }

@@ -40,7 +40,7 @@ const BALL_RADIUS_M: f64 = 0.11;
 /// The ball has been played once it moved this far from where it was placed.
 const MOVED_M: f64 = 0.3;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 enum Stage {
     BeforeGame,
     /// A set piece was given at `since_s`; START follows after `SET_PIECE_S`.
@@ -89,7 +89,7 @@ pub struct AutoRefStats {
 }
 
 /// The restart waiting for its START: who takes it, how far the others keep.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
 struct Pending {
     taker: Option<Team>,
     distance_m: f64,
@@ -117,6 +117,25 @@ pub struct AutoRef {
     /// The holder and where it took the ball.
     dribble: Option<(usize, Vec2)>,
     pub stats: AutoRefStats,
+    /// Started again from a kept state (`AutoRef::resume`): the next look stops play and drops
+    /// the ball where it is.
+    resumed: bool,
+}
+
+/// Where an automatic referee's game stands, to go on with after the emulator is restarted
+/// (`AutoRef::state`, `AutoRef::resume`): everything but the field, the half's length and
+/// whether it referees a whole game, which are its command line's.
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct AutoRefState {
+    stage: Stage,
+    second_half: bool,
+    half_started_s: f64,
+    ball_in_goal: bool,
+    pending: Option<Pending>,
+    started: Option<(f64, Vec2)>,
+    still_since: (f64, Vec2),
+    dribble: Option<(usize, Vec2)>,
+    stats: AutoRefStats,
 }
 
 fn cmd(c: Command) -> Change {
@@ -138,7 +157,40 @@ impl AutoRef {
             still_since: (0.0, Vec2::ZERO),
             dribble: None,
             stats: AutoRefStats::default(),
+            resumed: false,
         }
+    }
+
+    /// The game as it stands, to resume from.
+    pub fn state(&self) -> AutoRefState {
+        AutoRefState {
+            stage: self.stage,
+            second_half: self.second_half,
+            half_started_s: self.half_started_s,
+            ball_in_goal: self.ball_in_goal,
+            pending: self.pending,
+            started: self.started,
+            still_since: self.still_since,
+            dribble: self.dribble,
+            stats: self.stats,
+        }
+    }
+
+    /// Goes on with the game `s` (on the same game clock). While the referee was away nobody
+    /// judged play, so a game that was being played (or waiting for a restart's START) stops
+    /// at the first look and goes on with a dropped ball where the ball is, as a referee does
+    /// after any stoppage that is no team's fault; half time and the end stay as they were.
+    pub fn resume(&mut self, s: &AutoRefState) {
+        self.stage = s.stage;
+        self.second_half = s.second_half;
+        self.half_started_s = s.half_started_s;
+        self.ball_in_goal = s.ball_in_goal;
+        self.pending = s.pending;
+        self.started = s.started;
+        self.still_since = s.still_since;
+        self.dribble = s.dribble;
+        self.stats = s.stats;
+        self.resumed = matches!(self.stage, Stage::Playing | Stage::SetPiece { .. });
     }
 
     /// The referee of a whole game: the ball placed for every restart, distances, drop balls.
@@ -270,6 +322,10 @@ impl AutoRef {
             w.changes.insert(0, cmd(Command::Stop));
             w
         };
+        if std::mem::take(&mut self.resumed) {
+            let spot = self.inside_spot(ball);
+            return stop(self.give(t_s, Command::DropBall, None, spot));
+        }
         if self.game
             && matches!(self.stage, Stage::SetPiece { .. })
             && t_s - self.half_started_s >= self.half_s

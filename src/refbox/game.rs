@@ -10,7 +10,7 @@ use serde::Serialize;
 
 pub const REPAIR_PENALTY_MS: u64 = 20_000;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub enum Part {
     FirstHalf,
     SecondHalf,
@@ -36,7 +36,7 @@ pub enum Phase {
     EndGame,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct GameState {
     pub phase: Phase,
     pub part: Part,
@@ -131,7 +131,7 @@ impl Change {
 }
 
 /// A command to send: to both teams (`target: None`) or one.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Out {
     pub command: Command,
     pub target: Option<Team>,

@@ -137,15 +137,18 @@ async fn station(
         .await
         .map_err(zerr)?;
     let mut seq = 0u32;
+    let mut backoff = RECONNECT_FIRST;
     loop {
         let stream = match TcpStream::connect(&a.refbox).await {
             Ok(s) => s,
             Err(e) => {
-                tracing::warn!("refbox {}: {e}; retrying in 1 s", a.refbox);
-                tokio::time::sleep(Duration::from_secs(1)).await;
+                tracing::warn!("refbox {}: {e}; retrying in {backoff:?}", a.refbox);
+                tokio::time::sleep(backoff).await;
+                backoff = (backoff * 2).min(RECONNECT_MAX);
                 continue;
             }
         };
+        backoff = RECONNECT_FIRST;
         eprintln!("dynpush basestation {}: connected to {}", a.team, a.refbox);
         lock(&station).reconnected();
         let (mut rd, mut wr) = stream.into_split();
@@ -191,6 +194,12 @@ async fn station(
             "{}",
             json!({"basestation": a.team.as_str(), "event": "refbox link lost; reconnecting"})
         );
-        tokio::time::sleep(Duration::from_millis(500)).await;
+        tokio::time::sleep(RECONNECT_FIRST).await;
     }
 }
+
+/// A lost or refused RefBox link is tried again after this, doubling up to `RECONNECT_MAX`: a
+/// restarted emulator is back within a second or so, one that is down for good is asked every
+/// few seconds, not hammered.
+const RECONNECT_FIRST: Duration = Duration::from_millis(250);
+const RECONNECT_MAX: Duration = Duration::from_secs(4);

@@ -342,6 +342,11 @@ fn start_referee(p: &Plan) -> anyhow::Result<Vec<Proc>> {
     if let Some(dir) = &p.msl_log {
         refbox_args.extend(["--msl-log".into(), dir.display().to_string()]);
     }
+    // The game kept beside its log, for a restarted emulator to go on with (`--restart refbox@S`).
+    refbox_args.extend([
+        "--state".into(),
+        log.with_extension("state.json").display().to_string(),
+    ]);
     let mut procs = vec![spawn("refbox", &refbox_args, Some(ready_tx))?];
     ready_rx
         .recv_timeout(Duration::from_secs(30))
@@ -452,7 +457,7 @@ impl Match {
             let spec = proc.respawn.clone();
             *proc = spawn_in(
                 &r.name,
-                &spec.args,
+                &restart_at::again(&r.name, &spec.args),
                 None,
                 spec.netns.as_deref(),
                 spec.secret.as_deref(),
@@ -594,10 +599,11 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
         .map(|r| format!("{}{}", r.team, r.id))
         .collect();
     for r in &a.restart {
-        let referee_needed = r.name.starts_with("basestation-") && a.no_referee;
+        let referee_needed =
+            (r.name.starts_with("basestation-") || r.name == "refbox") && a.no_referee;
         if !restart_at::restartable(&r.name, &robot_names) || referee_needed {
             return Err(crate::UsageError(format!(
-                "--restart {}: only this match's robots ({}), base stations and sim restart",
+                "--restart {}: only this match's robots ({}), base stations, refbox and sim restart",
                 r.name,
                 robot_names.join(", ")
             ))

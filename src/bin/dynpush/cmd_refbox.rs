@@ -15,7 +15,9 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use dynpush::proto::refbox::{check_worldstate, Command, Framer, Message, DEFAULT_PORT};
 use dynpush::proto::Team;
-use dynpush::refbox::{apply, parse_script, Change, Connections, GameState, Out, TeamTable};
+use dynpush::refbox::{
+    apply, parse_script, Change, Connections, GameState, Out, RefereeState, TeamTable,
+};
 use serde_json::json;
 use tokio::io::{AsyncBufReadExt, AsyncReadExt, AsyncWriteExt, BufReader};
 use tokio::net::{TcpListener, TcpStream};
@@ -79,6 +81,15 @@ pub struct RefboxArgs {
     /// with its referee.
     #[arg(long)]
     exit_after_game: bool,
+    /// Keep the game's state in this file (rewritten after every command and every second),
+    /// for `--resume`.
+    #[arg(long, value_name = "FILE")]
+    state: Option<PathBuf>,
+    /// Go on with the game kept in `--state` (an emulator restarted mid-game): its score,
+    /// part and game clock, the commands sent so far; play resumes with STOP and a dropped
+    /// ball once a base station is back. The log is appended to.
+    #[arg(long, requires = "state")]
+    resume: bool,
     #[command(flatten)]
     zenoh: crate::shell::ZenohArgs,
 }
@@ -117,6 +128,9 @@ struct Referee {
     events: Vec<String>,
     /// The official RefBox's logs, when asked for.
     msl: Option<MslLogs>,
+    /// Where the game is kept for a restart (`--state`), and the automatic referee's part of it.
+    state_path: Option<PathBuf>,
+    auto_state: Option<(dynpush::refbox::AutoRefState, f64)>,
 }
 
 impl Referee {
@@ -125,6 +139,28 @@ impl Referee {
         v["t"] = json!(self.started.elapsed().as_secs_f64());
         let _ = writeln!(self.log, "{v}");
         let _ = self.log.flush();
+    }
+
+    /// Writes the game to `--state` whole (a new file renamed over the old: a restart never
+    /// reads half a state).
+    fn save_state(&mut self) {
+        let Some(path) = &self.state_path else {
+            return;
+        };
+        let state = RefereeState {
+            version: dynpush::refbox::REFEREE_STATE_VERSION,
+            game: self.game.clone(),
+            auto: self.auto_state.clone(),
+            sent: self.sent.clone(),
+            rejected: self.rejected.clone(),
+        };
+        let tmp = path.with_extension("tmp");
+        let written =
+            std::fs::write(&tmp, state.to_json()).and_then(|()| std::fs::rename(&tmp, path));
+        if let Err(e) = written {
+            tracing::warn!("--state {}: {e}", path.display());
+            self.count("state_not_written");
+        }
     }
 
     fn count(&mut self, why: &str) {
@@ -138,6 +174,9 @@ impl Referee {
                 self.game = next;
                 for o in outs {
                     self.send(&o);
+                }
+                if !matches!(c, Change::Tick { .. }) {
+                    self.save_state();
                 }
                 Ok(())
             }
@@ -230,9 +269,25 @@ pub fn run(a: RefboxArgs) -> anyhow::Result<ExitCode> {
                 .map_err(|_| UsageError(format!("--score-client {s}: expected ip:port")))?,
         );
     }
+    let resumed = match (&a.state, a.resume) {
+        (Some(p), true) => {
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| UsageError(format!("--resume: the state {}: {e}", p.display())))?;
+            Some(
+                RefereeState::from_json(&text)
+                    .map_err(|e| UsageError(format!("--resume: {}: {e}", p.display())))?,
+            )
+        }
+        _ => None,
+    };
     let log: Box<dyn Write + Send> = match &a.log {
         Some(p) => Box::new(
-            std::fs::File::create(p)
+            std::fs::OpenOptions::new()
+                .create(true)
+                .write(true)
+                .append(resumed.is_some())
+                .truncate(resumed.is_none())
+                .open(p)
                 .map_err(|e| UsageError(format!("log {}: {e}", p.display())))?,
         ),
         None => Box::new(std::io::stderr()),
@@ -241,7 +296,7 @@ pub fn run(a: RefboxArgs) -> anyhow::Result<ExitCode> {
         .worker_threads(2)
         .enable_all()
         .build()?;
-    rt.block_on(serve(a, table, script, score_clients, log))
+    rt.block_on(serve(a, table, script, score_clients, log, resumed))
 }
 
 async fn serve(
@@ -250,6 +305,7 @@ async fn serve(
     script: Vec<dynpush::refbox::ScriptLine>,
     score_clients: Vec<SocketAddr>,
     log: Box<dyn Write + Send>,
+    resumed: Option<RefereeState>,
 ) -> anyhow::Result<ExitCode> {
     let listener = TcpListener::bind((a.bind.as_str(), a.port))
         .await
@@ -270,21 +326,35 @@ async fn serve(
         ),
         None => None,
     };
+    let auto_resume = resumed.as_ref().and_then(|r| r.auto.clone());
     let referee = Arc::new(Mutex::new(Referee {
-        game: GameState::default(),
+        game: resumed.as_ref().map(|r| r.game.clone()).unwrap_or_default(),
         conns: Connections::default(),
         queues: Default::default(),
         started: Instant::now(),
         log,
-        rejected: Default::default(),
-        sent: Vec::new(),
+        rejected: resumed
+            .as_ref()
+            .map(|r| r.rejected.clone())
+            .unwrap_or_default(),
+        sent: resumed.as_ref().map(|r| r.sent.clone()).unwrap_or_default(),
         events: Vec::new(),
         msl,
+        state_path: a.state.clone(),
+        auto_state: auto_resume.clone(),
     }));
+    if let Some(r) = &resumed {
+        let mut referee = lock(&referee);
+        referee.log(
+            json!({"dir": "resumed", "score": r.game.score, "phase": r.game.phase,
+                           "clock_s": r.auto.as_ref().map(|a| a.1)}),
+        );
+        referee.save_state();
+    }
     let _auto_session = if a.auto {
         let field = dynpush::field::Field::by_name(&a.field)
             .ok_or_else(|| UsageError(format!("unknown field `{}`", a.field)))?;
-        Some(auto_referee(&a, field, referee.clone()).await?)
+        Some(auto_referee(&a, field, referee.clone(), auto_resume).await?)
     } else {
         None
     };
@@ -346,11 +416,17 @@ async fn serve(
         tokio::spawn(async move {
             let udp = tokio::net::UdpSocket::bind("127.0.0.1:0").await.ok();
             let mut tick = tokio::time::interval(Duration::from_millis(50));
+            let mut ticks = 0u64;
             loop {
                 tick.tick().await;
+                ticks += 1;
                 let (payload, events) = {
                     let mut r = lock(&referee);
                     let _ = r.change(&Change::Tick { dt_ms: 50 });
+                    if ticks % 20 == 0 {
+                        // The game clock goes on between commands: kept every second.
+                        r.save_state();
+                    }
                     let events = std::mem::take(&mut r.events);
                     let teams = json!({
                         "type": "teams",
@@ -424,6 +500,7 @@ async fn auto_referee(
     a: &RefboxArgs,
     field: dynpush::field::Field,
     referee: Arc<Mutex<Referee>>,
+    resume: Option<(dynpush::refbox::AutoRefState, f64)>,
 ) -> anyhow::Result<(zenoh::Session, zenoh::pubsub::Subscriber<()>)> {
     use dynpush::proto::world::WorldSnapshot;
     let session = a.zenoh.open().await?;
@@ -445,6 +522,12 @@ async fn auto_referee(
     } else {
         dynpush::refbox::AutoRef::new(field, a.half_s)
     };
+    // A resumed game's clock goes on from where it was kept: the time the emulator was away
+    // is not played.
+    let clock_from_s = resume.as_ref().map_or(0.0, |r| r.1);
+    if let Some((state, _)) = &resume {
+        auto.resume(state);
+    }
     let place_pub = session
         .declare_publisher(dynpush::proto::keys::sim_place())
         .await
@@ -457,7 +540,8 @@ async fn auto_referee(
             if t0.is_none() && lock(&referee).conns.is_empty() {
                 continue;
             }
-            let t_s = dynpush::clock::micros_to_s(w.t_us.saturating_sub(*t0.get_or_insert(w.t_us)));
+            let t_s = clock_from_s
+                + dynpush::clock::micros_to_s(w.t_us.saturating_sub(*t0.get_or_insert(w.t_us)));
             let whistle = auto.look_at_world(t_s, &w);
             if let Some(p) = whistle.place_ball {
                 seq = seq.wrapping_add(1);
@@ -466,6 +550,7 @@ async fn auto_referee(
                 let _ = place_pub.put(dynpush::proto::encode(&env)).await;
             }
             let mut r = lock(&referee);
+            r.auto_state = Some((auto.state(), t_s));
             for c in whistle.changes {
                 let _ = r.change(&c);
             }

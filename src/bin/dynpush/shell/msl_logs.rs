@@ -55,9 +55,26 @@ fn stamp(ms: u64) -> String {
 impl MslLogs {
     pub fn create(dir: &Path) -> std::io::Result<MslLogs> {
         std::fs::create_dir_all(dir)?;
-        let started_ms = epoch_ms();
-        let stem = dir.join(stamp(started_ms));
-        let events = BufWriter::new(File::create(stem.with_extension("msl"))?);
+        // An emulator restarted within the same second writes the next second's files, not
+        // over the first life's.
+        let mut started_ms = epoch_ms();
+        let mut tries = 0;
+        let (stem, file) = loop {
+            let stem = dir.join(stamp(started_ms));
+            match File::options()
+                .write(true)
+                .create_new(true)
+                .open(stem.with_extension("msl"))
+            {
+                Ok(f) => break (stem, f),
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && tries < 60 => {
+                    started_ms += 1000;
+                    tries += 1;
+                }
+                Err(e) => return Err(e),
+            }
+        };
+        let events = BufWriter::new(file);
         Ok(MslLogs {
             stem,
             events,

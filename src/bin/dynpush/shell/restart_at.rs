@@ -33,11 +33,22 @@ pub fn parse(s: &str) -> Result<RestartAt, String> {
     })
 }
 
-/// Whether a child of this name may be restarted: robots, base stations and the sim server (a
-/// new world from the scenario's start; the referee's game goes on). The RefBox emulator holds
-/// the game itself (its clock, the score): restarting it would be a new game.
+/// Whether a child of this name may be restarted: robots, base stations, the sim server (a new
+/// world from the scenario's start; the referee's game goes on) and the RefBox emulator (it
+/// goes on with the game it keeps in its state file: `refbox --resume`).
 pub fn restartable(name: &str, robots: &[String]) -> bool {
-    robots.iter().any(|r| r == name) || matches!(name, "basestation-A" | "basestation-B" | "sim")
+    robots.iter().any(|r| r == name)
+        || matches!(name, "basestation-A" | "basestation-B" | "sim" | "refbox")
+}
+
+/// The command line a child is started again with: the same, and a RefBox emulator resumes
+/// its game.
+pub fn again(name: &str, args: &[String]) -> Vec<String> {
+    let mut args = args.to_vec();
+    if name == "refbox" && !args.iter().any(|a| a == "--resume") {
+        args.push("--resume".into());
+    }
+    args
 }
 
 #[cfg(test)]
@@ -59,12 +70,23 @@ mod tests {
     }
 
     #[test]
-    fn only_robots_and_base_stations_restart() {
+    fn the_match_s_processes_restart_and_a_refbox_resumes() {
         let robots = vec!["A1".to_string(), "B2".to_string()];
         assert!(restartable("A1", &robots));
         assert!(restartable("basestation-A", &robots));
         assert!(!restartable("A3", &robots));
         assert!(restartable("sim", &robots));
-        assert!(!restartable("refbox", &robots));
+        assert!(restartable("refbox", &robots));
+        assert!(!restartable("recorder", &robots));
+        let line = vec!["refbox".to_string(), "--state".into(), "s.json".into()];
+        assert_eq!(
+            again("refbox", &line).last().map(String::as_str),
+            Some("--resume")
+        );
+        assert_eq!(
+            again("refbox", &again("refbox", &line)),
+            again("refbox", &line)
+        );
+        assert_eq!(again("A1", &line), line);
     }
 }
