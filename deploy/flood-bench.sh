@@ -12,9 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 S=${1:-12}
-if [ "$(id -u)" = 0 ] && [ -z "${DYNPUSH_BENCH_NETNS:-}" ]; then
-  exec env DYNPUSH_BENCH_NETNS=1 unshare -n -- bash -c 'ip link set lo up && exec "$0" "$@"' "$0" "$@"
-fi
+source deploy/lib/private-netns.sh && rerun_in_private_netns "$0" "$@"
 cargo build --release --quiet
 bin=target/release/dynpush
 out=target/flood-bench

@@ -37,9 +37,7 @@ if [ -z "${DYNPUSH_PYTHON:-}" ]; then
   fi
 fi
 py=$DYNPUSH_PYTHON
-if [ "$(id -u)" = 0 ] && [ -z "${DYNPUSH_BENCH_NETNS:-}" ]; then
-  exec env DYNPUSH_BENCH_NETNS=1 unshare -n -- bash -c 'ip link set lo up && exec "$0" "$@"' "$0" "$@"
-fi
+source deploy/lib/private-netns.sh && rerun_in_private_netns "$0" "$@"
 cargo build --release --quiet
 bin=target/release/dynpush
 out=target/hostile-bench

@@ -463,7 +463,22 @@ fn bad_input_to_the_real_time_commands_exits_2_before_touching_the_network() {
     std::fs::create_dir_all(&dir).unwrap();
     let bad_cfg = dir.join("robot.toml");
     std::fs::write(&bad_cfg, "scenario = \"x.toml\"\nshare_hzz = 10\n").unwrap();
+    let bad_state = dir.join("state.json");
+    std::fs::write(&bad_state, "{\"version\": 1, \"game\": \"over\"}").unwrap();
+    let refbox_resume = |state: &std::path::Path| -> Vec<String> {
+        vec![
+            "refbox".into(),
+            "--control-port".into(),
+            "0".into(),
+            "--state".into(),
+            state.display().to_string(),
+            "--resume".into(),
+        ]
+    };
     let cases: Vec<(Vec<String>, &str)> = vec![
+        (refbox_resume(&bad_state), "a broken referee state"),
+        (refbox_resume(&dir.join("none.json")), "--resume: the state"),
+        (vec!["refbox".into(), "--resume".into()], "--state"),
         (
             vec![
                 "robot".into(),

@@ -87,8 +87,9 @@ pub struct RefboxArgs {
     state: Option<PathBuf>,
     /// Go on with the game kept in `--state` (an emulator restarted mid-game): its score,
     /// part and game clock, the commands sent so far; play resumes with STOP and a dropped
-    /// ball once a base station is back. The log is appended to.
-    #[arg(long, requires = "state")]
+    /// ball once a base station is back. The log is appended to. Not with `--script`, whose
+    /// timed lines would start over.
+    #[arg(long, requires = "state", conflicts_with = "script")]
     resume: bool,
     #[command(flatten)]
     zenoh: crate::shell::ZenohArgs,
