@@ -163,7 +163,7 @@ pub fn play_game_watched(
         score: game.score,
         figures: tally.teams.clone(),
         robots,
-        referee: referee.stats,
+        referee: referee.stats(),
         ended: game.phase == Phase::EndGame,
         sim_time_s: micros_to_s(ls.now_us()),
         running_s: tally.running_s,

@@ -102,21 +102,10 @@ struct Pending {
 pub struct AutoRef {
     field: Field,
     half_s: f64,
-    stage: Stage,
-    second_half: bool,
-    half_started_s: f64,
-    /// The ball was in a goal at the last look: a goal counts on entering, once.
-    ball_in_goal: bool,
     /// A whole game: place the ball, wait for the distances, drop balls, dribble fouls.
     game: bool,
-    pending: Option<Pending>,
-    /// A restart was started at `t`, with the ball at `at`: taken once it moves.
-    started: Option<(f64, Vec2)>,
-    /// Where and when the ball last moved (for the stuck rule).
-    still_since: (f64, Vec2),
-    /// The holder and where it took the ball.
-    dribble: Option<(usize, Vec2)>,
-    pub stats: AutoRefStats,
+    /// Where the game stands (all a restarted emulator needs to go on: `state`, `resume`).
+    s: AutoRefState,
     /// Started again from a kept state (`AutoRef::resume`): the next look stops play and drops
     /// the ball where it is.
     resumed: bool,
@@ -130,10 +119,14 @@ pub struct AutoRefState {
     stage: Stage,
     second_half: bool,
     half_started_s: f64,
+    /// The ball was in a goal at the last look: a goal counts on entering, once.
     ball_in_goal: bool,
     pending: Option<Pending>,
+    /// A restart was started at `t`, with the ball at `at`: taken once it moves.
     started: Option<(f64, Vec2)>,
+    /// Where and when the ball last moved (for the stuck rule).
     still_since: (f64, Vec2),
+    /// The holder and where it took the ball.
     dribble: Option<(usize, Vec2)>,
     stats: AutoRefStats,
 }
@@ -147,33 +140,30 @@ impl AutoRef {
         AutoRef {
             field,
             half_s,
-            stage: Stage::BeforeGame,
-            second_half: false,
-            half_started_s: 0.0,
-            ball_in_goal: false,
             game: false,
-            pending: None,
-            started: None,
-            still_since: (0.0, Vec2::ZERO),
-            dribble: None,
-            stats: AutoRefStats::default(),
+            s: AutoRefState {
+                stage: Stage::BeforeGame,
+                second_half: false,
+                half_started_s: 0.0,
+                ball_in_goal: false,
+                pending: None,
+                started: None,
+                still_since: (0.0, Vec2::ZERO),
+                dribble: None,
+                stats: AutoRefStats::default(),
+            },
             resumed: false,
         }
     }
 
     /// The game as it stands, to resume from.
     pub fn state(&self) -> AutoRefState {
-        AutoRefState {
-            stage: self.stage,
-            second_half: self.second_half,
-            half_started_s: self.half_started_s,
-            ball_in_goal: self.ball_in_goal,
-            pending: self.pending,
-            started: self.started,
-            still_since: self.still_since,
-            dribble: self.dribble,
-            stats: self.stats,
-        }
+        self.s.clone()
+    }
+
+    /// What the referee had to step in for so far.
+    pub fn stats(&self) -> AutoRefStats {
+        self.s.stats
     }
 
     /// Goes on with the game `s` (on the same game clock). While the referee was away nobody
@@ -181,16 +171,8 @@ impl AutoRef {
     /// at the first look and goes on with a dropped ball where the ball is, as a referee does
     /// after any stoppage that is no team's fault; half time and the end stay as they were.
     pub fn resume(&mut self, s: &AutoRefState) {
-        self.stage = s.stage;
-        self.second_half = s.second_half;
-        self.half_started_s = s.half_started_s;
-        self.ball_in_goal = s.ball_in_goal;
-        self.pending = s.pending;
-        self.started = s.started;
-        self.still_since = s.still_since;
-        self.dribble = s.dribble;
-        self.stats = s.stats;
-        self.resumed = matches!(self.stage, Stage::Playing | Stage::SetPiece { .. });
+        self.s = s.clone();
+        self.resumed = matches!(self.s.stage, Stage::Playing | Stage::SetPiece { .. });
     }
 
     /// The referee of a whole game: the ball placed for every restart, distances, drop balls.
@@ -231,8 +213,8 @@ impl AutoRef {
 
     /// A set piece given now: the stage, the restart's distances, and the ball's spot.
     fn give(&mut self, t_s: f64, kind: Command, taker: Option<Team>, spot: Vec2) -> Whistle {
-        self.stage = Stage::SetPiece { since_s: t_s };
-        self.pending = Some(Pending {
+        self.s.stage = Stage::SetPiece { since_s: t_s };
+        self.s.pending = Some(Pending {
             taker,
             distance_m: if kind == Command::DropBall {
                 DROP_BALL_DISTANCE_M
@@ -241,8 +223,8 @@ impl AutoRef {
             },
             spot,
         });
-        self.started = None;
-        self.dribble = None;
+        self.s.started = None;
+        self.s.dribble = None;
         let restart = match taker {
             Some(t) => Change::team(kind, t),
             None => cmd(kind),
@@ -256,7 +238,7 @@ impl AutoRef {
     /// Ready for START: the other team (everyone, at a dropped ball) keeps its distance and a
     /// taker stands at the ball.
     fn ready(&self, l: &Look) -> bool {
-        let Some(p) = self.pending else {
+        let Some(p) = self.s.pending else {
             return true;
         };
         let kept = l
@@ -312,10 +294,10 @@ impl AutoRef {
                 .map(|r| r.0)
         });
         let in_goal = self.goal_side(ball);
-        let entered_goal = in_goal.is_some() && !self.ball_in_goal;
-        self.ball_in_goal = in_goal.is_some();
-        if ball.distance(self.still_since.1) > 0.5 {
-            self.still_since = (t_s, ball);
+        let entered_goal = in_goal.is_some() && !self.s.ball_in_goal;
+        self.s.ball_in_goal = in_goal.is_some();
+        if ball.distance(self.s.still_since.1) > 0.5 {
+            self.s.still_since = (t_s, ball);
         }
         let centre = Vec2::ZERO;
         let stop = |mut w: Whistle| {
@@ -327,15 +309,15 @@ impl AutoRef {
             return stop(self.give(t_s, Command::DropBall, None, spot));
         }
         if self.game
-            && matches!(self.stage, Stage::SetPiece { .. })
-            && t_s - self.half_started_s >= self.half_s
+            && matches!(self.s.stage, Stage::SetPiece { .. })
+            && t_s - self.s.half_started_s >= self.half_s
         {
             // A restart given as the half's time ran out is not taken.
             return self.end_half(t_s);
         }
-        match self.stage {
+        match self.s.stage {
             Stage::BeforeGame if t_s >= 1.0 => {
-                self.half_started_s = t_s;
+                self.s.half_started_s = t_s;
                 let mut w = self.give(t_s, Command::Kickoff, Some(Team::A), centre);
                 w.changes.insert(0, cmd(Command::FirstHalf));
                 w
@@ -348,23 +330,23 @@ impl AutoRef {
                         return self.hold_ball();
                     }
                     if !ready {
-                        self.stats.restarts_forced += 1;
+                        self.s.stats.restarts_forced += 1;
                     } else if waited > SET_PIECE_S + 0.05 {
-                        self.stats.restart_waits += 1;
+                        self.s.stats.restart_waits += 1;
                     }
                 }
-                self.stage = Stage::Playing;
-                self.pending = None;
-                self.started = Some((t_s, ball));
-                self.still_since = (t_s, ball);
+                self.s.stage = Stage::Playing;
+                self.s.pending = None;
+                self.s.started = Some((t_s, ball));
+                self.s.still_since = (t_s, ball);
                 Whistle {
                     changes: vec![cmd(Command::Start)],
                     place_ball: None,
                 }
             }
             Stage::HalfTime { since_s } if t_s - since_s >= SET_PIECE_S => {
-                self.second_half = true;
-                self.half_started_s = t_s;
+                self.s.second_half = true;
+                self.s.half_started_s = t_s;
                 let mut w = self.give(t_s, Command::Kickoff, Some(Team::B), centre);
                 w.changes.insert(0, cmd(Command::SecondHalf));
                 w
@@ -377,13 +359,13 @@ impl AutoRef {
 
     /// The half's time is up: half time, or the end of the game.
     fn end_half(&mut self, t_s: f64) -> Whistle {
-        self.pending = None;
-        self.started = None;
-        let end = if self.second_half {
-            self.stage = Stage::Over;
+        self.s.pending = None;
+        self.s.started = None;
+        let end = if self.s.second_half {
+            self.s.stage = Stage::Over;
             Command::EndGame
         } else {
-            self.stage = Stage::HalfTime { since_s: t_s };
+            self.s.stage = Stage::HalfTime { since_s: t_s };
             Command::HalfTime
         };
         Whistle {
@@ -396,7 +378,7 @@ impl AutoRef {
     fn hold_ball(&self) -> Whistle {
         Whistle {
             changes: Vec::new(),
-            place_ball: self.pending.filter(|_| self.game).map(|p| p.spot),
+            place_ball: self.s.pending.filter(|_| self.game).map(|p| p.spot),
         }
     }
 
@@ -409,7 +391,7 @@ impl AutoRef {
         stop: impl Fn(Whistle) -> Whistle,
     ) -> Whistle {
         let (t_s, ball) = (l.t_s, l.ball);
-        if t_s - self.half_started_s >= self.half_s {
+        if t_s - self.s.half_started_s >= self.half_s {
             return self.end_half(t_s);
         }
         if entered_goal {
@@ -417,7 +399,7 @@ impl AutoRef {
                 Some(GoalSide::PlusY) => Team::A,
                 _ => Team::B,
             };
-            self.stats.goals += 1;
+            self.s.stats.goals += 1;
             let mut w = self.give(t_s, Command::Kickoff, Some(scorer.other()), Vec2::ZERO);
             w.changes.insert(0, Change::team(Command::Goal, scorer));
             return stop(w);
@@ -429,7 +411,7 @@ impl AutoRef {
         let out_side = ball.x.abs() > self.field.half_width() + r;
         let out_end = ball.y.abs() > self.field.half_length() + r;
         if out_side || out_end {
-            self.stats.outs += 1;
+            self.s.stats.outs += 1;
             let toucher = last_touch.unwrap_or(Team::A);
             let w = if out_side {
                 let spot = self.throw_in_spot(ball);
@@ -452,31 +434,31 @@ impl AutoRef {
             return Whistle::default();
         }
         // A restart is over once the ball moved; not taken in time, it is dropped.
-        if let Some((t0, at)) = self.started {
+        if let Some((t0, at)) = self.s.started {
             if ball.distance(at) > MOVED_M {
-                self.started = None;
+                self.s.started = None;
             } else if t_s - t0 >= RESTART_TAKE_S {
-                self.stats.restarts_late += 1;
+                self.s.stats.restarts_late += 1;
                 let spot = self.inside_spot(ball);
                 return stop(self.give(t_s, Command::DropBall, None, spot));
             }
         }
-        if t_s - self.still_since.0 >= STUCK_S {
-            self.stats.stuck_drop_balls += 1;
+        if t_s - self.s.still_since.0 >= STUCK_S {
+            self.s.stats.stuck_drop_balls += 1;
             let spot = self.inside_spot(ball);
             return stop(self.give(t_s, Command::DropBall, None, spot));
         }
-        match (l.holder, self.dribble) {
+        match (l.holder, self.s.dribble) {
             (Some(h), Some((d, from))) if h == d => {
                 if ball.distance(from) > DRIBBLE_MAX_M {
-                    self.stats.dribble_fouls += 1;
+                    self.s.stats.dribble_fouls += 1;
                     let offender = l.robots[h].0;
                     let spot = self.inside_spot(ball);
                     return stop(self.give(t_s, Command::Freekick, Some(offender.other()), spot));
                 }
             }
-            (Some(h), _) => self.dribble = Some((h, ball)),
-            (None, _) => self.dribble = None,
+            (Some(h), _) => self.s.dribble = Some((h, ball)),
+            (None, _) => self.s.dribble = None,
         }
         Whistle::default()
     }
@@ -596,11 +578,11 @@ mod tests {
         ];
         let w = r.look(&look(5.0, c, &clear, None));
         assert_eq!(names(&w.changes), ["START"]);
-        assert_eq!(r.stats.restart_waits, 1);
+        assert_eq!(r.s.stats.restart_waits, 1);
         // Not taken within the limit: a dropped ball where it lies.
         let w = r.look(&look(5.0 + RESTART_TAKE_S, c, &clear, None));
         assert_eq!(names(&w.changes), ["STOP", "DROP_BALL"]);
-        assert_eq!(r.stats.restarts_late, 1);
+        assert_eq!(r.s.stats.restarts_late, 1);
     }
 
     #[test]
@@ -623,6 +605,6 @@ mod tests {
             }
         }
         assert_eq!(names(&last), ["STOP", "FREEKICK B"]);
-        assert_eq!(r.stats.dribble_fouls, 1);
+        assert_eq!(r.s.stats.dribble_fouls, 1);
     }
 }
