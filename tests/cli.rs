@@ -644,3 +644,32 @@ fn keygen_makes_an_owner_only_secret_and_short_secrets_are_refused() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn access_control_files_need_a_good_endpoint_and_the_router_needs_its_config() {
+    let dir = std::env::temp_dir().join(format!("dynpush-acl-cli-{}", std::process::id()));
+    let out = bin()
+        .arg("acl")
+        .arg(&dir)
+        .args(["--router", "not an endpoint"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--router"), "{err}");
+    assert!(!dir.exists(), "nothing written for a bad endpoint");
+    let out = bin().arg("router").output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--zenoh"), "{err}");
+    let out = bin()
+        .args(["acl", "/proc/dynpush-cannot-be-here"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

@@ -137,3 +137,14 @@ pub struct RecordingSummary {
     /// Messages the recorder's own queue could not take.
     pub dropped: u64,
 }
+
+/// `dynpush router` (zenoh with access control), when it stops: what its access-control list
+/// refused, as the router's own transport statistics count it.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct RouterSummary {
+    /// Messages the router dropped on their way in, by zenoh's message kind (`put`, `declare`
+    /// for subscriptions, queryables and liveliness tokens, `reply`, `query`).
+    pub denied: BTreeMap<String, u64>,
+    /// Messages of every kind the router took in.
+    pub received: u64,
+}

@@ -187,6 +187,10 @@ pub struct MatchSummary {
     /// Per team, robots its base station heard come back and how soon the team agreed.
     #[serde(default)]
     pub rejoins: BTreeMap<String, Vec<Rejoin>>,
+    /// The zenoh router's refusals (`--zenoh-acl`; `None`: the processes were zenoh peers
+    /// without access control).
+    #[serde(default)]
+    pub zenoh_router: Option<super::RouterSummary>,
     /// The bare 1 kHz sleep loop measured in this process meanwhile: the machine's own
     /// reference for the motion loops' lateness.
     pub bare_loop: LoopStats,

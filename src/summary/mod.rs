@@ -7,8 +7,8 @@ mod match_summary;
 mod resources;
 
 pub use children::{
-    BaseStationSummary, RecordingSummary, RefboxSummary, RobotFinal, RobotFinalBrain, SimRobotView,
-    SimSummary, StreamFigures, ViewSummary,
+    BaseStationSummary, RecordingSummary, RefboxSummary, RobotFinal, RobotFinalBrain,
+    RouterSummary, SimRobotView, SimSummary, StreamFigures, ViewSummary,
 };
 pub use match_summary::{
     ChildExit, ChildRestart, MachineInfo, MatchFormat, MatchSummary, PerTeam, RefereeSummary,

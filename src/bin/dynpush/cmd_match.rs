@@ -27,6 +27,7 @@ use crate::shell::args::{self, FaultArgs};
 use crate::shell::multicast::TeamBus;
 use crate::shell::restart_at::{self, RestartAt};
 use crate::shell::team_key::{new_secret, KEY_ENV};
+use crate::shell::zenoh_acl::{Deployment, Role, Written};
 
 /// What kind of match: a drill of the push play, or a whole refereed game.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -129,6 +130,11 @@ pub struct MatchArgs {
     /// the sim server (`sim@25`: a new world, the robots safe while it is gone).
     #[arg(long, value_name = "NAME@S", value_parser = restart_at::parse)]
     restart: Vec<RestartAt>,
+    /// Run the bus through a zenoh router with access control (`dynpush router`): every
+    /// process a client with a user and password of its own (written for this match into a
+    /// directory only its owner reads), each allowed to publish only its own keys.
+    #[arg(long)]
+    zenoh_acl: bool,
     /// Print the summary as JSON.
     #[arg(long)]
     json: bool,
@@ -331,11 +337,11 @@ fn start_referee(p: &Plan) -> anyhow::Result<Vec<Proc>> {
         "0".into(),
         "--log".into(),
         log.display().to_string(),
-        "--connect".into(),
-        sim_endpoint.into(),
-        "--listen".into(),
-        "tcp/127.0.0.1:0".into(),
     ];
+    refbox_args.extend(p.zenoh_args(
+        Role::Refbox,
+        &["--connect", sim_endpoint, "--listen", "tcp/127.0.0.1:0"],
+    ));
     if let Some(half_s) = p.game_half_s {
         refbox_args.extend(["--game".into(), "--half-s".into(), half_s.to_string()]);
     }
@@ -361,11 +367,11 @@ fn start_referee(p: &Plan) -> anyhow::Result<Vec<Proc>> {
             t.to_string(),
             "--refbox".into(),
             format!("127.0.0.1:{port}"),
-            "--connect".into(),
-            sim_endpoint.into(),
-            "--listen".into(),
-            "tcp/127.0.0.1:0".into(),
         ];
+        args.extend(p.zenoh_args(
+            Role::Basestation(t),
+            &["--connect", sim_endpoint, "--listen", "tcp/127.0.0.1:0"],
+        ));
         args.extend(p.team_args(t));
         if p.netns.is_some() {
             // The robots' group is on the bridge, where this namespace has `host_addr`.
@@ -419,6 +425,8 @@ struct Match {
     robots: Vec<Proc>,
     /// The recorder and the view, stopped last.
     watchers: Vec<Proc>,
+    /// The zenoh router (`--zenoh-acl`), started first and stopped after everyone.
+    router: Option<Proc>,
     /// The first thing that went wrong, if any: the match still stops every child and reports.
     failure: Option<anyhow::Error>,
     /// Every child's memory and open files over the match.
@@ -437,6 +445,7 @@ impl Match {
             .chain(&self.referee)
             .chain(&self.robots)
             .chain(&self.watchers)
+            .chain(&self.router)
             .map(|p| (p.name.as_str(), p.child.id()))
     }
 
@@ -511,6 +520,8 @@ struct Plan {
     msl_log: Option<PathBuf>,
     /// Each team's secret for this match (`None`: `--no-team-keys`).
     team_secrets: [Option<String>; 2],
+    /// `--zenoh-acl`: the router's and every process's config, written for this match.
+    acl: Option<Written>,
 }
 
 impl Plan {
@@ -524,6 +535,15 @@ impl Plan {
 
     fn team_secret(&self, team: dynpush::proto::Team) -> Option<&str> {
         self.team_secrets[team.index()].as_deref()
+    }
+
+    /// How a process of `role` reaches zenoh: its own config under `--zenoh-acl` (a client of
+    /// the router, its credentials inside), else the endpoints in `peer`.
+    fn zenoh_args(&self, role: Role, peer: &[&str]) -> Vec<String> {
+        match self.acl.as_ref().and_then(|w| w.client(role)) {
+            Some(path) => vec!["--zenoh".into(), path.display().to_string()],
+            None => peer.iter().map(|s| s.to_string()).collect(),
+        }
     }
 }
 
@@ -551,6 +571,10 @@ pub fn run(a: MatchArgs) -> anyhow::Result<ExitCode> {
     stop_all(&mut m, a.record.as_deref());
     let bare = bare.join().unwrap_or_default();
     let summary = summarize(&a, &plan, &mut m, started, interrupted, bare);
+    // The passwords were for this match only.
+    if let Some(dir) = plan.acl.as_ref().and_then(|w| w.router.parent()) {
+        let _ = std::fs::remove_dir_all(dir);
+    }
     if a.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
@@ -615,13 +639,25 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
         Format::FiveVsFive => a.duration.unwrap_or(2.0 * a.half_s + GAME_STOPPAGES_S),
     };
     let port = if a.port == 0 { free_port()? } else { a.port };
+    let endpoint = format!("tcp/{}:{port}", a.host_addr);
+    let acl = a
+        .zenoh_acl
+        .then(|| {
+            let roster: Vec<_> = scn.robots.iter().map(|r| (r.team, r.id)).collect();
+            let dir = rt_dir().join(format!("dynpush-match-{}-acl", std::process::id()));
+            Deployment::for_match(&endpoint, &roster, false, new_secret)
+                .write(&dir)
+                .with_context(|| format!("writing the zenoh access control to {}", dir.display()))
+        })
+        .transpose()?;
     Ok(Plan {
         scn,
         scenario: scenario.display().to_string(),
         refbox_log: rt_dir().join(format!("dynpush-match-{}-refbox.jsonl", std::process::id())),
         seed,
         duration_s,
-        endpoint: format!("tcp/{}:{port}", a.host_addr),
+        endpoint,
+        acl,
         rt_args: a
             .rt_priority
             .map(|p| vec!["--rt-priority".to_string(), p.to_string()])
@@ -673,14 +709,15 @@ fn sim_args(a: &MatchArgs, p: &Plan) -> Vec<String> {
         p.scenario.clone(),
         "--seed".into(),
         p.seed.to_string(),
-        "--listen".into(),
-        p.endpoint.clone(),
         "--duration".into(),
         // Under the referee, play begins at its first START, a few seconds in: the scenario's
         // time counts from there.
         (p.duration_s + if a.no_referee { 0.0 } else { REFEREE_LEAD_S }).to_string(),
         "--json".into(),
     ];
+    // Under `--zenoh-acl` the sim is a client of the router like everyone; else the others'
+    // peer, listening where they connect.
+    args.extend(p.zenoh_args(Role::Sim, &["--listen", &p.endpoint]));
     if !a.full && p.game_half_s.is_none() {
         // Long enough after the goal for the referee's restart (KICKOFF, then START).
         let after = if a.no_referee { 1.0 } else { 2.5 };
@@ -709,18 +746,18 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
         p.delay_ms.to_string(),
         "--share-hz".into(),
         a.share_hz.to_string(),
-        "--connect".into(),
-        p.endpoint.clone(),
-        "--listen".into(),
-        // In its own namespace a robot is reached at its own address: zenoh's gossip names
-        // every address of an unspecified listener.
-        if p.netns.is_some() {
-            "tcp/0.0.0.0:0"
-        } else {
-            "tcp/127.0.0.1:0"
-        }
-        .into(),
     ];
+    // In its own namespace a robot is reached at its own address: zenoh's gossip names every
+    // address of an unspecified listener.
+    let listen = if p.netns.is_some() {
+        "tcp/0.0.0.0:0"
+    } else {
+        "tcp/127.0.0.1:0"
+    };
+    args.extend(p.zenoh_args(
+        Role::Robot(r.team, r.id),
+        &["--connect", &p.endpoint, "--listen", listen],
+    ));
     args.extend(p.rt_args.iter().cloned());
     args.extend(p.team_args(r.team));
     if a.record.is_some() {
@@ -744,6 +781,27 @@ fn robot_args(a: &MatchArgs, p: &Plan, r: &dynpush::scenario::RobotSetup) -> Vec
 /// The sim, then (once it is up) the referee and the robots. A failure after the sim started
 /// is kept in `failure`, so whatever did start is still stopped and reported.
 fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
+    let router = match &p.acl {
+        Some(w) => {
+            let (ready_tx, ready_rx) = mpsc::channel();
+            let args = [
+                "router".to_string(),
+                "--zenoh".into(),
+                w.router.display().to_string(),
+            ];
+            let mut router = spawn("router", &args, Some(ready_tx))?;
+            if ready_rx.recv_timeout(Duration::from_secs(30)).is_err() {
+                stop(&mut router, Duration::from_secs(5));
+                anyhow::bail!("the zenoh router did not come up within 30 s");
+            }
+            eprintln!(
+                "dynpush match: zenoh router with access control on {}",
+                p.endpoint
+            );
+            Some(router)
+        }
+        None => None,
+    };
     let (ready_tx, ready_rx) = mpsc::channel();
     let sim = spawn("sim", &sim_args(a, p), Some(ready_tx))?;
     let mut m = Match {
@@ -751,6 +809,7 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
         referee: Vec::new(),
         robots: Vec::new(),
         watchers: Vec::new(),
+        router,
         failure: None,
         sampler: crate::shell::proc_sample::Sampler::new(
             Duration::from_secs_f64(a.sample_s),
@@ -805,7 +864,7 @@ fn start(a: &MatchArgs, p: &Plan) -> anyhow::Result<Match> {
 
 /// The bus tap's flags for a recorder or a view: the sim's endpoint and each team's group.
 fn tap_args(p: &Plan) -> Vec<String> {
-    let mut args = vec!["--connect".to_string(), p.endpoint.clone()];
+    let mut args = p.zenoh_args(Role::Watcher, &["--connect", &p.endpoint]);
     let mut multicast = false;
     for (team, team_args) in &p.team_net {
         if let Some(i) = team_args.iter().position(|x| x == "--team-port") {
@@ -917,6 +976,10 @@ fn stop_all(m: &mut Match, record: Option<&std::path::Path>) {
             _ => stop(p, Duration::from_secs(10)),
         }
     }
+    // The router after everyone, so it has counted all they sent.
+    if let Some(r) = &mut m.router {
+        stop(r, Duration::from_secs(5));
+    }
 }
 
 /// SIGTERM, then SIGKILL once `file` has not grown for 10 s (or after 15 minutes in all).
@@ -971,6 +1034,7 @@ fn summarize(
         .chain(m.referee.iter_mut())
         .chain(m.robots.iter_mut())
         .chain(m.watchers.iter_mut())
+        .chain(m.router.iter_mut())
         .map(|p| ChildExit {
             name: p.name.clone(),
             pid: p.child.id(),
@@ -1021,6 +1085,7 @@ fn summarize(
         resources,
         restarts: m.restarted.clone(),
         rejoins,
+        zenoh_router: m.router.as_ref().and_then(last_of),
         bare_loop: bare,
         sim: SimLoopSummary {
             world_loop: sim.world_loop,
@@ -1053,6 +1118,13 @@ fn print_text(s: &MatchSummary) {
             r.file,
             r.mcap.bytes,
             r.file
+        );
+    }
+    if let Some(r) = &s.zenoh_router {
+        let refused: u64 = r.denied.values().sum();
+        println!(
+            "  zenoh router (access control): {} messages in, {refused} refused {:?}",
+            r.received, r.denied
         );
     }
     let b = &s.bare_loop;

@@ -10,6 +10,7 @@ mod cmd_merge;
 mod cmd_record;
 mod cmd_refbox;
 mod cmd_replay;
+mod cmd_router;
 mod cmd_schema;
 mod cmd_sim;
 mod cmd_stats;
@@ -110,6 +111,15 @@ enum Command {
     /// station of a team hold the same one.
     #[command(after_help = "Example:\n  dynpush keygen team-a.key")]
     Keygen(shell::team_key::KeygenArgs),
+    /// Zenoh access control for a deployment: the router's config and every process's own
+    /// credentials, each allowed to publish only its own keys (`dynpush router` runs it).
+    #[command(
+        after_help = "Example:\n  dynpush acl acl/ --router tcp/127.0.0.1:7447\n  dynpush router --zenoh acl/router.json5 &\n  dynpush robot --team A --id 1 --zenoh acl/robot-A1.json5 ..."
+    )]
+    Acl(shell::zenoh_acl::AclArgs),
+    /// A zenoh router enforcing `dynpush acl`'s access control; prints what it refused.
+    #[command(after_help = "Example:\n  dynpush router --zenoh acl/router.json5")]
+    Router(cmd_router::RouterArgs),
 }
 
 /// An error in what the user gave us (exit 2), as opposed to a failure while running (exit 1).
@@ -156,6 +166,8 @@ fn main() -> ExitCode {
         Command::Stats(a) => cmd_stats::run(a),
         Command::Schema(a) => cmd_schema::run(a),
         Command::Keygen(a) => shell::team_key::keygen(a),
+        Command::Acl(a) => shell::zenoh_acl::write_cmd(a),
+        Command::Router(a) => cmd_router::run(a),
     };
     match result {
         Ok(code) => code,

@@ -15,6 +15,7 @@ pub mod restart_at;
 pub mod tap;
 pub mod team_key;
 pub mod web;
+pub mod zenoh_acl;
 pub mod zenoh_config;
 
 pub use zenoh_config::{zenoh_config, EndpointOverrides};
