@@ -279,6 +279,7 @@ fn a_refereed_drill_and_then_a_5v5_game_run_in_containers() {
     };
     a_refereed_match_in_containers_scores(&root);
     a_5v5_game_in_containers_runs_both_halves_to_its_end(&root);
+    a_5v5_game_in_containers_plays_through_a_router_with_access_control(&root);
 }
 
 fn a_refereed_match_in_containers_scores(root: &Path) {
@@ -486,4 +487,73 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
         "compose 5v5: score {score:?}, {} referee commands",
         cmds.len()
     );
+}
+
+/// `compose-5v5-acl.yml`: the same game, every process a client of one zenoh router that lets
+/// each publish only its own keys, on credentials `dynpush acl` wrote for this run.
+fn a_5v5_game_in_containers_plays_through_a_router_with_access_control(root: &Path) {
+    let project = Project::new(
+        Some("5v5acl"),
+        root.join("deploy/docker/compose-5v5-acl.yml"),
+    );
+    let acl = std::env::temp_dir().join(format!("dynpush-compose-acl-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&acl);
+    let out = Command::new(env!("CARGO_BIN_EXE_dynpush"))
+        .arg("acl")
+        .arg(&acl)
+        .arg("--scenario")
+        .arg(root.join("deploy/scenarios/match-5v5.toml"))
+        .args(["--router", "tcp/10.79.0.4:7447", "--mounted-at", "/acl"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let acl_dir = acl.display().to_string();
+    let (status, up_text) = project
+        .up("refbox", &[("HALF_S", "10"), ("DYNPUSH_ACL_DIR", &acl_dir)])
+        .wait(Duration::from_secs(240));
+    assert!(
+        status.success(),
+        "compose up / refbox exited with {status}:\n{up_text}"
+    );
+    let refbox_log = project.logs("refbox");
+    let referee: serde_json::Value = refbox_log
+        .lines()
+        .rev()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|v| v.get("phase").is_some())
+        .unwrap_or_else(|| panic!("no summary from the refbox:\n{refbox_log}"));
+    assert_eq!(referee["phase"], "EndGame", "{referee}");
+    // The robots played on what came through the router: their sensor frames, their
+    // teammates' shares on the team group, the referee's commands relayed by the base station.
+    for robot in ["robot-a1", "robot-b5"] {
+        let log = project.logs(robot);
+        let last: serde_json::Value = log
+            .lines()
+            .rev()
+            .find_map(|l| serde_json::from_str(l).ok())
+            .unwrap_or_else(|| panic!("no JSON from {robot}:\n{log}"));
+        assert!(
+            last["motion"]["ticks"].as_u64() > Some(10_000),
+            "{robot}: {last}"
+        );
+        assert_eq!(
+            last["referee_mode"], "stand",
+            "{robot} after END_GAME: {last}"
+        );
+    }
+    // The router took the whole game in and, everyone keeping to its own keys, refused nothing.
+    let router_log = project.logs("router");
+    let router: serde_json::Value = router_log
+        .lines()
+        .rev()
+        .find_map(|l| serde_json::from_str(l).ok())
+        .unwrap_or_else(|| panic!("no summary from the router:\n{router_log}"));
+    assert!(router["received"].as_u64() > Some(100_000), "{router}");
+    assert_eq!(router["denied"], serde_json::json!({}), "{router}");
+    std::fs::remove_dir_all(&acl).unwrap();
+    println!("compose 5v5 with access control: router {router}");
 }

@@ -209,11 +209,14 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
         stranger
             .insert_json5("transport/auth/usrpwd", "{}")
             .unwrap();
+        // Refused at once, not after the configs' 10 s of retrying.
+        stranger.insert_json5("connect/timeout_ms", "0").unwrap();
         assert!(zenoh::open(stranger).await.is_err(), "a stranger got in");
         let mut wrong = zenoh::Config::from_file(dir.join("robot-A1.json5")).unwrap();
         wrong
             .insert_json5("transport/auth/usrpwd/password", "\"guess\"")
             .unwrap();
+        wrong.insert_json5("connect/timeout_ms", "0").unwrap();
         assert!(zenoh::open(wrong).await.is_err(), "a wrong password got in");
         for s in [a1, a2, watcher, sim, base] {
             s.close().await.unwrap();

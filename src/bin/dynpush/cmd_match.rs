@@ -646,7 +646,7 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
             let roster: Vec<_> = scn.robots.iter().map(|r| (r.team, r.id)).collect();
             let dir = rt_dir().join(format!("dynpush-match-{}-acl", std::process::id()));
             Deployment::for_match(&endpoint, &roster, false, new_secret)
-                .write(&dir)
+                .write(&dir, &dir)
                 .with_context(|| format!("writing the zenoh access control to {}", dir.display()))
         })
         .transpose()?;

@@ -42,6 +42,9 @@ const READ_MESSAGES: [&str; 4] = [
     "liveliness_query",
 ];
 
+/// How long a client tries to reach its router at start, ms.
+const CONNECT_TIMEOUT_MS: u64 = 10_000;
+
 /// Who a process is on the bus, which decides what it may publish.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Role {
@@ -251,7 +254,10 @@ impl Deployment {
     pub fn client_config(&self, member: &Member) -> Value {
         json!({
             "mode": "client",
-            "connect": { "endpoints": [self.router] },
+            // A robot may boot before the router (a container, a base station switched on
+            // late): it tries for 10 s, then gives up with an error rather than waiting
+            // forever on a router that refuses it.
+            "connect": { "endpoints": [self.router], "timeout_ms": CONNECT_TIMEOUT_MS },
             "listen": { "endpoints": [] },
             "scouting": { "multicast": { "enabled": false } },
             "transport": {
@@ -264,21 +270,22 @@ impl Deployment {
 
     /// Writes `router.json5`, `users.txt` and one `<user>.json5` a member into `dir` (made with
     /// mode 700; each file mode 600: they hold passwords). The router's config names the
-    /// dictionary by `dir` as given.
-    pub fn write(&self, dir: &Path) -> std::io::Result<Written> {
+    /// dictionary as `seen_at/users.txt`: where its process will find it (`dir` itself, or a
+    /// container's mount point).
+    pub fn write(&self, dir: &Path, seen_at: &Path) -> std::io::Result<Written> {
         std::fs::DirBuilder::new()
             .recursive(true)
             .mode(0o700)
             .create(dir)?;
-        let dictionary = dir.join("users.txt");
-        put_file(&dictionary, &self.dictionary())?;
+        put_file(&dir.join("users.txt"), &self.dictionary())?;
+        let dictionary = seen_at.join("users.txt");
         let router = dir.join("router.json5");
         put_file(
             &router,
             &format!(
                 "// The zenoh router with access control (`dynpush router --zenoh {}`), written \
                  by `dynpush acl`.\n{}",
-                router.display(),
+                seen_at.join("router.json5").display(),
                 pretty(&self.router_config(&dictionary))
             ),
         )?;
@@ -291,7 +298,7 @@ impl Deployment {
                     "// {}'s zenoh config (`--zenoh {}`), written by `dynpush acl`: keep it \
                      secret, it holds the password.\n{}",
                     m.role.user(),
-                    p.display(),
+                    seen_at.join(p.file_name().unwrap_or_default()).display(),
                     pretty(&self.client_config(m))
                 ),
             )?;
@@ -331,6 +338,10 @@ pub struct AclArgs {
     /// Users for hardware drivers too (`driver-A1`, …: a robot run with `--hardware driver`).
     #[arg(long)]
     drivers: bool,
+    /// Where the processes will see DIR, if not as DIR (a container's mount point, e.g.
+    /// `/acl`): the router's config names its dictionary there.
+    #[arg(long, value_name = "PATH")]
+    mounted_at: Option<PathBuf>,
 }
 
 pub fn write_cmd(a: AclArgs) -> anyhow::Result<std::process::ExitCode> {
@@ -347,7 +358,7 @@ pub fn write_cmd(a: AclArgs) -> anyhow::Result<std::process::ExitCode> {
         crate::shell::team_key::new_secret,
     );
     let w = d
-        .write(&a.dir)
+        .write(&a.dir, a.mounted_at.as_deref().unwrap_or(&a.dir))
         .map_err(|e| crate::UsageError(format!("{}: {e}", a.dir.display())))?;
     println!("router: dynpush router --zenoh {}", w.router.display());
     for (role, p) in &w.clients {
@@ -464,7 +475,7 @@ mod tests {
     fn the_files_are_written_for_their_owner_only() {
         use std::os::unix::fs::PermissionsExt;
         let dir = std::env::temp_dir().join(format!("dynpush-acl-unit-{}", std::process::id()));
-        let w = deployment().write(&dir).unwrap();
+        let w = deployment().write(&dir, &dir).unwrap();
         for p in std::iter::once(&w.router).chain(w.clients.iter().map(|(_, p)| p)) {
             let mode = std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
             assert_eq!(mode, 0o600, "{}", p.display());
