@@ -15,7 +15,11 @@
 # loops beside the bare 1 kHz loop of the same run, the referee state every robot ended in,
 # and the score against the referee's GOAL commands.
 #
-#   deploy/hostile-bench.sh [HALF_S] [RATE]     (default 2 × 60 s, 10000 datagrams/s)
+#   deploy/hostile-bench.sh [HALF_S] [RATE] [--zenoh-acl]   (default 2 × 60 s, 10000 datagrams/s)
+#
+# With --zenoh-acl the match runs through a zenoh router with access control, and the referee
+# impersonator is an insider: it holds robot A2's own credentials (a robot taken over), so it
+# gets a session, and the router must refuse every referee frame it puts.
 #
 # As root it runs itself inside a private network namespace (nothing can leave the machine).
 # The referee impersonator needs Python's eclipse-zenoh (DYNPUSH_PYTHON names a python that has
@@ -24,6 +28,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 HALF=${1:-60}
 RATE=${2:-10000}
+ACL=${3:-}
+case "$ACL" in ""|--zenoh-acl) ;; *) echo "usage: $0 [HALF_S] [RATE] [--zenoh-acl]" >&2; exit 2 ;; esac
 # Python's zenoh from PyPI, before the namespace (where no registry can be reached).
 if [ -z "${DYNPUSH_PYTHON:-}" ]; then
   venv=/tmp/dynpush-zenoh-cli
@@ -47,11 +53,15 @@ TPORT=7470
 limit=$((2 * HALF + 150))
 echo "hostile: a keyed 5v5 game of 2 × $HALF s, attacker at $RATE datagrams/s" >&2
 "$bin" match --port "$ZPORT" --team-port "$TPORT" --json --format 5v5 --half-s "$HALF" --no-view \
-  >"$out/summary.json" 2>"$out/match.log" &
+  $ACL >"$out/summary.json" 2>"$out/match.log" &
 game=$!
-"$py" - "$ZPORT" "$TPORT" "$RATE" "$limit" "$out/attacker.json" >"$out/attacker.log" 2>&1 <<'PY' &
+# Where the match writes robot A2's zenoh credentials (`match --zenoh-acl`), or nothing.
+creds=""
+[ -n "$ACL" ] && creds="${TMPDIR:-/tmp}/dynpush-match-$game-acl/robot-A2.json5"
+"$py" - "$ZPORT" "$TPORT" "$RATE" "$limit" "$out/attacker.json" "$creds" >"$out/attacker.log" 2>&1 <<'PY' &
 import json, os, random, signal, socket, struct, sys, threading, time
 zport, tport, rate, limit, out = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), sys.argv[5]
+creds = sys.argv[6]
 GROUP, SEAL = "224.16.32.127", 38
 rng = random.Random(32)
 caught = {tport: [], tport + 1: []}  # (time, frame), newest last
@@ -127,10 +137,19 @@ def one(port):
 z = None
 try:
     import zenoh
-    conf = zenoh.Config.from_json5(json.dumps({
-        "mode": "peer", "connect": {"endpoints": [f"tcp/127.0.0.1:{zport}"]},
-        "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": True, "multihop": False}}}))
-    for _ in range(100):
+    conf = None
+    if creds:
+        # An insider: robot A2's own file, once the match has written it.
+        for _ in range(100):
+            if os.path.exists(creds):
+                conf = zenoh.Config.from_file(creds)
+                break
+            time.sleep(0.3)
+    else:
+        conf = zenoh.Config.from_json5(json.dumps({
+            "mode": "peer", "connect": {"endpoints": [f"tcp/127.0.0.1:{zport}"]},
+            "scouting": {"multicast": {"enabled": False}, "gossip": {"enabled": True, "multihop": False}}}))
+    for _ in range(100 if conf is not None else 0):
         try:
             z = zenoh.open(conf)
             break
@@ -190,7 +209,8 @@ except Exception as e:  # what went wrong is kept with the counts, and the proce
     error = repr(e)
 elapsed = time.time() - t0
 json.dump({"seconds": elapsed, "datagrams": n, "rate": n / max(elapsed, 1e-9), "sent": sent,
-           "referee_impersonator": z is not None, "error": error}, open(out, "w"))
+           "referee_impersonator": z is not None, "insider": bool(creds), "error": error},
+          open(out, "w"))
 print(f"attacker: {n} datagrams in {elapsed:.1f} s" + (f", stopped by {error}" if error else ""),
       file=sys.stderr)
 sys.stderr.flush()
@@ -218,6 +238,10 @@ goals = [sum(1 for c in cmds if c.split()[:2] == ["GOAL", t]) for t in "AB"]
 print(f"game: phase {s['referee'].get('phase')}, score {s.get('score')} vs the referee's GOAL commands {goals}")
 bare = s["bare_loop"]["late_p99_us"]
 print(f"bare 1 kHz loop in the same run: late p99 {bare:.0f} µs")
+if s.get("zenoh_router") is not None:
+    r = s["zenoh_router"]
+    print(f"zenoh router (access control; the impersonator held robot A2's credentials): "
+          f"{r['received']} messages in, refused {json.dumps(r['denied'], sort_keys=True)}")
 robots = s.get("robots", [])
 sent = {r["name"]: r["bus"]["sent"] for r in robots}
 print("| robot | Hz | skipped | late p99 × bare | shares taken / teammates sent | peers | referee mode | refused by kind |")

@@ -503,7 +503,7 @@ fn a_5v5_game_in_containers_plays_through_a_router_with_access_control(root: &Pa
         .arg(&acl)
         .arg("--scenario")
         .arg(root.join("deploy/scenarios/match-5v5.toml"))
-        .args(["--router", "tcp/10.79.0.4:7447", "--mounted-at", "/acl"])
+        .args(["--router", "tcp/10.89.0.4:7447", "--mounted-at", "/acl"])
         .output()
         .unwrap();
     assert!(
