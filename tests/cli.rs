@@ -662,6 +662,14 @@ fn access_control_files_need_a_good_endpoint_and_the_router_needs_its_config() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("--zenoh"), "{err}");
+    // Only a match through a router has a router to restart.
+    let out = bin()
+        .args(["match", "--restart", "router@5"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--zenoh-acl"), "{err}");
     let out = bin()
         .args(["acl", "/proc/dynpush-cannot-be-here"])
         .output()

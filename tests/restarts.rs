@@ -22,6 +22,11 @@ fn one_game_at_a_time() -> std::sync::MutexGuard<'static, ()> {
 /// with a restart must show: the game played to its end, the restart done, the killed process
 /// gone and every child stopped.
 fn game_with_restart(restart: &str) -> Value {
+    game_with_restart_and(restart, &[])
+}
+
+/// `game_with_restart`, the match given `extra` flags too.
+fn game_with_restart_and(restart: &str, extra: &[&str]) -> Value {
     let out = bin()
         .args([
             "match",
@@ -36,6 +41,7 @@ fn game_with_restart(restart: &str) -> Value {
             "--restart",
             restart,
         ])
+        .args(extra)
         .output()
         .expect("run dynpush match --restart");
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -201,4 +207,28 @@ fn the_refbox_killed_mid_game_goes_on_with_its_game_from_a_stop() {
         assert_eq!(r["referee_mode"], end, "{r}");
         assert_eq!(r["bus"]["rejected"].as_u64(), Some(0), "{r}");
     }
+}
+
+#[test]
+fn the_zenoh_router_killed_mid_game_comes_back_and_every_client_reconnects() {
+    let _one = one_game_at_a_time();
+    if !in_private_netns("the_zenoh_router_killed_mid_game_comes_back_and_every_client_reconnects")
+    {
+        return;
+    }
+    let v = game_with_restart_and("router@14", &["--zenoh-acl"]);
+    for r in v["robots"].as_array().unwrap() {
+        // With the router gone the sim's frames stopped: every robot stood safe, and played on
+        // once its session was back (zenoh's clients reconnect by themselves).
+        let s = &r["sensors"];
+        let silences =
+            s["odometry_silences"].as_u64().unwrap() + s["vision_silences"].as_u64().unwrap();
+        assert!(silences >= 1, "{r}");
+        assert_eq!(s["safe_state"], false, "{r}");
+        assert_eq!(r["referee_mode"], "stand", "after END_GAME: {r}");
+    }
+    // The new router carried the rest of the game and refused nothing.
+    let router = &v["zenoh_router"];
+    assert!(router["received"].as_u64().unwrap() > 10_000, "{router}");
+    assert_eq!(router["denied"], serde_json::json!({}), "{router}");
 }

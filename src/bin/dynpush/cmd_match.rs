@@ -126,8 +126,10 @@ pub struct MatchArgs {
     #[arg(long, default_value_t = 60.0, value_parser = sample_s)]
     sample_s: f64,
     /// Kill this child (SIGKILL) S seconds into the match and start it again with the same
-    /// command line (repeatable): a robot (`A3@20`), a base station (`basestation-B@30`) or
-    /// the sim server (`sim@25`: a new world, the robots safe while it is gone).
+    /// command line (repeatable): a robot (`A3@20`), a base station (`basestation-B@30`), the
+    /// sim server (`sim@25`: a new world, the robots safe while it is gone), the RefBox
+    /// emulator (`refbox@10`: it resumes its game) or, with `--zenoh-acl`, the zenoh router
+    /// (`router@14`: every client reconnects).
     #[arg(long, value_name = "NAME@S", value_parser = restart_at::parse)]
     restart: Vec<RestartAt>,
     /// Run the bus through a zenoh router with access control (`dynpush router`): every
@@ -458,6 +460,7 @@ impl Match {
             let proc = std::iter::once(&mut self.sim)
                 .chain(self.robots.iter_mut())
                 .chain(self.referee.iter_mut())
+                .chain(self.router.iter_mut())
                 .find(|p| p.name == r.name)
                 .with_context(|| format!("--restart: no child {} in this match", r.name))?;
             let old_pid = proc.child.id();
@@ -625,9 +628,11 @@ fn plan(a: &MatchArgs) -> anyhow::Result<Plan> {
     for r in &a.restart {
         let referee_needed =
             (r.name.starts_with("basestation-") || r.name == "refbox") && a.no_referee;
-        if !restart_at::restartable(&r.name, &robot_names) || referee_needed {
+        let router_needed = r.name == "router" && !a.zenoh_acl;
+        if !restart_at::restartable(&r.name, &robot_names) || referee_needed || router_needed {
             return Err(crate::UsageError(format!(
-                "--restart {}: only this match's robots ({}), base stations, refbox and sim restart",
+                "--restart {}: only this match's robots ({}), base stations, refbox, sim and \
+                 (with --zenoh-acl) router restart",
                 r.name,
                 robot_names.join(", ")
             ))

@@ -34,11 +34,15 @@ pub fn parse(s: &str) -> Result<RestartAt, String> {
 }
 
 /// Whether a child of this name may be restarted: robots, base stations, the sim server (a new
-/// world from the scenario's start; the referee's game goes on) and the RefBox emulator (it
-/// goes on with the game it keeps in its state file: `refbox --resume`).
+/// world from the scenario's start; the referee's game goes on), the RefBox emulator (it
+/// goes on with the game it keeps in its state file: `refbox --resume`) and the zenoh router
+/// of `--zenoh-acl` (every client reconnects by itself).
 pub fn restartable(name: &str, robots: &[String]) -> bool {
     robots.iter().any(|r| r == name)
-        || matches!(name, "basestation-A" | "basestation-B" | "sim" | "refbox")
+        || matches!(
+            name,
+            "basestation-A" | "basestation-B" | "sim" | "refbox" | "router"
+        )
 }
 
 /// The command line a child is started again with: the same, and a RefBox emulator resumes
@@ -77,6 +81,7 @@ mod tests {
         assert!(!restartable("A3", &robots));
         assert!(restartable("sim", &robots));
         assert!(restartable("refbox", &robots));
+        assert!(restartable("router", &robots));
         assert!(!restartable("recorder", &robots));
         let line = vec!["refbox".to_string(), "--state".into(), "s.json".into()];
         assert_eq!(
