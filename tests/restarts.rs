@@ -82,6 +82,19 @@ fn game_with_restart_and(restart: &str, extra: &[&str]) -> Value {
     v
 }
 
+/// Every robot noticed its sensors go quiet and stood safe, then played on once they spoke
+/// again: not safe at the end, its loop never stopped.
+fn every_robot_stood_safe_and_played_on(v: &Value) {
+    for r in v["robots"].as_array().unwrap() {
+        let s = &r["sensors"];
+        let silences =
+            s["odometry_silences"].as_u64().unwrap() + s["vision_silences"].as_u64().unwrap();
+        assert!(silences >= 1, "{r}");
+        assert_eq!(s["safe_state"], false, "{r}");
+        assert!(r["motion"]["ticks"].as_u64().unwrap() > 20_000, "{r}");
+    }
+}
+
 fn robot<'a>(v: &'a Value, name: &str) -> &'a Value {
     v["robots"]
         .as_array()
@@ -161,16 +174,7 @@ fn the_sim_killed_mid_game_comes_back_and_the_robots_stand_safe_while_it_is_gone
         return;
     }
     let v = game_with_restart("sim@14");
-    for r in v["robots"].as_array().unwrap() {
-        // Every robot noticed its sensors go quiet and stood safe, then played on once the
-        // new world spoke: not safe at the end, its loop never stopped.
-        let s = &r["sensors"];
-        let silences =
-            s["odometry_silences"].as_u64().unwrap() + s["vision_silences"].as_u64().unwrap();
-        assert!(silences >= 1, "{r}");
-        assert_eq!(s["safe_state"], false, "{r}");
-        assert!(r["motion"]["ticks"].as_u64().unwrap() > 20_000, "{r}");
-    }
+    every_robot_stood_safe_and_played_on(&v);
     // The new sim ran the rest of the game.
     assert!(
         v["sim"]["world_loop"]["ticks"].as_u64().unwrap() > 10_000,
@@ -217,14 +221,9 @@ fn the_zenoh_router_killed_mid_game_comes_back_and_every_client_reconnects() {
         return;
     }
     let v = game_with_restart_and("router@14", &["--zenoh-acl"]);
+    // With the router gone the sim's frames stopped; zenoh's clients reconnect by themselves.
+    every_robot_stood_safe_and_played_on(&v);
     for r in v["robots"].as_array().unwrap() {
-        // With the router gone the sim's frames stopped: every robot stood safe, and played on
-        // once its session was back (zenoh's clients reconnect by themselves).
-        let s = &r["sensors"];
-        let silences =
-            s["odometry_silences"].as_u64().unwrap() + s["vision_silences"].as_u64().unwrap();
-        assert!(silences >= 1, "{r}");
-        assert_eq!(s["safe_state"], false, "{r}");
         assert_eq!(r["referee_mode"], "stand", "after END_GAME: {r}");
     }
     // The new router carried the rest of the game and refused nothing.
