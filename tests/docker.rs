@@ -238,6 +238,36 @@ impl Project {
             .unwrap();
         String::from_utf8_lossy(&out.stdout).into_owned()
     }
+
+    /// A whole game (`compose up` until the RefBox emulator exits, with `env`): it must end
+    /// well within 240 s and at the referee's END_GAME; the referee's summary.
+    fn play_game(&self, env: &[(&str, &str)]) -> serde_json::Value {
+        let (status, up_text) = self.up("refbox", env).wait(Duration::from_secs(240));
+        assert!(
+            status.success(),
+            "compose up / refbox exited with {status}:\n{up_text}"
+        );
+        // The emulator logs every message as a JSON line too: its summary is the last with a
+        // phase.
+        let log = self.logs("refbox");
+        let referee = log
+            .lines()
+            .rev()
+            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+            .find(|v| v.get("phase").is_some())
+            .unwrap_or_else(|| panic!("no summary from the refbox:\n{log}"));
+        assert_eq!(referee["phase"], "EndGame", "{referee}");
+        referee
+    }
+
+    /// The last line of `service`'s log that is JSON: the summary a process prints as it stops.
+    fn last_json(&self, service: &str) -> serde_json::Value {
+        let log = self.logs(service);
+        log.lines()
+            .rev()
+            .find_map(|l| serde_json::from_str(l).ok())
+            .unwrap_or_else(|| panic!("no JSON from {service}:\n{log}"))
+    }
 }
 
 /// A running `compose up` and where its output goes.
@@ -402,37 +432,11 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
         "5v5 compose team A secret 0001",
         "5v5 compose team B secret 0002",
     ];
-    let (status, up_text) = project
-        .up(
-            "refbox",
-            &[
-                ("HALF_S", "15"),
-                ("DYNPUSH_TEAM_KEY_A", secrets[0]),
-                ("DYNPUSH_TEAM_KEY_B", secrets[1]),
-            ],
-        )
-        .wait(Duration::from_secs(240));
-    let logs = |service: &str| project.logs(service);
-    let last_json = |service: &str| -> serde_json::Value {
-        let log = logs(service);
-        log.lines()
-            .rev()
-            .find_map(|l| serde_json::from_str(l).ok())
-            .unwrap_or_else(|| panic!("no JSON from {service}:\n{log}"))
-    };
-    assert!(
-        status.success(),
-        "compose up / refbox exited with {status}:\n{up_text}"
-    );
-    // The emulator logs every message as a JSON line too: its summary is the last with a phase.
-    let refbox_log = logs("refbox");
-    let referee: serde_json::Value = refbox_log
-        .lines()
-        .rev()
-        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-        .find(|v| v.get("phase").is_some())
-        .unwrap_or_else(|| panic!("no summary from the refbox:\n{refbox_log}"));
-    assert_eq!(referee["phase"], "EndGame", "{referee}");
+    let referee = project.play_game(&[
+        ("HALF_S", "15"),
+        ("DYNPUSH_TEAM_KEY_A", secrets[0]),
+        ("DYNPUSH_TEAM_KEY_B", secrets[1]),
+    ]);
     let cmds: Vec<String> = serde_json::from_value(referee["commands"].clone()).unwrap();
     let flow = common::game_flow(&cmds);
     assert_eq!(
@@ -456,7 +460,10 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
     );
     // Both base stations were known by their addresses and relayed the game.
     for bs in ["basestation-a", "basestation-b"] {
-        assert!(logs(bs).contains("END_GAME"), "{bs} never relayed END_GAME");
+        assert!(
+            project.logs(bs).contains("END_GAME"),
+            "{bs} never relayed END_GAME"
+        );
     }
     // Every robot's motion loop ran the game with its team's key, and each heard its four
     // teammates on its own team's group, nothing rejected.
@@ -464,7 +471,7 @@ fn a_5v5_game_in_containers_runs_both_halves_to_its_end(root: &Path) {
         let key = dynpush::proto::TeamKey::from_secret(secret.as_bytes()).unwrap();
         for id in 1..=5 {
             let robot = format!("robot-{team}{id}");
-            let last = last_json(&robot);
+            let last = project.last_json(&robot);
             assert_eq!(
                 last["team_key"].as_str(),
                 Some(key.id_hex().as_str()),
@@ -498,44 +505,13 @@ fn a_5v5_game_in_containers_plays_through_a_router_with_access_control(root: &Pa
     );
     let acl = std::env::temp_dir().join(format!("dynpush-compose-acl-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&acl);
-    let out = Command::new(env!("CARGO_BIN_EXE_dynpush"))
-        .arg("acl")
-        .arg(&acl)
-        .arg("--scenario")
-        .arg(root.join("deploy/scenarios/match-5v5.toml"))
-        .args(["--router", "tcp/10.89.0.4:7447", "--mounted-at", "/acl"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    common::write_acl(&acl, "tcp/10.89.0.4:7447", &["--mounted-at", "/acl"]);
     let acl_dir = acl.display().to_string();
-    let (status, up_text) = project
-        .up("refbox", &[("HALF_S", "10"), ("DYNPUSH_ACL_DIR", &acl_dir)])
-        .wait(Duration::from_secs(240));
-    assert!(
-        status.success(),
-        "compose up / refbox exited with {status}:\n{up_text}"
-    );
-    let refbox_log = project.logs("refbox");
-    let referee: serde_json::Value = refbox_log
-        .lines()
-        .rev()
-        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-        .find(|v| v.get("phase").is_some())
-        .unwrap_or_else(|| panic!("no summary from the refbox:\n{refbox_log}"));
-    assert_eq!(referee["phase"], "EndGame", "{referee}");
+    project.play_game(&[("HALF_S", "10"), ("DYNPUSH_ACL_DIR", &acl_dir)]);
     // The robots played on what came through the router: their sensor frames, their
     // teammates' shares on the team group, the referee's commands relayed by the base station.
     for robot in ["robot-a1", "robot-b5"] {
-        let log = project.logs(robot);
-        let last: serde_json::Value = log
-            .lines()
-            .rev()
-            .find_map(|l| serde_json::from_str(l).ok())
-            .unwrap_or_else(|| panic!("no JSON from {robot}:\n{log}"));
+        let last = project.last_json(robot);
         assert!(
             last["motion"]["ticks"].as_u64() > Some(10_000),
             "{robot}: {last}"
@@ -546,12 +522,7 @@ fn a_5v5_game_in_containers_plays_through_a_router_with_access_control(root: &Pa
         );
     }
     // The router took the whole game in and, everyone keeping to its own keys, refused nothing.
-    let router_log = project.logs("router");
-    let router: serde_json::Value = router_log
-        .lines()
-        .rev()
-        .find_map(|l| serde_json::from_str(l).ok())
-        .unwrap_or_else(|| panic!("no summary from the router:\n{router_log}"));
+    let router = project.last_json("router");
     assert!(router["received"].as_u64() > Some(100_000), "{router}");
     assert_eq!(router["denied"], serde_json::json!({}), "{router}");
     std::fs::remove_dir_all(&acl).unwrap();

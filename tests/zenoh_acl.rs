@@ -7,33 +7,18 @@ mod common;
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Child, Stdio};
+use std::process::Stdio;
 use std::time::Duration;
 
-use common::{bin, in_private_netns, scenario};
+#[path = "common/bus.rs"]
+mod bus;
+
+use bus::{send_signal, Kid};
+use common::{bin, free_port, in_private_netns, scenario, write_acl};
 use serde_json::Value;
 use zenoh::Wait;
 
-/// A child stopped (SIGTERM, then SIGKILL) when the test is done with it, even on a panic.
-struct Kid(Child);
-
-impl Drop for Kid {
-    fn drop(&mut self) {
-        // SAFETY: kill(2) on our own unreaped child's pid.
-        unsafe {
-            libc::kill(self.0.id() as libc::pid_t, libc::SIGTERM);
-        }
-        let _ = self.0.wait();
-    }
-}
-
-fn free_port() -> u16 {
-    std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port()
-}
+type Lines = std::io::Lines<BufReader<std::process::ChildStdout>>;
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("dynpush-{name}-{}", std::process::id()));
@@ -43,20 +28,8 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// `dynpush acl DIR` for the 5v5 roster and a router on `port`; then the router, once ready.
 /// Its stdout's lines go back through the returned reader.
-fn router(dir: &Path, port: u16) -> (Kid, std::io::Lines<BufReader<std::process::ChildStdout>>) {
-    let out = bin()
-        .arg("acl")
-        .arg(dir)
-        .arg("--scenario")
-        .arg(scenario("match-5v5.toml"))
-        .args(["--router", &format!("tcp/127.0.0.1:{port}")])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+fn router(dir: &Path, port: u16) -> (Kid, Lines) {
+    write_acl(dir, &format!("tcp/127.0.0.1:{port}"), &[]);
     let mut child = bin()
         .arg("router")
         .arg("--zenoh")
@@ -67,7 +40,18 @@ fn router(dir: &Path, port: u16) -> (Kid, std::io::Lines<BufReader<std::process:
     let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
     let first = lines.next().expect("router output").unwrap();
     assert!(first.contains(": ready"), "{first}");
-    (Kid(child), lines)
+    (Kid { child }, lines)
+}
+
+/// The router stopped (SIGTERM, as a match stops it): the summary it printed last.
+fn router_summary(mut router: Kid, out: Lines) -> Value {
+    send_signal(router.pid(), "-TERM");
+    assert!(router.child.wait().unwrap().success());
+    let last = out
+        .map_while(Result::ok)
+        .last()
+        .expect("the router's summary");
+    serde_json::from_str(&last).unwrap()
 }
 
 async fn open_as(dir: &Path, user: &str) -> zenoh::Result<zenoh::Session> {
@@ -99,7 +83,7 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
     }
     let dir = temp_dir("acl-test");
     let port = free_port();
-    let (mut router, router_out) = router(&dir, port);
+    let (router, router_out) = router(&dir, port);
     let rt = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(2)
         .enable_all()
@@ -225,16 +209,7 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
     drop(rt);
 
     // The router's own count of what it refused, printed as it stops.
-    // SAFETY: kill(2) on our own unreaped child's pid.
-    unsafe {
-        libc::kill(router.0.id() as libc::pid_t, libc::SIGTERM);
-    }
-    assert!(router.0.wait().unwrap().success());
-    let last = router_out
-        .map_while(Result::ok)
-        .last()
-        .expect("the router's summary");
-    let v: Value = serde_json::from_str(&last).unwrap();
+    let v = router_summary(router, router_out);
     let denied = |k: &str| v["denied"][k].as_u64().unwrap_or(0);
     // A2's and the watcher's forbidden puts, and the watcher's on A2's key.
     assert!(denied("put") > 2 * FORBIDDEN_PUTS.len() as u64, "{v}");
@@ -316,7 +291,7 @@ fn the_stock_zenoh_tool_reads_with_a_watchers_credentials_and_may_not_put() {
         .spawn()
         .unwrap();
     let err = BufReader::new(robot.stderr.take().unwrap());
-    let robot = Kid(robot);
+    let robot = Kid { child: robot };
     let mut err = err.lines();
     assert!(
         err.by_ref()
@@ -370,14 +345,7 @@ fn the_stock_zenoh_tool_reads_with_a_watchers_credentials_and_may_not_put() {
         .unwrap();
     assert!(!out.status.success(), "a stranger read the status");
     drop(robot);
-    let mut router = router;
-    // SAFETY: kill(2) on our own unreaped child's pid.
-    unsafe {
-        libc::kill(router.0.id() as libc::pid_t, libc::SIGTERM);
-    }
-    assert!(router.0.wait().unwrap().success());
-    let last = router_out.map_while(Result::ok).last().unwrap();
-    let v: Value = serde_json::from_str(&last).unwrap();
+    let v = router_summary(router, router_out);
     assert_eq!(v["denied"]["put"], 1, "the watcher's put: {v}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -183,6 +183,25 @@ pub fn pid_alive(pid: u32) -> bool {
     std::path::Path::new(&format!("/proc/{pid}")).exists()
 }
 
+/// `dynpush acl DIR` for the 5v5 roster, the router at `router`, with `extra` flags; it must
+/// succeed.
+pub fn write_acl(dir: &std::path::Path, router: &str, extra: &[&str]) {
+    let out = bin()
+        .arg("acl")
+        .arg(dir)
+        .arg("--scenario")
+        .arg(scenario("match-5v5.toml"))
+        .args(["--router", router])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "dynpush acl: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 /// A TCP port on 127.0.0.1 that was free a moment ago.
 pub fn free_port() -> u16 {
     std::net::TcpListener::bind("127.0.0.1:0")

@@ -291,14 +291,15 @@ impl Deployment {
         )?;
         let mut clients = Vec::new();
         for m in &self.members {
-            let p = dir.join(format!("{}.json5", m.role.user()));
+            let user = m.role.user();
+            let name = format!("{user}.json5");
+            let p = dir.join(&name);
             put_file(
                 &p,
                 &format!(
-                    "// {}'s zenoh config (`--zenoh {}`), written by `dynpush acl`: keep it \
+                    "// {user}'s zenoh config (`--zenoh {}`), written by `dynpush acl`: keep it \
                      secret, it holds the password.\n{}",
-                    m.role.user(),
-                    seen_at.join(p.file_name().unwrap_or_default()).display(),
+                    seen_at.join(&name).display(),
                     pretty(&self.client_config(m))
                 ),
             )?;
