@@ -111,6 +111,26 @@ fn a_5v5_game_as_processes_runs_both_halves_to_its_end() {
             "{name}: {r}"
         );
     }
+    // And where the CPU went: each robot's motion thread ran every tick, so it was put on a
+    // core about once a millisecond, and its time there is seen (the kernel's schedstat).
+    if std::path::Path::new("/proc/self/schedstat").exists() {
+        for r in v["robots"].as_array().unwrap() {
+            let name = r["name"].as_str().unwrap();
+            let res = resources.iter().find(|c| c["name"] == name).unwrap();
+            let motion = res["threads"]
+                .as_array()
+                .and_then(|t| t.iter().find(|g| g["group"] == "motion"))
+                .unwrap_or_else(|| panic!("{name}: no motion thread in {res}"));
+            let ticks = r["motion"]["ticks"].as_f64().unwrap();
+            assert!(motion["cpu_s"].as_f64() > Some(0.0), "{name}: {motion}");
+            assert!(
+                motion["slices"].as_f64().unwrap() >= 0.5 * ticks,
+                "{name}: {motion} for {ticks} ticks"
+            );
+        }
+    } else {
+        println!("not checked: this kernel keeps no scheduler statistics");
+    }
     for c in children {
         let pid = c["pid"].as_u64().unwrap() as u32;
         assert!(!pid_alive(pid), "child {c} still there");

@@ -14,7 +14,7 @@ pub use match_summary::{
     ChildExit, ChildRestart, MachineInfo, MatchFormat, MatchSummary, PerTeam, RefereeSummary,
     RobotSummary, SimLoopSummary,
 };
-pub use resources::{ChildResources, ResourceSample};
+pub use resources::{cpu_by_kind, group_total, ChildResources, ResourceSample, ThreadCpu};
 
 /// The JSON schema of `T`, pretty-printed.
 pub fn schema_of<T: schemars::JsonSchema>() -> String {

@@ -1169,4 +1169,25 @@ fn print_text(s: &MatchSummary) {
             100.0 * rss
         );
     }
+    // Where the CPU went, and what the motion loops waited for a core at each wake-up.
+    let robots: Vec<&str> = s.robots.iter().map(|r| r.name.as_str()).collect();
+    let by = dynpush::summary::cpu_by_kind(&s.resources, &robots);
+    if by.values().any(|&c| c > 0.0) {
+        let parts: Vec<String> = by
+            .iter()
+            .filter(|(_, &c)| c > 0.0)
+            .map(|(k, c)| format!("{k} {c:.1} s"))
+            .collect();
+        let mut line = format!(
+            "  CPU of {:.0} core-s: {}",
+            s.wall_time_s * s.machine.cores as f64,
+            parts.join(", ")
+        );
+        if let Some((n, cpu, wait_us)) = dynpush::summary::group_total(&s.resources, "motion") {
+            line += &format!(
+                "; {n} motion loops {cpu:.1} s, {wait_us:.0} µs waiting for a core per wake-up"
+            );
+        }
+        println!("{line}");
+    }
 }
