@@ -123,6 +123,12 @@ fn a_robot_killed_mid_game_rejoins_takes_a_role_and_the_team_agrees() {
             .any(|(k, s)| k != "-" && s.as_f64().unwrap_or(0.0) > 0.3),
         "{a3}"
     );
+    // The new life asked its base station for the referee's mode of the game on (START came
+    // at about 6 s) instead of standing until the next command.
+    assert!(
+        a3["bus"]["referee_caught_up"].as_u64() >= Some(1),
+        "A3 was not told the game was on: {a3}"
+    );
     // The keyed team took the new socket at once: nobody refused anything.
     for r in v["robots"].as_array().unwrap() {
         assert_eq!(r["bus"]["rejected"].as_u64(), Some(0), "{r}");

@@ -119,6 +119,23 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
             .callback(answer("forged"))
             .await
             .unwrap();
+        // The referee's current mode, for a robot that starts late: the base station's to
+        // answer, not a robot's.
+        let answer_referee = |who: &'static str| {
+            move |q: zenoh::query::Query| {
+                let _ = q.reply("dynpush/team/A/referee", who).wait();
+            }
+        };
+        let _base_referee = base
+            .declare_queryable("dynpush/team/A/referee")
+            .callback(answer_referee("base"))
+            .await
+            .unwrap();
+        let _forged_referee = a2
+            .declare_queryable("dynpush/team/A/referee")
+            .callback(answer_referee("forged"))
+            .await
+            .unwrap();
         let _forged_token = a2
             .liveliness()
             .declare_token("dynpush/team/A/1/alive")
@@ -187,6 +204,17 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
             answers.push(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned());
         }
         assert_eq!(answers, ["sim"], "answers to the sim's status");
+        let replies = a1
+            .get("dynpush/team/A/referee")
+            .timeout(Duration::from_secs(5))
+            .await
+            .unwrap();
+        let mut answers = Vec::new();
+        while let Ok(r) = replies.recv_async().await {
+            let s = r.result().expect("a reply, not an error");
+            answers.push(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned());
+        }
+        assert_eq!(answers, ["base"], "answers to the referee's current mode");
 
         // Strangers: no credentials, a wrong password.
         let mut stranger = zenoh::Config::from_file(dir.join("robot-A1.json5")).unwrap();
@@ -213,7 +241,10 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
     let denied = |k: &str| v["denied"][k].as_u64().unwrap_or(0);
     // A2's and the watcher's forbidden puts, and the watcher's on A2's key.
     assert!(denied("put") > 2 * FORBIDDEN_PUTS.len() as u64, "{v}");
-    assert!(denied("declare") >= 2, "the queryable and the token: {v}");
+    assert!(
+        denied("declare") >= 3,
+        "the two queryables and the token: {v}"
+    );
     assert!(v["received"].as_u64().unwrap() > 0, "{v}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

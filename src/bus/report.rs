@@ -38,4 +38,8 @@ pub struct BusReport {
     /// (the floor on a clean one), in milliseconds.
     #[serde(default)]
     pub give_up_ms: BTreeMap<RobotId, u64>,
+    /// Referee frames taken from the base station's answer when this robot started: the
+    /// referee's mode of a game already on (0 for a robot that started before the game).
+    #[serde(default)]
+    pub referee_caught_up: u64,
 }

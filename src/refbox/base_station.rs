@@ -24,6 +24,23 @@ pub struct BaseStation {
     pub rejoins: RejoinWatch,
     /// The referee lets play go on (its last command was START).
     play_on: bool,
+    /// The last frame that set every robot's mode (`sets_mode`): what a robot that starts in
+    /// the middle of a game is told, so it plays on at once instead of standing until the
+    /// referee's next command.
+    current: Option<RefereeFrame>,
+}
+
+/// Whether a frame sets the mode of every robot it reaches, whatever that robot was doing:
+/// decided by the robots' own rule (`RefereeMode::after`) from play and from a stand, for a
+/// robot the frame does not name. START, STOP, the set pieces, a dropped ball and PARK do;
+/// GOAL, the cards, a REPAIR or SUBSTITUTION (one robot's business, long over for a robot
+/// that starts later) do not.
+pub fn sets_mode(frame: &RefereeFrame) -> bool {
+    use crate::brain::RefereeMode;
+    // A robot id no frame names: the RefBox numbers robots from 1.
+    const NOBODY: RobotId = 0;
+    let after = |m: RefereeMode| m.after(frame.command, frame.for_us, None, NOBODY);
+    after(RefereeMode::Play) != RefereeMode::Play || after(RefereeMode::Stand) != RefereeMode::Stand
 }
 
 impl BaseStation {
@@ -58,11 +75,21 @@ impl BaseStation {
             (Command::Repair, None, true) => repair_pick(&self.team, now),
             (_, id, _) => id,
         };
-        Some(RefereeFrame {
+        let frame = RefereeFrame {
             command: msg.command,
             for_us,
             robot_id,
-        })
+        };
+        if sets_mode(&frame) {
+            self.current = Some(frame.clone());
+        }
+        Some(frame)
+    }
+
+    /// What a robot starting now must be told to be in the referee's current mode (`None`:
+    /// nothing has set one yet, and a robot waits for the first START).
+    pub fn current(&self) -> Option<&RefereeFrame> {
+        self.current.as_ref()
     }
 
     /// A teammate's share (sequence number `seq`) arrived at `now`.
@@ -199,6 +226,27 @@ mod tests {
             target_team: target.into(),
             robot_id,
         }
+    }
+
+    #[test]
+    fn a_robot_starting_late_is_told_the_last_frame_that_set_the_mode() {
+        let mut b = BaseStation::default();
+        b.on_message(&msg(Command::Welcome, "T", None), 0);
+        assert_eq!(b.current(), None, "nothing said yet: wait for START");
+        b.on_message(&msg(Command::Kickoff, "T", None), 0);
+        b.on_message(&msg(Command::Start, "", None), 0);
+        assert_eq!(b.current().map(|f| f.command), Some(Command::Start));
+        // One robot's business and the score change nobody's mode.
+        b.on_message(&msg(Command::Repair, "T", Some(3)), 0);
+        b.on_message(&msg(Command::YellowCard, "T", Some(2)), 0);
+        assert_eq!(b.current().map(|f| f.command), Some(Command::Start));
+        b.on_message(&msg(Command::Stop, "", None), 0);
+        b.on_message(&msg(Command::Goal, "T", None), 0);
+        let theirs = b.on_message(&msg(Command::Kickoff, "U", None), 0).unwrap();
+        assert_eq!(b.current(), Some(&theirs));
+        assert!(!b.current().unwrap().for_us);
+        b.on_message(&msg(Command::Park, "", None), 0);
+        assert_eq!(b.current().map(|f| f.command), Some(Command::Park));
     }
 
     #[test]

@@ -16,7 +16,7 @@ pub use autoref::{
     AutoRef, AutoRefState, AutoRefStats, Look, Whistle, DRIBBLE_MAX_M, RESTART_TAKE_S,
     SET_PIECE_MAX_S, SET_PIECE_S, STUCK_S,
 };
-pub use base_station::{repair_pick, worldstate, BaseStation};
+pub use base_station::{repair_pick, sets_mode, worldstate, BaseStation};
 pub use connections::{Connection, Connections, Refusal, MAX_CONNECTIONS};
 pub use game::{apply, Change, GameState, Out, Part, Phase, Rejected, REPAIR_PENALTY_MS};
 pub use resume::{RefereeState, REFEREE_STATE_VERSION};

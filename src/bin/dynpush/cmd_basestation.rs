@@ -2,8 +2,11 @@
 //! one) like a real team's base station, forwards its commands to the robots on
 //! `dynpush/team/{team}/referee`, and sends the team's worldstate (MSLWMD schema) at 10 Hz, built
 //! from the robots' shares merged into the team worldmodel. Reconnects when the link drops.
+//! Answers queries on the referee key with the referee's current mode, for a robot that
+//! starts while a game is on.
 
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
@@ -18,6 +21,7 @@ use dynpush::refbox::BaseStation;
 use serde_json::json;
 use tokio::io::{AsyncReadExt, AsyncWriteExt};
 use tokio::net::TcpStream;
+use zenoh::Wait;
 
 use crate::shell::args;
 use crate::shell::multicast::{TeamBus, TeamNetArgs};
@@ -136,7 +140,27 @@ async fn station(
         .congestion_control(zenoh::qos::CongestionControl::Drop)
         .await
         .map_err(zerr)?;
-    let mut seq = 0u32;
+    let seq = Arc::new(AtomicU32::new(0));
+    // A robot that starts in the middle of a game asks for the referee's current mode (a
+    // `get` on the referee key) instead of standing until the referee's next command: it is
+    // told the last frame that set the mode, stamped and sealed now (the stored frame's own
+    // stamp would be too old for the robots' clock check a minute later).
+    let _current = {
+        let (station, seq, team) = (station.clone(), seq.clone(), a.team);
+        session
+            .declare_queryable(keys::team_referee(a.team))
+            .callback(move |q| {
+                let Some(frame) = lock(&station).current().cloned() else {
+                    return;
+                };
+                let n = seq.fetch_add(1, Ordering::Relaxed).wrapping_add(1);
+                let env = Envelope::new(team, 0, n, clock.now_us(), frame);
+                let bytes = seal_with(key.as_ref(), encode(&env));
+                let _ = q.reply(q.key_expr().clone(), bytes).wait();
+            })
+            .await
+            .map_err(zerr)?
+    };
     let mut backoff = RECONNECT_FIRST;
     loop {
         let stream = match TcpStream::connect(&a.refbox).await {
@@ -171,9 +195,9 @@ async fn station(
                         let Some(frame) = lock(&station).on_message(&msg, clock.now_us()) else {
                             continue;
                         };
-                        seq = seq.wrapping_add(1);
+                        let n = seq.fetch_add(1, Ordering::Relaxed).wrapping_add(1);
                         let for_us = frame.for_us;
-                        let env = Envelope::new(a.team, 0, seq, clock.now_us(), frame);
+                        let env = Envelope::new(a.team, 0, n, clock.now_us(), frame);
                         let _ = referee_pub.put(seal_with(key.as_ref(), encode(&env))).await;
                         eprintln!("dynpush basestation {}: {} {}", a.team, msg.command.wire(), if for_us { "(ours)" } else { "(theirs)" });
                     }

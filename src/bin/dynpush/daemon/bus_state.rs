@@ -29,6 +29,9 @@ pub struct BusState {
     pub latest_share: Option<(u32, TeamShare)>,
     /// The stamp of the last referee frame taken (a frame not later is a replay).
     pub last_referee_stamp_us: u64,
+    /// Referee frames taken from the base station's answer at start (the mode of a game
+    /// already on).
+    pub referee_caught_up: u64,
 }
 
 impl BusState {
@@ -48,6 +51,7 @@ impl BusState {
             give_up_ms: Default::default(),
             latest_share: None,
             last_referee_stamp_us: 0,
+            referee_caught_up: 0,
         }
     }
 
@@ -83,6 +87,7 @@ impl BusState {
             channel: self.channel.clone(),
             present: self.present.clone(),
             give_up_ms: self.give_up_ms.clone(),
+            referee_caught_up: self.referee_caught_up,
         }
     }
 }

@@ -375,19 +375,30 @@ impl Wires {
     /// team clock, which went on, so it is heard at once.
     fn referee(&self) -> impl Fn(zenoh::sample::Sample) + Send + Sync + 'static {
         let w = self.clone();
-        move |s| {
-            let mut b = lock(&w.bus);
-            match decode::<RefereeFrame>(&s.payload().to_bytes(), w.expect_team()) {
-                Ok(env) if env.stamp_us <= b.last_referee_stamp_us => {
+        move |s| w.referee_frame(&s.payload().to_bytes(), false)
+    }
+
+    /// A referee frame decoded and handed to the brain; one not later than the last taken is
+    /// a replay, refused and counted. `asked`: the base station's answer to this robot's
+    /// question at start (`catch_up_referee`); one older than a frame already heard is no
+    /// replay but the live frame overtaking it, and is dropped uncounted.
+    fn referee_frame(&self, bytes: &[u8], asked: bool) {
+        let mut b = lock(&self.bus);
+        match decode::<RefereeFrame>(bytes, self.expect_team()) {
+            Ok(env) if env.stamp_us <= b.last_referee_stamp_us => {
+                if !asked {
                     b.rejects.count_kind("referee_replayed")
                 }
-                Ok(env) => {
-                    b.last_referee_stamp_us = env.stamp_us;
-                    drop(b);
-                    hand_over(&w.tx, &w.bus, BrainInput::Referee(env.body));
-                }
-                Err(e) => b.rejects.count(&e),
             }
+            Ok(env) => {
+                b.last_referee_stamp_us = env.stamp_us;
+                if asked {
+                    b.referee_caught_up += 1;
+                }
+                drop(b);
+                hand_over(&self.tx, &self.bus, BrainInput::Referee(env.body));
+            }
+            Err(e) => b.rejects.count(&e),
         }
     }
 }
@@ -429,6 +440,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
             .await
             .map_err(zerr)?,
     ];
+    let referee_catch_up = tokio::spawn(catch_up_referee(session.clone(), w.clone()));
     let (team_in, share_out) = open_team_channel(&session, &d, &w).await?;
     let token = session
         .liveliness()
@@ -554,6 +566,7 @@ async fn daemon(d: Daemon) -> anyhow::Result<ExitCode> {
     ));
     let _ = cmd_pub.put(halt).await;
     share_query_task.abort();
+    referee_catch_up.abort();
     status_task.abort();
     team_in.close().await;
     let mut final_status = status();
@@ -719,6 +732,42 @@ async fn answer(
             let _ = q.reply(&key, body().to_string()).await;
         }
     }))
+}
+
+/// A robot that starts in the middle of a game (restarted by hand, or late) asks its base
+/// station once for the referee's current mode, after its referee subscriber is up so that
+/// nothing falls between the two. It asks as soon as zenoh sees the base station's answer
+/// declared (a querier's matching status: right after `open` the links to the other
+/// processes may not be up yet); without an answer (nothing said yet) it waits for the
+/// referee's next frame as always.
+async fn catch_up_referee(session: zenoh::Session, w: Wires) {
+    let Ok(querier) = session
+        .declare_querier(keys::team_referee(w.team))
+        .timeout(std::time::Duration::from_secs(2))
+        .await
+    else {
+        return;
+    };
+    let Ok(matching) = querier.matching_listener().await else {
+        return;
+    };
+    if !querier.matching_status().await.is_ok_and(|m| m.matching()) {
+        loop {
+            match matching.recv_async().await {
+                Ok(m) if m.matching() => break,
+                Ok(_) => continue,
+                Err(_) => return,
+            }
+        }
+    }
+    let Ok(replies) = querier.get().await else {
+        return;
+    };
+    while let Ok(reply) = replies.recv_async().await {
+        if let Ok(sample) = reply.result() {
+            w.referee_frame(&sample.payload().to_bytes(), true);
+        }
+    }
 }
 
 async fn stop_motion(motion: MotionTask) -> dynpush::rt::LoopStats {

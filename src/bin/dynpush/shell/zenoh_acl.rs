@@ -104,6 +104,8 @@ impl Role {
             Role::Basestation(t) => {
                 r.put
                     .extend([keys::team_referee(t), keys::team_worldstate(t)]);
+                // The referee's current mode, for a robot that starts while a game is on.
+                r.queryable.push(keys::team_referee(t));
             }
             Role::Refbox => r.put.push(keys::sim_place()),
             Role::Watcher => {}
