@@ -75,6 +75,16 @@ for c in s.get("resources", []):
           f"{'—' if g is None else f'{100*g:+.1f} %'} | {sm[0]['fds']} → {sm[-1]['fds']} | {c.get('fd_growth')} |")
 bare = s["bare_loop"]["late_p99_us"]
 print(f"bare 1 kHz loop in the same run: late p99 {bare:.0f} µs")
+# Where the CPU went (the kernel's schedstat, at the last sample): how busy the cores were and
+# how long each motion loop waited for a core at a wake-up.
+threads = [t for c in s.get("resources", []) for t in c.get("threads", [])]
+motion = [t for t in threads if t["group"] == "motion"]
+if motion:
+    core_s = s["wall_time_s"] * m.get("cores", 1)
+    slices = max(sum(t["slices"] for t in motion), 1)
+    print(f"cores {100 * sum(t['cpu_s'] for t in threads) / core_s:.0f} % busy; motion loops "
+          f"{1e6 * sum(t['cpu_s'] for t in motion) / slices:.1f} µs on a core and "
+          f"{1e6 * sum(t['run_wait_s'] for t in motion) / slices:.0f} µs waiting for one per wake-up")
 print("| robot | Hz | ticks | overruns | skipped | late p99 (µs) | × bare | shares lost | rejected |")
 print("|---|---|---|---|---|---|---|---|---|")
 for r in s.get("robots", []):
