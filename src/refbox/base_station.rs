@@ -7,6 +7,7 @@ use dynpush_proto::refbox::{
 };
 use dynpush_proto::team::{RoleTag, TeamShare};
 use dynpush_proto::RobotId;
+use std::collections::BTreeMap;
 
 use crate::clock::Micros;
 use crate::strategy::{RejoinWatch, RoleAgreement};
@@ -28,6 +29,10 @@ pub struct BaseStation {
     /// the middle of a game is told, so it plays on at once instead of standing until the
     /// referee's next command.
     current: Option<RefereeFrame>,
+    /// Robots the referee sent off (REPAIR until REPAIR_END, SUBSTITUTION until RESET), with
+    /// the frame that did: a robot restarted while off is told that, not the game's mode, so
+    /// it does not drive back on before its time.
+    off: BTreeMap<RobotId, RefereeFrame>,
 }
 
 /// Whether a frame sets the mode of every robot it reaches, whatever that robot was doing:
@@ -83,13 +88,40 @@ impl BaseStation {
         if sets_mode(&frame) {
             self.current = Some(frame.clone());
         }
+        self.follow_off(&frame);
         Some(frame)
+    }
+
+    /// Which robots are off, by the robots' own rule (`RefereeMode::after`) played for each
+    /// robot a frame names and for each already off.
+    fn follow_off(&mut self, frame: &RefereeFrame) {
+        use crate::brain::RefereeMode;
+        let off_mode = |f: &RefereeFrame, me: RobotId| {
+            // The mode the robot is in after the frame that sent it off (from play).
+            RefereeMode::Play.after(f.command, f.for_us, f.robot_id, me)
+        };
+        self.off.retain(|&me, sent| {
+            off_mode(sent, me).after(frame.command, frame.for_us, frame.robot_id, me)
+                == off_mode(sent, me)
+        });
+        if let Some(me) = frame.robot_id {
+            let m = RefereeMode::Play.after(frame.command, frame.for_us, frame.robot_id, me);
+            if matches!(m, RefereeMode::Repair | RefereeMode::LeaveField) {
+                self.off.insert(me, frame.clone());
+            }
+        }
     }
 
     /// What a robot starting now must be told to be in the referee's current mode (`None`:
     /// nothing has set one yet, and a robot waits for the first START).
     pub fn current(&self) -> Option<&RefereeFrame> {
         self.current.as_ref()
+    }
+
+    /// What robot `me` must be told as it starts: the frame that sent it off if the referee
+    /// has it off the field, else the game's mode (`current`).
+    pub fn current_for(&self, me: RobotId) -> Option<&RefereeFrame> {
+        self.off.get(&me).or(self.current.as_ref())
     }
 
     /// A teammate's share (sequence number `seq`) arrived at `now`.
@@ -247,6 +279,30 @@ mod tests {
         assert!(!b.current().unwrap().for_us);
         b.on_message(&msg(Command::Park, "", None), 0);
         assert_eq!(b.current().map(|f| f.command), Some(Command::Park));
+    }
+
+    #[test]
+    fn a_robot_the_referee_sent_off_is_told_so_until_it_may_come_back() {
+        let mut b = BaseStation::default();
+        b.on_message(&msg(Command::Welcome, "T", None), 0);
+        b.on_message(&msg(Command::Start, "", None), 0);
+        b.on_message(&msg(Command::Repair, "T", Some(3)), 0);
+        b.on_message(&msg(Command::Substitution, "T", Some(4)), 0);
+        // The other team's REPAIR of its own robot 2 is not ours.
+        b.on_message(&msg(Command::Repair, "U", Some(2)), 0);
+        b.on_message(&msg(Command::Stop, "", None), 0);
+        b.on_message(&msg(Command::Start, "", None), 0);
+        let told = |b: &BaseStation, me| b.current_for(me).map(|f| f.command);
+        assert_eq!(told(&b, 1), Some(Command::Start));
+        assert_eq!(told(&b, 2), Some(Command::Start));
+        assert_eq!(told(&b, 3), Some(Command::Repair), "in repair: stays off");
+        assert_eq!(told(&b, 4), Some(Command::Substitution));
+        // REPAIR_END lets the repaired robot back; the substituted one stays off until RESET.
+        b.on_message(&msg(Command::RepairEnd, "T", None), 0);
+        assert_eq!(told(&b, 3), Some(Command::Start));
+        assert_eq!(told(&b, 4), Some(Command::Substitution));
+        b.on_message(&msg(Command::Reset, "", None), 0);
+        assert_eq!(told(&b, 4), Some(Command::Reset));
     }
 
     #[test]

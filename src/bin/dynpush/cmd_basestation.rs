@@ -143,14 +143,25 @@ async fn station(
     let seq = Arc::new(AtomicU32::new(0));
     // A robot that starts in the middle of a game asks for the referee's current mode (a
     // `get` on the referee key) instead of standing until the referee's next command: it is
-    // told the last frame that set the mode, stamped and sealed now (the stored frame's own
-    // stamp would be too old for the robots' clock check a minute later).
+    // told the last frame that set the mode (or the one that sent it off the field), stamped
+    // and sealed now (the stored frame's own stamp would be too old for the robots' clock
+    // check a minute later).
     let _current = {
         let (station, seq, team) = (station.clone(), seq.clone(), a.team);
         session
             .declare_queryable(keys::team_referee(a.team))
             .callback(move |q| {
-                let Some(frame) = lock(&station).current().cloned() else {
+                // The asking robot names itself (`?robot=3`): one the referee has off the
+                // field is told that rather than the game's mode.
+                let me = q.parameters().get("robot").and_then(|r| r.parse().ok());
+                let frame = {
+                    let st = lock(&station);
+                    match me {
+                        Some(me) => st.current_for(me).cloned(),
+                        None => st.current().cloned(),
+                    }
+                };
+                let Some(frame) = frame else {
                     return;
                 };
                 let n = seq.fetch_add(1, Ordering::Relaxed).wrapping_add(1);

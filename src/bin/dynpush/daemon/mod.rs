@@ -760,7 +760,7 @@ async fn catch_up_referee(session: zenoh::Session, w: Wires) {
             }
         }
     }
-    let Ok(replies) = querier.get().await else {
+    let Ok(replies) = querier.get().parameters(format!("robot={}", w.id)).await else {
         return;
     };
     while let Ok(reply) = replies.recv_async().await {
