@@ -74,6 +74,31 @@ const FORBIDDEN_PUTS: [&str; 8] = [
     "dynpush/sim/place",
 ];
 
+/// A queryable on `key` that answers `who`, declared by session `s`.
+async fn answer_as(
+    s: &zenoh::Session,
+    key: &'static str,
+    who: &'static str,
+) -> zenoh::query::Queryable<()> {
+    s.declare_queryable(key)
+        .callback(move |q: zenoh::query::Query| {
+            let _ = q.reply(key, who).wait();
+        })
+        .await
+        .unwrap()
+}
+
+/// Every answer `s` gets to a query on `key`, as text.
+async fn answers(s: &zenoh::Session, key: &str) -> Vec<String> {
+    let replies = s.get(key).timeout(Duration::from_secs(5)).await.unwrap();
+    let mut got = Vec::new();
+    while let Ok(r) = replies.recv_async().await {
+        let s = r.result().expect("a reply, not an error");
+        got.push(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned());
+    }
+    got
+}
+
 #[test]
 fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_no_session() {
     if !in_private_netns(
@@ -104,38 +129,12 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
         let base = open_as(&dir, "basestation-A").await.unwrap();
         // The declarations' way through the router, before anyone puts: each allowed
         // process's own liveliness token is seen once it has come through.
-        let answer = |who: &'static str| {
-            move |q: zenoh::query::Query| {
-                let _ = q.reply("dynpush/sim/status", who).wait();
-            }
-        };
-        let _sim_status = sim
-            .declare_queryable("dynpush/sim/status")
-            .callback(answer("sim"))
-            .await
-            .unwrap();
-        let _forged_status = a2
-            .declare_queryable("dynpush/sim/status")
-            .callback(answer("forged"))
-            .await
-            .unwrap();
+        let _sim_status = answer_as(&sim, "dynpush/sim/status", "sim").await;
+        let _forged_status = answer_as(&a2, "dynpush/sim/status", "forged").await;
         // The referee's current mode, for a robot that starts late: the base station's to
         // answer, not a robot's.
-        let answer_referee = |who: &'static str| {
-            move |q: zenoh::query::Query| {
-                let _ = q.reply("dynpush/team/A/referee", who).wait();
-            }
-        };
-        let _base_referee = base
-            .declare_queryable("dynpush/team/A/referee")
-            .callback(answer_referee("base"))
-            .await
-            .unwrap();
-        let _forged_referee = a2
-            .declare_queryable("dynpush/team/A/referee")
-            .callback(answer_referee("forged"))
-            .await
-            .unwrap();
+        let _base_referee = answer_as(&base, "dynpush/team/A/referee", "base").await;
+        let _forged_referee = answer_as(&a2, "dynpush/team/A/referee", "forged").await;
         let _forged_token = a2
             .liveliness()
             .declare_token("dynpush/team/A/1/alive")
@@ -193,28 +192,16 @@ fn a_robot_cannot_speak_as_a_teammate_the_referee_or_the_sim_and_strangers_get_n
         );
 
         // The sim's status has one answer, the sim's: A2's queryable never got declared.
-        let replies = a1
-            .get("dynpush/sim/status")
-            .timeout(Duration::from_secs(5))
-            .await
-            .unwrap();
-        let mut answers = Vec::new();
-        while let Ok(r) = replies.recv_async().await {
-            let s = r.result().expect("a reply, not an error");
-            answers.push(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned());
-        }
-        assert_eq!(answers, ["sim"], "answers to the sim's status");
-        let replies = a1
-            .get("dynpush/team/A/referee")
-            .timeout(Duration::from_secs(5))
-            .await
-            .unwrap();
-        let mut answers = Vec::new();
-        while let Ok(r) = replies.recv_async().await {
-            let s = r.result().expect("a reply, not an error");
-            answers.push(String::from_utf8_lossy(&s.payload().to_bytes()).into_owned());
-        }
-        assert_eq!(answers, ["base"], "answers to the referee's current mode");
+        assert_eq!(
+            answers(&a1, "dynpush/sim/status").await,
+            ["sim"],
+            "answers to the sim's status"
+        );
+        assert_eq!(
+            answers(&a1, "dynpush/team/A/referee").await,
+            ["base"],
+            "answers to the referee's current mode"
+        );
 
         // Strangers: no credentials, a wrong password.
         let mut stranger = zenoh::Config::from_file(dir.join("robot-A1.json5")).unwrap();

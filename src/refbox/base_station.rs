@@ -100,13 +100,16 @@ impl BaseStation {
             // The mode the robot is in after the frame that sent it off (from play).
             RefereeMode::Play.after(f.command, f.for_us, f.robot_id, me)
         };
+        // Still off while this frame leaves it in the mode it was sent off to.
         self.off.retain(|&me, sent| {
-            off_mode(sent, me).after(frame.command, frame.for_us, frame.robot_id, me)
-                == off_mode(sent, me)
+            let off = off_mode(sent, me);
+            off.after(frame.command, frame.for_us, frame.robot_id, me) == off
         });
         if let Some(me) = frame.robot_id {
-            let m = RefereeMode::Play.after(frame.command, frame.for_us, frame.robot_id, me);
-            if matches!(m, RefereeMode::Repair | RefereeMode::LeaveField) {
+            if matches!(
+                off_mode(frame, me),
+                RefereeMode::Repair | RefereeMode::LeaveField
+            ) {
                 self.off.insert(me, frame.clone());
             }
         }

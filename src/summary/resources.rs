@@ -52,6 +52,25 @@ pub struct ThreadCpu {
 }
 
 impl ThreadCpu {
+    /// An empty group of that name.
+    pub fn none(group: &str) -> Self {
+        ThreadCpu {
+            group: group.to_string(),
+            threads: 0,
+            cpu_s: 0.0,
+            run_wait_s: 0.0,
+            slices: 0,
+        }
+    }
+
+    /// `other`'s threads counted in this group too.
+    pub fn add(&mut self, other: &ThreadCpu) {
+        self.threads += other.threads;
+        self.cpu_s += other.cpu_s;
+        self.run_wait_s += other.run_wait_s;
+        self.slices += other.slices;
+    }
+
     /// The run-queue wait per time on a core, in microseconds: what a sleeping loop loses to
     /// the other threads at each wake-up.
     pub fn wait_per_slice_us(&self) -> f64 {
@@ -122,24 +141,15 @@ pub fn cpu_by_kind(res: &[ChildResources], robots: &[&str]) -> BTreeMap<String, 
     by
 }
 
-/// One thread group summed over every child that has it: (threads, CPU seconds, wait per
-/// wake-up in µs); `None` where no child has it.
-pub fn group_total(res: &[ChildResources], group: &str) -> Option<(u32, f64, f64)> {
-    let g: Vec<&ThreadCpu> = res
-        .iter()
-        .flat_map(|c| &c.threads)
-        .filter(|t| t.group == group)
-        .collect();
-    if g.is_empty() {
-        return None;
+/// One thread group summed over every child that has it; `None` where no child has it.
+pub fn group_total(res: &[ChildResources], group: &str) -> Option<ThreadCpu> {
+    let mut total = ThreadCpu::none(group);
+    for t in res.iter().flat_map(|c| &c.threads) {
+        if t.group == group {
+            total.add(t);
+        }
     }
-    let wait: f64 = g.iter().map(|t| t.run_wait_s).sum();
-    let slices: u64 = g.iter().map(|t| t.slices).sum();
-    Some((
-        g.iter().map(|t| t.threads).sum(),
-        g.iter().map(|t| t.cpu_s).sum(),
-        1e6 * wait / slices.max(1) as f64,
-    ))
+    (total.threads > 0).then_some(total)
 }
 
 #[cfg(test)]
@@ -234,8 +244,9 @@ mod tests {
         assert_eq!(by.get("robots"), Some(&6.0));
         assert_eq!(by.get("sim"), Some(&4.0));
         assert_eq!(by.get("basestation"), Some(&0.75));
-        let (n, cpu, wait_us) = group_total(&res, "motion").unwrap();
-        assert_eq!((n, cpu), (2, 5.0));
+        let motion = group_total(&res, "motion").unwrap();
+        assert_eq!((motion.threads, motion.cpu_s), (2, 5.0));
+        let wait_us = motion.wait_per_slice_us();
         assert!((wait_us - 200.0).abs() < 1e-9, "{wait_us}");
         assert_eq!(group_total(&res, "nothing"), None);
     }

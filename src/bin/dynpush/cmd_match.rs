@@ -1183,9 +1183,12 @@ fn print_text(s: &MatchSummary) {
             s.wall_time_s * s.machine.cores as f64,
             parts.join(", ")
         );
-        if let Some((n, cpu, wait_us)) = dynpush::summary::group_total(&s.resources, "motion") {
+        if let Some(m) = dynpush::summary::group_total(&s.resources, "motion") {
             line += &format!(
-                "; {n} motion loops {cpu:.1} s, {wait_us:.0} µs waiting for a core per wake-up"
+                "; {} motion loops {:.1} s, {:.0} µs waiting for a core per wake-up",
+                m.threads,
+                m.cpu_s,
+                m.wait_per_slice_us()
             );
         }
         println!("{line}");

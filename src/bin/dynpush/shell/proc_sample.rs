@@ -43,18 +43,18 @@ pub fn threads(pid: u32) -> Vec<ThreadCpu> {
         let [on_ns, wait_ns, slices] = f[..] else {
             continue;
         };
-        let group = ThreadCpu::group_of(&comm).to_string();
-        let g = groups.entry(group.clone()).or_insert(ThreadCpu {
-            group,
-            threads: 0,
-            cpu_s: 0.0,
-            run_wait_s: 0.0,
-            slices: 0,
-        });
-        g.threads += 1;
-        g.cpu_s += on_ns as f64 * 1e-9;
-        g.run_wait_s += wait_ns as f64 * 1e-9;
-        g.slices += slices;
+        let group = ThreadCpu::group_of(&comm);
+        let thread = ThreadCpu {
+            threads: 1,
+            cpu_s: on_ns as f64 * 1e-9,
+            run_wait_s: wait_ns as f64 * 1e-9,
+            slices,
+            ..ThreadCpu::none(group)
+        };
+        groups
+            .entry(group.to_string())
+            .or_insert_with(|| ThreadCpu::none(group))
+            .add(&thread);
     }
     groups.into_values().collect()
 }
