@@ -31,7 +31,8 @@ pub struct ChildResources {
     pub rss_growth: Option<f64>,
     /// Likewise for open file descriptors, as a count.
     pub fd_growth: Option<i64>,
-    /// Its threads by name at the last sample (empty where `/proc` has no `schedstat`).
+    /// Its threads by name at the match's end (empty where `/proc` has no `schedstat`, or
+    /// for a child that ended before).
     #[serde(default)]
     pub threads: Vec<ThreadCpu>,
 }

@@ -102,13 +102,22 @@ impl Sampler {
         }
     }
 
-    /// Every child's samples, growth measured after `warmup_s`.
+    /// Every child's samples, growth measured after `warmup_s`. A child's threads are kept
+    /// only if it was there for the last round (the match's end): one that ended by itself
+    /// before (the sim of a drill) would otherwise show what it had used by some earlier round.
     pub fn finish(mut self, warmup_s: f64) -> Vec<ChildResources> {
+        let last_round = self
+            .samples
+            .values()
+            .filter_map(|s| s.last())
+            .map(|s| s.t_s)
+            .fold(f64::NEG_INFINITY, f64::max);
         self.samples
             .into_iter()
             .map(|(name, s)| {
-                let t = self.threads.remove(&name).unwrap_or_default();
-                ChildResources::of(&name, s, warmup_s, t)
+                let at_end = s.last().is_some_and(|x| x.t_s == last_round);
+                let t = self.threads.remove(&name).filter(|_| at_end);
+                ChildResources::of(&name, s, warmup_s, t.unwrap_or_default())
             })
             .collect()
     }
@@ -135,6 +144,24 @@ mod tests {
         // SAFETY: a valid out-pointer to a timespec on this stack.
         unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
         ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+    }
+
+    #[test]
+    fn a_child_gone_before_the_last_round_keeps_no_threads() {
+        let mut s = Sampler::new(Duration::ZERO, Instant::now());
+        let me = std::process::id();
+        s.maybe([("early", me), ("late", me)].into_iter(), true);
+        s.maybe(std::iter::once(("late", me)), true);
+        let r = s.finish(0.0);
+        let threads = |n: &str| &r.iter().find(|c| c.name == n).unwrap().threads;
+        assert!(threads("early").is_empty(), "{r:?}");
+        if std::path::Path::new("/proc/self/schedstat").exists() {
+            assert!(!threads("late").is_empty(), "{r:?}");
+        }
+        assert_eq!(
+            r.iter().find(|c| c.name == "early").unwrap().samples.len(),
+            1
+        );
     }
 
     #[test]
